@@ -1,0 +1,1 @@
+"""Analyses of models: statics, linearisation and frequency response."""

@@ -1,0 +1,41 @@
+"""Assembled dynamic models of devices, derived from energies (see `lagrangian`)."""
+
+from __future__ import annotations
+
+from flapopt.device import Device
+from flapopt.models.common import D31Model, Environment, ModelError, Transmission
+from flapopt.models.lagrangian import Model
+
+__all__ = ["Model", "ModelError", "build_model"]
+
+_MODELS: dict[tuple, Model] = {}
+
+
+def _build(device: Device, environment: str, transmission: str, d31_model: str) -> Model:
+    from flapopt.models import flap_pitch, slider_rocker
+
+    if device.config.model == "slider_rocker":
+        if transmission != "nonlinear":
+            raise ModelError(
+                "model 'slider_rocker' (compliant coupler) supports transmission 'nonlinear'; "
+                "its linear model is the linearisation at the static equilibrium (3.22)"
+            )
+        return slider_rocker.build(device, environment, d31_model)
+    return flap_pitch.build(device, environment, transmission, d31_model)
+
+
+def build_model(
+    device: Device,
+    environment: Environment = "air",
+    transmission: Transmission = "nonlinear",
+    d31_model: D31Model = "linear",
+) -> Model:
+    """The model of a device, built once per device structure and options.
+
+    Parameter values are not part of the model: they enter its Functions as the input p,
+    so devices that differ only in parameter values share one model (sweeps, design
+    variables)."""
+    key = (device.structure_key(), environment, transmission, d31_model)
+    if key not in _MODELS:
+        _MODELS[key] = _build(device, environment, transmission, d31_model)
+    return _MODELS[key]

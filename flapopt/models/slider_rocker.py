@@ -1,0 +1,79 @@
+"""LF07: the slider-rocker with a compliant coupler, coordinates (phi, x) (Sec. 3.3.2).
+
+U (3.11) = 1/2 k_O (phi - phi_ref)^2 + 1/2 sum_{A,B} k_i (theta_i - theta_i,ref)^2
+           + 1/2 k_L (r3(phi, x) - r3,ref)^2 + 1/2 k_act (x - x_ref)^2
+T (3.12) = 1/2 (J_w + J_am) phi'^2 + 1/2 m_eq x'^2      (J_am only in air)
+dW (3.15) = -c_O phi' dphi + (G_act V - c_act x') dx
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from flapopt.components import slider_rocker as sr
+from flapopt.device import Device
+from flapopt.models.common import (
+    D31Model,
+    Environment,
+    ModelError,
+    actuator_force,
+    damping,
+    symbolic_parameters,
+)
+from flapopt.models.lagrangian import Model, lagrangian_model
+
+
+def build(device: Device, environment: Environment, d31_model: D31Model) -> Model:
+    cfg = device.config
+    if cfg.transmission.coupler_stiffness is None:
+        raise ModelError("model 'slider_rocker' needs transmission.coupler_stiffness (k_L)")
+    p, names, P, D = symbolic_parameters(device)
+    q = ca.SX.sym("q", 2)
+    qd = ca.SX.sym("qd", 2)
+    V = ca.SX.sym("V")
+    phi, x = q[0], q[1]
+    r1_0, r2, r3, r4 = (D[f"transmission.{k}"] for k in ("r1_0", "r2", "r3", "r4"))
+
+    if cfg.transmission.reference == "flat":
+        # Table 3.4.2: phi_ref = 0, theta_A,ref = 0, theta_B,ref = pi (links flat),
+        # r3,ref = r3 of (4.5), x_ref = the actuator's undeformed position.
+        phi_ref, theta_A_ref, theta_B_ref = 0.0, 0.0, math.pi
+        x_ref = P["transmission.actuator_reference_position"]
+    else:
+        phi_ref = P["transmission.initial_flap_angle"]
+        x_ref = D["transmission.x_eq"]
+        theta_A_ref, theta_B_ref = sr.hinge_angles(phi_ref, x_ref, r1_0, r2, r4)
+    coupler, _ = sr.coupler_extent(phi, x, r1_0, r2, r4)
+    theta_A, theta_B = sr.hinge_angles(phi, x, r1_0, r2, r4)
+
+    k = {h: D[f"flexure.{h}.stiffness"] for h in "OAB"}
+    potential = 0.5 * (
+        k["O"] * (phi - phi_ref) ** 2
+        + k["A"] * (theta_A - theta_A_ref) ** 2
+        + k["B"] * (theta_B - theta_B_ref) ** 2
+        + P["transmission.coupler_stiffness"] * (coupler - r3) ** 2
+        + D["actuator.stiffness"] * (x - x_ref) ** 2
+    )
+    inertia = D["wing.inertia_yy"] + (D["wing.added_inertia_yy"] if environment == "air" else 0)
+    kinetic = 0.5 * inertia * qd[0] ** 2 + 0.5 * D["actuator.equivalent_mass"] * qd[1] ** 2
+    force = ca.vertcat(
+        -damping(P, "flap", environment) * qd[0],
+        actuator_force(cfg, P, D, V, d31_model) - P["actuator.damping"] * qd[1],
+    )
+    outputs = {
+        "phi": phi,
+        "x": x,
+        "flexure_O_angle": phi - phi_ref,
+        "flexure_A_angle": theta_A - theta_A_ref,
+        "flexure_B_angle": theta_B - theta_B_ref,
+        "coupler_stretch": coupler - r3,
+    }
+    return lagrangian_model(
+        name=f"{cfg.name} slider-rocker ({environment})",
+        coordinates=("phi", "x"),
+        coordinate_scales=(math.radians(10.0), 1e-4),
+        q=q, qd=qd, voltage=V, parameters=p, parameter_names=names,
+        kinetic=kinetic, potential=potential, generalized_force=force, outputs=outputs,
+    )

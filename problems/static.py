@@ -1,0 +1,90 @@
+"""Static response over a DC voltage range (Fig. 3.4.3 style), linear and quadratic d31."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from flapopt import plots
+from flapopt.analysis.statics import StaticSolver, rest_guess
+from flapopt.device import Device
+from flapopt.models import build_model
+from flapopt.results import ResultWriter
+
+
+def low_voltage_gains(solver: StaticSolver, p: np.ndarray, q_rest: np.ndarray) -> np.ndarray:
+    """d q / d V at 0 V by a central difference of +-1 V equilibria [SI per volt]."""
+    plus = solver.solve(1.0, p, q_rest).q
+    minus = solver.solve(-1.0, p, q_rest).q
+    return (plus - minus) / 2.0
+
+
+def run_static(device: Device, voltages: np.ndarray, destination: Path,
+               resolved_config: dict) -> dict:
+    """Solve the equilibria, write summary.json, static.csv and static.png; return the
+    summary."""
+    curves = {}
+    summary: dict = {"device": device.config.name, "problem": "static",
+                     "voltage_range_V": [float(voltages[0]), float(voltages[-1])]}
+    for d31_model in ("linear", "quadratic"):
+        model = build_model(device, "vacuum", "nonlinear", d31_model)
+        solver = StaticSolver(model)
+        p = model.parameter_vector(device.parameters)
+        q_rest = solver.solve(0.0, p, rest_guess(model, device.parameters)).q
+        points = solver.sweep(voltages, p, q_rest)
+        outputs = np.array([np.asarray(model.outputs(pt.q, np.zeros(model.n), pt.voltage, p))
+                            .ravel() for pt in points])
+        names = model.output_names
+        phi = outputs[:, names.index("phi")]
+        x = outputs[:, names.index("x")]
+        curves[d31_model] = (phi, x, [pt.converged for pt in points])
+        if d31_model == "linear":
+            gains = low_voltage_gains(solver, p, q_rest)
+            i_phi = model.coordinates.index("phi")
+            rest_out = np.asarray(model.outputs(q_rest, np.zeros(model.n), 0.0, p)).ravel()
+            jac_x = _output_gain(model, q_rest, p, gains, names.index("x"))
+            summary.update({
+                "rest_flap_angle_deg": math.degrees(rest_out[names.index("phi")]),
+                "rest_actuator_position_um": rest_out[names.index("x")] * 1e6,
+                "flap_gain_deg_per_kV": math.degrees(gains[i_phi]) * 1e3,
+                "actuator_gain_um_per_kV": jac_x * 1e9,
+                "static_amplification_deg_per_um": math.degrees(gains[i_phi]) / (jac_x * 1e6),
+            })
+        summary[f"failed_points_{d31_model}_d31"] = int(sum(not c for c in curves[d31_model][2]))
+
+    with ResultWriter(destination, resolved_config) as out:
+        out.write_summary(summary)
+        out.write_csv(
+            "static.csv",
+            ["voltage_V", "phi_linear_deg", "x_linear_um", "converged_linear",
+             "phi_quadratic_deg", "x_quadratic_um", "converged_quadratic"],
+            [(v, math.degrees(curves["linear"][0][i]), curves["linear"][1][i] * 1e6,
+              curves["linear"][2][i], math.degrees(curves["quadratic"][0][i]),
+              curves["quadratic"][1][i] * 1e6, curves["quadratic"][2][i])
+             for i, v in enumerate(voltages)],
+        )
+        fig, (ax_phi, ax_x) = plots.figure(2)
+        for name, (phi, x, _) in curves.items():
+            style = {"color": plots.COLORS[name], "ls": plots.LINESTYLES[name],
+                     "label": f"{name} d31"}
+            ax_phi.plot(voltages, np.degrees(phi), **style)
+            ax_x.plot(voltages, x * 1e6, **style)
+        ax_phi.set_ylabel("flap angle phi (deg)")
+        ax_x.set_ylabel("actuator position x (um)")
+        ax_x.set_xlabel("DC voltage (V)")
+        plots.finish(fig, f"{device.config.name}: quasi-static response")
+        out.save_figure("static.png", fig)
+        plots.close(fig)
+    return summary
+
+
+def _output_gain(model, q, p, dq_dV, index: int) -> float:
+    """d y_index / d V at a static point from the output's Jacobian in q."""
+    import casadi as ca
+
+    q_sym = ca.SX.sym("q", model.n)
+    y = model.outputs(q_sym, ca.DM.zeros(model.n), 0.0, ca.DM(p))[index]
+    jac = np.asarray(ca.Function("j", [q_sym], [ca.jacobian(y, q_sym)])(q)).ravel()
+    return float(jac @ dq_dV)

@@ -1,0 +1,19 @@
+from pathlib import Path
+
+import pytest
+
+from flapopt.config import load_device
+from flapopt.device import Device
+
+ROOT = Path(__file__).resolve().parents[1]
+DEVICES = ROOT / "configs" / "devices"
+
+
+@pytest.fixture(scope="session")
+def lf1203() -> Device:
+    return Device.from_config(load_device(DEVICES / "lf1203.yaml"))
+
+
+@pytest.fixture(scope="session")
+def lf07() -> Device:
+    return Device.from_config(load_device(DEVICES / "lf07.yaml"))

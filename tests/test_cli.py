@@ -1,0 +1,44 @@
+import json
+
+from typer.testing import CliRunner
+
+from flapopt.cli import app
+
+from .conftest import DEVICES
+
+runner = CliRunner()
+
+REQUIRED = ["actuator.stiffness", "actuator.force_gain", "transmission.r1_0", "transmission.r2",
+            "transmission.r3", "transmission.x_eq", "transmission.amplification",
+            "flexure.O.stiffness", "flexure.A.stiffness", "flexure.B.stiffness",
+            "wing.hinge_stiffness", "mass.total", "weight"]
+
+
+def test_show_json_has_the_required_si_keys():
+    result = runner.invoke(app, ["show", str(DEVICES / "lf1203.yaml"), "--json"])
+    assert result.exit_code == 0, result.output
+    values = json.loads(result.output)
+    for key in REQUIRED:
+        assert isinstance(values[key], float), key
+    assert values["transmission.x_eq"] < 1e-3  # SI metres, not micrometres
+
+
+def test_show_text_names_units():
+    result = runner.invoke(app, ["show", str(DEVICES / "lf07.yaml")])
+    assert result.exit_code == 0
+    assert "uN*m" in result.output and "LF07" in result.output
+
+
+def test_static_writes_summary_csv_and_figure(tmp_path):
+    out = tmp_path / "static"
+    result = runner.invoke(app, ["static", str(DEVICES / "lf1203.yaml"), "--voltage",
+                                 "-150:150:25", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert {p.name for p in out.iterdir()} == {"summary.json", "static.csv", "static.png",
+                                               "config.resolved.json"}
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["failed_points_linear_d31"] == 0
+    assert summary["rest_flap_angle_deg"] == 2.5 or abs(summary["rest_flap_angle_deg"] - 2.5) < 1e-9
+    lines = (out / "static.csv").read_text().splitlines()
+    assert lines[0].startswith("voltage_V,phi_linear_deg,x_linear_um")
+    assert len(lines) == 1 + 13

@@ -1,0 +1,88 @@
+"""Bad configs are rejected with one message naming the field; the CLI exits 2 and writes
+nothing."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from flapopt.cli import app
+from flapopt.config import ConfigError, load_device
+
+from .conftest import DEVICES
+
+runner = CliRunner()
+
+
+def _write(tmp_path: Path, edit) -> Path:
+    data = yaml.safe_load((DEVICES / "lf1203.yaml").read_text())
+    edit(data)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+BAD = {
+    "wrong_dimension": (lambda d: d["flexures"]["A"].update(thickness="24.7 kg"),
+                        "flexures.A.thickness", "length"),
+    "missing_unit": (lambda d: d["flexures"]["O"].update(length="1.0"),
+                     "flexures.O.length", "with a unit"),
+    "non_positive_length": (lambda d: d["transmission"].update(crank_length="-0.75 mm"),
+                            "transmission.crank_length", "positive"),
+    "zero_thickness": (lambda d: d["wing"]["pitch_hinge"].update(thickness="0 um"),
+                       "wing.pitch_hinge.thickness", "positive"),
+    "unknown_key": (lambda d: d["actuator"].update(colour="red"), "actuator.colour",
+                    "unknown key"),
+    "missing_field": (lambda d: d["actuator"].pop("free_length"), "actuator.free_length",
+                      "missing"),
+    "assembly_4_1": (lambda d: d["transmission"].update(coupler_link_length="0.5 mm"),
+                     "transmission", "(4.1)"),
+    "unknown_material": (lambda d: d["flexures"]["B"].update(material="unobtainium"),
+                         "flexures.B.material", "unknown material"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_config_names_the_field(case, tmp_path):
+    edit, field, expected = BAD[case]
+    path = _write(tmp_path, edit)
+    with pytest.raises(ConfigError) as err:
+        load_device(path)
+    message = str(err.value)
+    assert f": {field}:" in message
+    assert expected in message
+    result = runner.invoke(app, ["static", str(path), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2
+    assert field in result.output
+    assert not (tmp_path / "out").exists()
+
+
+def test_yaml_syntax_error(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("name: LF\nactuator: {width: 2 mm\n")
+    result = runner.invoke(app, ["show", str(path)])
+    assert result.exit_code == 2
+    assert "YAML syntax error at line" in result.output
+
+
+def test_yaml_tags_are_not_constructed(tmp_path):
+    path = tmp_path / "tag.yaml"
+    path.write_text("name: !!python/object/apply:os.system ['echo hi']\n")
+    result = runner.invoke(app, ["show", str(path)])
+    assert result.exit_code == 2
+    assert "YAML" in result.output
+
+
+def test_missing_file(tmp_path):
+    result = runner.invoke(app, ["show", str(tmp_path / "none.yaml")])
+    assert result.exit_code == 2
+    assert "file not found" in result.output
+
+
+def test_bad_voltage_range(tmp_path):
+    result = runner.invoke(app, ["static", str(DEVICES / "lf1203.yaml"), "--voltage", "5:1:1",
+                                 "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert "--voltage" in result.output
+    assert not (tmp_path / "o").exists()
