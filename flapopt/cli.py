@@ -97,6 +97,28 @@ def static(
             typer.echo(f"  {key}: {value:.4g}")
 
 
+@app.command()
+def run(
+    study: Annotated[Path, typer.Argument(help="study YAML file")],
+    out: Annotated[Path | None, typer.Option(help="output folder")] = None,
+) -> None:
+    """Run a study: writes summary.json, CSV, PNG and the resolved config."""
+    from flapopt.study import load_study
+    from problems import KINDS
+
+    try:
+        loaded = load_study(study, KINDS)
+    except ConfigError as err:
+        _fail(str(err))
+    destination = out or Path("results") / loaded.name
+    typer.echo(f"{loaded.name}: {loaded.problem} of {loaded.device.config.name} -> {destination}")
+    summary = KINDS[loaded.problem].run(loaded, destination)
+    for key, value in summary.items():
+        if isinstance(value, dict) and "modes_hz" in value:
+            modes = ", ".join(f"{f:.2f}" for f in value["modes_hz"])
+            typer.echo(f"  {key}: modes {modes} Hz, resonance {value['resonance_hz']:.2f} Hz")
+
+
 def main() -> None:  # pragma: no cover - console entry
     app()
 

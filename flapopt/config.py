@@ -41,7 +41,7 @@ class UnitTag:
         self.display_unit = display_unit
 
 
-def _quantity(si_unit: str, kind: str, example: str, positive: bool = False) -> Any:
+def quantity(si_unit: str, kind: str, example: str, positive: bool = False) -> Any:
     def parse(value: object) -> float:
         try:
             return to_si(value, si_unit, kind, example)
@@ -62,23 +62,23 @@ def _quantity(si_unit: str, kind: str, example: str, positive: bool = False) -> 
     ]
 
 
-Length = _quantity("m", "a length", "24.7 um", positive=True)
-Offset = _quantity("m", "a length", "-0.21 mm")
-Angle = _quantity("rad", "an angle", "2.5 deg")
-Mass = _quantity("kg", "a mass", "81.69 mg", positive=True)
-MassOrZero = _quantity("kg", "a mass", "0 mg")
-Inertia = _quantity("kg*m^2", "a moment of inertia", "1738.17 mg*mm^2", positive=True)
-ProductOfInertia = _quantity("kg*m^2", "a product of inertia", "-461.07 mg*mm^2")
-Modulus = _quantity("Pa", "a Young's modulus", "2.8 GPa", positive=True)
-Strength = _quantity("Pa", "a yield strength", "86 MPa", positive=True)
-Density = _quantity("kg/m^3", "a density", "1190 kg/m^3", positive=True)
-Acceleration = _quantity("m/s^2", "an acceleration", "9.81 m/s^2", positive=True)
-PiezoCoefficient = _quantity("m/V", "a piezoelectric coefficient", "-274 pm/V")
-FieldCoefficient = _quantity("m^3/V^3", "a field coefficient of d31", "4.5e-22 m^3/V^3")
-LinearStiffness = _quantity("N/m", "a linear stiffness", "17.5 N/mm", positive=True)
-LinearDamping = _quantity("N*s/m", "a linear damping", "0 N*s/m")
-RotaryDamping = _quantity("N*m*s", "a rotational damping", "10.02 mN*um*s")
-Voltage = _quantity("V", "a voltage", "150 V", positive=True)
+Length = quantity("m", "a length", "24.7 um", positive=True)
+Offset = quantity("m", "a length", "-0.21 mm")
+Angle = quantity("rad", "an angle", "2.5 deg")
+Mass = quantity("kg", "a mass", "81.69 mg", positive=True)
+MassOrZero = quantity("kg", "a mass", "0 mg")
+Inertia = quantity("kg*m^2", "a moment of inertia", "1738.17 mg*mm^2", positive=True)
+ProductOfInertia = quantity("kg*m^2", "a product of inertia", "-461.07 mg*mm^2")
+Modulus = quantity("Pa", "a Young's modulus", "2.8 GPa", positive=True)
+Strength = quantity("Pa", "a yield strength", "86 MPa", positive=True)
+Density = quantity("kg/m^3", "a density", "1190 kg/m^3", positive=True)
+Acceleration = quantity("m/s^2", "an acceleration", "9.81 m/s^2", positive=True)
+PiezoCoefficient = quantity("m/V", "a piezoelectric coefficient", "-274 pm/V")
+FieldCoefficient = quantity("m^3/V^3", "a field coefficient of d31", "4.5e-22 m^3/V^3")
+LinearStiffness = quantity("N/m", "a linear stiffness", "17.5 N/mm", positive=True)
+LinearDamping = quantity("N*s/m", "a linear damping", "0 N*s/m")
+RotaryDamping = quantity("N*m*s", "a rotational damping", "10.02 mN*um*s")
+Voltage = quantity("V", "a voltage", "150 V", positive=True)
 Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 PositiveNumber = Annotated[float, Field(gt=0.0)]
 

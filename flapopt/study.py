@@ -1,0 +1,69 @@
+"""Study files: which device, which problem kind, and its settings.
+
+    name: lf1203_freqresp
+    device: ../devices/lf1203.yaml      # relative to the study file
+    problem: freqresp
+    settings: {...}                     # validated by the problem kind's own schema
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict
+
+from flapopt.config import ConfigError, load_device, read_yaml, validate
+from flapopt.device import Device
+
+
+class StudyFile(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str
+    description: str = ""
+    device: str
+    problem: str
+    settings: dict[str, Any] = {}
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str
+    description: str
+    path: Path
+    device_path: Path
+    device: Device
+    problem: str
+    settings: BaseModel
+
+    def resolved(self) -> dict[str, Any]:
+        """Everything the study ran with, in SI: for config.resolved.json."""
+        return {"study": self.name, "problem": self.problem,
+                "device_file": str(self.device_path),
+                "settings": self.settings.model_dump(),
+                "device": self.device.config.model_dump()}
+
+
+def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
+    """Load and validate a study and its device; errors name the field."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: file not found")
+    spec = validate(StudyFile, read_yaml(path), str(path))
+    if spec.problem not in problem_kinds:
+        raise ConfigError(f"{path}: problem: unknown problem kind {spec.problem!r}; "
+                          f"expected one of {sorted(problem_kinds)}")
+    device_path = (path.parent / spec.device).resolve()
+    if not device_path.is_file():
+        raise ConfigError(f"{path}: device: device file not found: {device_path}")
+    device = Device.from_config(load_device(device_path))
+    kind = problem_kinds[spec.problem]
+    try:
+        settings = validate(kind.Settings, spec.settings, str(path))
+    except ConfigError as err:
+        prefix = f"{path}: "
+        raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
+    return Study(spec.name, spec.description, path, device_path, device, spec.problem,
+                 settings)
