@@ -327,7 +327,3 @@ def quantity_units(device: Device) -> dict[str, tuple[str, str]]:
     """SI and display units of every parameter and derived quantity of a device."""
     return {**device.parameter_units, **DERIVED_UNITS}
 
-
-def as_float_mapping(values: Mapping[str, Any]) -> dict[str, float]:
-    """Plain floats of a mapping of numeric (non-symbolic) values."""
-    return {k: float(v) for k, v in values.items()}
