@@ -34,6 +34,7 @@ class Study:
     description: str
     path: Path
     device_path: Path
+    device_file: str
     device: Device
     problem: str
     settings: BaseModel
@@ -41,7 +42,7 @@ class Study:
     def resolved(self) -> dict[str, Any]:
         """Everything the study ran with, in SI: for config.resolved.json."""
         return {"study": self.name, "problem": self.problem,
-                "device_file": str(self.device_path),
+                "device_file": self.device_file,
                 "settings": self.settings.model_dump(),
                 "device": self.device.config.model_dump()}
 
@@ -65,5 +66,5 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
     except ConfigError as err:
         prefix = f"{path}: "
         raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
-    return Study(spec.name, spec.description, path, device_path, device, spec.problem,
-                 settings)
+    return Study(spec.name, spec.description, path, device_path, spec.device, device,
+                 spec.problem, settings)

@@ -35,6 +35,9 @@ class FrequencyRange(BaseModel):
 
 
 class Settings(BaseModel):
+    """The linear responses are per volt; `amplitude` records the drive of the experiment
+    being compared with (it matters for the nonlinear studies, not for these)."""
+
     model_config = ConfigDict(extra="forbid", frozen=True)
     environments: list[Literal["air", "vacuum"]] = ["air", "vacuum"]
     frequency: FrequencyRange

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from flapopt import plots
+from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.device import Device
 from flapopt.models import build_model
@@ -44,7 +45,8 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
             gains = low_voltage_gains(solver, p, q_rest)
             i_phi = model.coordinates.index("phi")
             rest_out = np.asarray(model.outputs(q_rest, np.zeros(model.n), 0.0, p)).ravel()
-            jac_x = _output_gain(model, q_rest, p, gains, names.index("x"))
+            output_jacobian = Linearizer(model).at(q_rest, 0.0, p).output_jacobian
+            jac_x = float(output_jacobian[names.index("x")] @ gains)
             summary.update({
                 "rest_flap_angle_deg": math.degrees(rest_out[names.index("phi")]),
                 "rest_actuator_position_um": rest_out[names.index("x")] * 1e6,
@@ -79,12 +81,3 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
         plots.close(fig)
     return summary
 
-
-def _output_gain(model, q, p, dq_dV, index: int) -> float:
-    """d y_index / d V at a static point from the output's Jacobian in q."""
-    import casadi as ca
-
-    q_sym = ca.SX.sym("q", model.n)
-    y = model.outputs(q_sym, ca.DM.zeros(model.n), 0.0, ca.DM(p))[index]
-    jac = np.asarray(ca.Function("j", [q_sym], [ca.jacobian(y, q_sym)])(q)).ravel()
-    return float(jac @ dq_dV)
