@@ -112,11 +112,10 @@ def run(
         _fail(str(err))
     destination = out or Path("results") / loaded.name
     typer.echo(f"{loaded.name}: {loaded.problem} of {loaded.device.config.name} -> {destination}")
-    summary = KINDS[loaded.problem].run(loaded, destination)
-    for key, value in summary.items():
-        if isinstance(value, dict) and "modes_hz" in value:
-            modes = ", ".join(f"{f:.2f}" for f in value["modes_hz"])
-            typer.echo(f"  {key}: modes {modes} Hz, resonance {value['resonance_hz']:.2f} Hz")
+    kind = KINDS[loaded.problem]
+    summary = kind.run(loaded, destination)
+    for line in kind.headline(summary):
+        typer.echo(f"  {line}")
 
 
 def main() -> None:  # pragma: no cover - console entry

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -18,6 +20,12 @@ def figure(rows: int, columns: int = 1, *, width: float = 6.4, height: float = 2
     fig, axes = plt.subplots(rows, columns, figsize=(width, height * rows), sharex=sharex,
                              squeeze=False)
     return fig, axes.ravel()
+
+
+def cycle():
+    """An endless iterator of distinct line colours."""
+    return itertools.cycle(["tab:blue", "tab:green", "tab:red", "tab:purple", "tab:orange",
+                            "tab:brown"])
 
 
 def finish(fig, title: str) -> None:

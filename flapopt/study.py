@@ -66,5 +66,7 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
     except ConfigError as err:
         prefix = f"{path}: "
         raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
+    if hasattr(kind, "check"):
+        kind.check(settings, device, str(path))
     return Study(spec.name, spec.description, path, device_path, spec.device, device,
                  spec.problem, settings)

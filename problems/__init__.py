@@ -1,10 +1,12 @@
 """Problem kinds: the glue from a validated config to an analysis and a result.
 
 Each module handles one kind that a study YAML can name (`problem: freqresp`) and has a
-`Settings` schema and a `run(study, destination)` function."""
+`Settings` schema, a `run(study, destination) -> summary` function, a `headline(summary)`
+giving the terminal lines, and optionally `check(settings, device, source)` for checks
+that need the device."""
 
 from __future__ import annotations
 
-from problems import freqresp
+from problems import freqresp, periodic
 
-KINDS = {"freqresp": freqresp}
+KINDS = {"freqresp": freqresp, "periodic": periodic}

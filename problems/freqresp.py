@@ -5,33 +5,17 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.config import quantity
 from flapopt.models import build_model
 from flapopt.results import ResultWriter
-
-Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
-VoltageAny = quantity("V", "a voltage", "0 V")
-
-
-class FrequencyRange(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-    start: Frequency
-    stop: Frequency
-    points: Annotated[int, Field(ge=2, le=100000)] = 400
-
-    @model_validator(mode="after")
-    def _ordered(self) -> FrequencyRange:
-        if not self.stop > self.start:
-            raise ValueError("frequency: expected stop > start")
-        return self
+from problems.settings import FrequencyRange, VoltageAny
 
 
 class Settings(BaseModel):
@@ -126,3 +110,14 @@ def _bode(study, frequencies, responses, name):
     ax_phase.set_xlabel("frequency (Hz)")
     plots.finish(fig, f"{study.device.config.name}: {label}, linear model")
     return fig
+
+
+def headline(summary: dict) -> list[str]:
+    """Lines for the terminal: modes and resonance per environment."""
+    lines = []
+    for env in ("air", "vacuum"):
+        if env in summary:
+            modes = ", ".join(f"{f:.2f}" for f in summary[env]["modes_hz"])
+            lines.append(f"{env}: modes {modes} Hz, resonance "
+                         f"{summary[env]['resonance_hz']:.2f} Hz")
+    return lines

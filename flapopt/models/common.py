@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal
 
 import casadi as ca
@@ -18,13 +19,29 @@ class ModelError(ValueError):
     """A device that the requested model cannot represent."""
 
 
-def symbolic_parameters(device: Device) -> tuple[ca.SX, tuple[str, ...], dict, dict]:
-    """An SX parameter vector for every device parameter, the mapping name -> symbol, and
-    the derived quantities as expressions of it."""
+@dataclass(frozen=True)
+class SymbolicParameters:
+    """The parameter vector p of a device, its entries by name (P), and the derived
+    quantities (stiffnesses, inertias, masses, ...) as free symbols c (D) together with
+    their expressions c(p). Models are written in terms of P and D; keeping c free lets
+    collocation evaluate c(p) once per orbit instead of once per collocation point."""
+
+    p: ca.SX
+    names: tuple[str, ...]
+    P: dict
+    D: dict
+    derived_symbols: ca.SX
+    derived_values: ca.SX
+
+
+def symbolic_parameters(device: Device) -> SymbolicParameters:
     names = tuple(device.parameters)
     p = ca.SX.sym("p", len(names))
-    symbols = {name: p[i] for i, name in enumerate(names)}
-    return p, names, symbols, derive(device.config, symbols)
+    P = {name: p[i] for i, name in enumerate(names)}
+    values = derive(device.config, P)
+    c = ca.SX.sym("c", len(values))
+    D = {name: c[i] for i, name in enumerate(values)}
+    return SymbolicParameters(p, names, P, D, c, ca.vertcat(*values.values()))
 
 
 def actuator_force(
@@ -43,3 +60,13 @@ def actuator_force(
 def damping(P: dict, coordinate: str, environment: Environment) -> ca.SX:
     """Linear viscous damping of a coordinate ('flap' or 'pitch') in an environment."""
     return P[f"damping.{coordinate}.{environment}"]
+
+
+def bending_ratios(D: dict, deflections: dict[str, ca.SX]) -> dict[str, ca.SX]:
+    """Each hinge's bending over its allowed angle (3.1), `<name>_bending_ratio`; within
+    yield while |ratio| <= 1. `deflections` maps 'flexure_<H>_angle' or
+    'pitch_hinge_angle' to the hinge's deflection from its unstrained state."""
+    allowed = {f"flexure_{h}_angle": f"flexure.{h}.max_angle" for h in "OAB"}
+    allowed["pitch_hinge_angle"] = "wing.hinge_max_angle"
+    return {f"{name.removesuffix('_angle')}_bending_ratio": angle / D[allowed[name]]
+            for name, angle in deflections.items()}

@@ -37,6 +37,7 @@ from flapopt.models.common import (
     ModelError,
     Transmission,
     actuator_force,
+    bending_ratios,
     damping,
     symbolic_parameters,
 )
@@ -75,7 +76,8 @@ def build(
         raise ModelError("model 'flap_pitch' needs transmission.reference: operating")
     if cfg.transmission.coupler_stiffness is not None:
         raise ModelError("model 'flap_pitch' has a rigid coupler; remove coupler_stiffness")
-    p, names, P, D = symbolic_parameters(device)
+    params = symbolic_parameters(device)
+    P, D = params.P, params.D
     q = ca.SX.sym("q", 2)
     qd = ca.SX.sym("qd", 2)
     V = ca.SX.sym("V")
@@ -104,7 +106,8 @@ def build(
     kinetic = 0.5 * (J_phi * phid**2 + 2 * J_phipsi * phid * psid + J_psi * psid**2)
     kinetic = kinetic + 0.5 * D["actuator.equivalent_mass"] * (dx_dphi * phid) ** 2
 
-    Q_phi = actuator_force(cfg, P, D, V, d31_model) * dx_dphi
+    drive_torque = actuator_force(cfg, P, D, V, d31_model) * dx_dphi
+    Q_phi = drive_torque
     Q_phi = Q_phi - damping(P, "flap", environment) * phid
     Q_psi = -damping(P, "pitch", environment) * psid
     normal = lift = ca.SX(0)
@@ -119,14 +122,16 @@ def build(
         "x": x_of_phi,
         **deflections,
         "pitch_hinge_angle": psi,
+        **bending_ratios(D, {**deflections, "pitch_hinge_angle": psi}),
         "normal_force": normal,
         "lift": lift,
+        "input_power": drive_torque * phid,
     }
     return lagrangian_model(
         name=f"{cfg.name} flap-pitch ({environment}, {transmission} transmission)",
         coordinates=("phi", "psi"),
         coordinate_scales=(math.radians(10.0), math.radians(10.0)),
-        q=q, qd=qd, voltage=V, parameters=p, parameter_names=names,
+        q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=ca.vertcat(Q_phi, Q_psi),
         outputs=outputs,
     )

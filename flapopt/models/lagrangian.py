@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from flapopt.models.common import SymbolicParameters
+
 
 @dataclass(frozen=True)
 class Model:
@@ -34,6 +36,9 @@ class Model:
         acceleration: q''(q, q', V, p).
         state_derivative: [q', q''](state = [q, q'], V, p), for integrators.
         outputs: named scalar outputs y(q, q', V, p) (e.g. 'x', 'theta_A', 'lift').
+        derived_parameters: c(p), the derived quantities (stiffnesses, inertias, ...).
+        state_derivative_c, outputs_c: the same as state_derivative and outputs with c
+            supplied as a last input, so that c(p) can be evaluated once for many states.
     """
 
     name: str
@@ -49,6 +54,9 @@ class Model:
     state_derivative: ca.Function
     output_names: tuple[str, ...]
     outputs: ca.Function
+    derived_parameters: ca.Function
+    state_derivative_c: ca.Function
+    outputs_c: ca.Function
     symbols: dict = field(repr=False, default_factory=dict)
 
     @property
@@ -67,14 +75,14 @@ def lagrangian_model(
     q: ca.SX,
     qd: ca.SX,
     voltage: ca.SX,
-    parameters: ca.SX,
-    parameter_names: tuple[str, ...],
+    parameters: SymbolicParameters,
     kinetic: ca.SX,
     potential: ca.SX,
     generalized_force: ca.SX,
     outputs: dict[str, ca.SX],
 ) -> Model:
-    """Derive the equations of motion of a model from its energies and virtual work."""
+    """Derive the equations of motion of a model from its energies and virtual work,
+    written in terms of the parameters p and the derived-parameter symbols c."""
     mass = ca.hessian(kinetic, qd)[0]
     momentum = ca.gradient(kinetic, qd)
     grad_U = ca.gradient(potential, q)
@@ -83,25 +91,35 @@ def lagrangian_model(
     rhs = generalized_force - grad_U + grad_T - momentum_rate_q
     qdd = ca.solve(mass, rhs)
     state = ca.vertcat(q, qd)
-    args, names = [q, qd, voltage, parameters], ["q", "qd", "V", "p"]
-    output_names = tuple(outputs)
+    y = ca.vertcat(*outputs.values()) if outputs else ca.SX(0, 1)
+
+    p, c, c_of_p = parameters.p, parameters.derived_symbols, parameters.derived_values
+
+    def function(label, inputs, input_names, expression, output_name):
+        """A Function of (inputs..., p) with c replaced by c(p)."""
+        expression = ca.substitute(expression, c, c_of_p)
+        return ca.Function(label, [*inputs, p], [expression], [*input_names, "p"],
+                           [output_name])
+
+    args, names = [q, qd, voltage], ["q", "qd", "V"]
     return Model(
         name=name,
         coordinates=coordinates,
         coordinate_scales=np.asarray(coordinate_scales, dtype=float),
-        parameter_names=parameter_names,
-        kinetic=ca.Function("T", [q, qd, parameters], [kinetic], ["q", "qd", "p"], ["T"]),
-        potential=ca.Function("U", [q, parameters], [potential], ["q", "p"], ["U"]),
-        mass_matrix=ca.Function("M", [q, parameters], [mass], ["q", "p"], ["M"]),
-        potential_gradient=ca.Function("dU", [q, parameters], [grad_U], ["q", "p"], ["dU"]),
-        generalized_force=ca.Function("Q", args, [generalized_force], names, ["Q"]),
-        acceleration=ca.Function("qdd", args, [qdd], names, ["qdd"]),
-        state_derivative=ca.Function(
-            "f", [state, voltage, parameters], [ca.vertcat(qd, qdd)], ["s", "V", "p"], ["sd"]
-        ),
-        output_names=output_names,
-        outputs=ca.Function(
-            "y", args, [ca.vertcat(*outputs.values()) if outputs else ca.SX(0, 1)], names, ["y"]
-        ),
-        symbols={"q": q, "qd": qd, "V": voltage, "p": parameters},
+        parameter_names=parameters.names,
+        kinetic=function("T", [q, qd], ["q", "qd"], kinetic, "T"),
+        potential=function("U", [q], ["q"], potential, "U"),
+        mass_matrix=function("M", [q], ["q"], mass, "M"),
+        potential_gradient=function("dU", [q], ["q"], grad_U, "dU"),
+        generalized_force=function("Q", args, names, generalized_force, "Q"),
+        acceleration=function("qdd", args, names, qdd, "qdd"),
+        state_derivative=function("f", [state, voltage], ["s", "V"], ca.vertcat(qd, qdd),
+                                  "sd"),
+        output_names=tuple(outputs),
+        outputs=function("y", args, names, y, "y"),
+        derived_parameters=ca.Function("c", [p], [c_of_p], ["p"], ["c"]),
+        state_derivative_c=ca.Function("f_c", [state, voltage, p, c],
+                                       [ca.vertcat(qd, qdd)], ["s", "V", "p", "c"], ["sd"]),
+        outputs_c=ca.Function("y_c", [*args, p, c], [y], [*names, "p", "c"], ["y"]),
+        symbols={"q": q, "qd": qd, "V": voltage, "p": p},
     )

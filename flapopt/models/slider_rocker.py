@@ -19,6 +19,7 @@ from flapopt.models.common import (
     Environment,
     ModelError,
     actuator_force,
+    bending_ratios,
     damping,
     symbolic_parameters,
 )
@@ -29,7 +30,8 @@ def build(device: Device, environment: Environment, d31_model: D31Model) -> Mode
     cfg = device.config
     if cfg.transmission.coupler_stiffness is None:
         raise ModelError("model 'slider_rocker' needs transmission.coupler_stiffness (k_L)")
-    p, names, P, D = symbolic_parameters(device)
+    params = symbolic_parameters(device)
+    P, D = params.P, params.D
     q = ca.SX.sym("q", 2)
     qd = ca.SX.sym("qd", 2)
     V = ca.SX.sym("V")
@@ -58,22 +60,28 @@ def build(device: Device, environment: Environment, d31_model: D31Model) -> Mode
     )
     inertia = D["wing.inertia_yy"] + (D["wing.added_inertia_yy"] if environment == "air" else 0)
     kinetic = 0.5 * inertia * qd[0] ** 2 + 0.5 * D["actuator.equivalent_mass"] * qd[1] ** 2
+    drive = actuator_force(cfg, P, D, V, d31_model)
     force = ca.vertcat(
         -damping(P, "flap", environment) * qd[0],
-        actuator_force(cfg, P, D, V, d31_model) - P["actuator.damping"] * qd[1],
+        drive - P["actuator.damping"] * qd[1],
     )
-    outputs = {
-        "phi": phi,
-        "x": x,
+    deflections = {
         "flexure_O_angle": phi - phi_ref,
         "flexure_A_angle": theta_A - theta_A_ref,
         "flexure_B_angle": theta_B - theta_B_ref,
+    }
+    outputs = {
+        "phi": phi,
+        "x": x,
+        **deflections,
+        **bending_ratios(D, deflections),
         "coupler_stretch": coupler - r3,
+        "input_power": drive * qd[1],
     }
     return lagrangian_model(
         name=f"{cfg.name} slider-rocker ({environment})",
         coordinates=("phi", "x"),
         coordinate_scales=(math.radians(10.0), 1e-4),
-        q=q, qd=qd, voltage=V, parameters=p, parameter_names=names,
+        q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=force, outputs=outputs,
     )

@@ -1,0 +1,154 @@
+"""Frequency sweeps of periodic orbits by continuation.
+
+Natural-parameter continuation solves at given frequencies, each point warm-started from
+the last converged orbit with the tangent predictor z + (dz/df) df. Pseudo-arclength
+continuation (Keller) treats y = (z, f~), f~ = f / f_ref, as one unknown and adds the
+condition <t, y - y_pred>_W = 0 with the unit tangent t of the branch, so it passes
+folds of a hardening or softening resonance where natural continuation would jump. The
+inner product weighs the orbit by 1 / len(z): <a, b>_W = a_z . b_z / len(z) + a_f b_f.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
+
+from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
+
+Progress = Callable[[PeriodicOrbit], None]
+
+
+@dataclass
+class Branch:
+    """Orbits along a sweep in continuation order, with the folds passed (frequencies at
+    which df/ds changed sign) and each point's Newton iterations."""
+
+    orbits: list[PeriodicOrbit] = field(default_factory=list)
+    folds_hz: list[float] = field(default_factory=list)
+
+
+def natural_sweep(solver: PeriodicOrbitSolver, frequencies: Sequence[float], dc: float,
+                  ac: float, p: np.ndarray, rest: np.ndarray,
+                  progress: Progress | None = None) -> Branch:
+    """Orbits at the given frequencies; a failed point keeps its status and the sweep goes
+    on from the last converged orbit."""
+    branch = Branch()
+    last: PeriodicOrbit | None = None
+    for frequency in frequencies:
+        drive = Drive(float(frequency), dc, ac)
+        if last is None:
+            orbit = solver.solve_from_rest(drive, p, rest)
+        else:
+            guess = last.z + solver.drive_tangent(last) * (drive.frequency
+                                                           - last.drive.frequency)
+            orbit = solver.solve(drive, p, guess)
+        if orbit.converged:
+            last = orbit
+        branch.orbits.append(orbit)
+        if progress:
+            progress(orbit)
+    return branch
+
+
+class ArclengthContinuation:
+    """Pseudo-arclength continuation of the orbits of one solver in frequency."""
+
+    def __init__(self, solver: PeriodicOrbitSolver, reference_frequency: float,
+                 max_iterations: int = 12):
+        self.solver = solver
+        self.f_ref = reference_frequency
+        self.max_iterations = max_iterations
+        self.weights = np.concatenate([np.full(solver.size, 1.0 / solver.size), [1.0]])
+
+    def _bordered(self, orbit: PeriodicOrbit, row: np.ndarray) -> scipy.sparse.csc_matrix:
+        """[[dr/dz, dr/df~], [row]]: the Jacobian of the extended system."""
+        J, J_drive = self.solver.jacobians(orbit)
+        return scipy.sparse.vstack([
+            scipy.sparse.hstack([J, J_drive[:, :1] * self.f_ref]),
+            scipy.sparse.csr_matrix(row)]).tocsc()
+
+    def _corrector(self, current: PeriodicOrbit, predicted: np.ndarray,
+                   t: np.ndarray) -> PeriodicOrbit:
+        """Newton's method on r(z, f) = 0, <t, y - y_pred>_W = 0 from y_pred."""
+        n, y = self.solver.size, predicted.copy()
+        row = self.weights * t
+        stats = {"success": False, "return_status": "max_iteration_reached", "iter_count": 0}
+        while stats["iter_count"] < self.max_iterations:
+            stats["iter_count"] += 1
+            drive = replace(current.drive, frequency=float(y[n] * self.f_ref))
+            trial = replace(current, drive=drive, z=y[:n])
+            residual = np.concatenate([
+                np.asarray(self.solver.residual(y[:n], drive.theta(current.p))).ravel(),
+                [row @ (y - predicted)]])
+            if not np.all(np.isfinite(residual)):
+                stats["return_status"] = "non-finite residual"
+                break
+            step = scipy.sparse.linalg.splu(self._bordered(trial, row)).solve(-residual)
+            y = y + step
+            if np.max(np.abs(step)) < 1e-12 or np.max(np.abs(residual)) < \
+                    self.solver.tolerance:
+                stats.update(success=True, return_status="success")
+                break
+        drive = replace(current.drive, frequency=float(y[n] * self.f_ref))
+        return self.solver.orbit(drive, current.p, y[:n], stats)
+
+    def tangent(self, orbit: PeriodicOrbit, previous: np.ndarray | None) -> np.ndarray:
+        """Unit tangent (W-norm) of the branch at an orbit, oriented like `previous`
+        (or towards increasing frequency)."""
+        if previous is None:
+            J, J_drive = self.solver.jacobians(orbit)
+            t = np.concatenate([-scipy.sparse.linalg.spsolve(J, J_drive[:, 0] * self.f_ref),
+                                [1.0]])
+        else:
+            # null vector of [dr/dz, dr/df~], normalised against the previous tangent
+            rhs = np.zeros(self.solver.size + 1)
+            rhs[-1] = 1.0
+            t = scipy.sparse.linalg.spsolve(self._bordered(orbit, self.weights * previous),
+                                            rhs)
+        return t / np.sqrt(np.sum(self.weights * t * t))
+
+    def sweep(self, start: PeriodicOrbit, stop_frequency: float, step: float = 0.02,
+              max_step: float = 0.05, min_step: float = 1e-4, max_points: int = 500,
+              progress: Progress | None = None) -> Branch:
+        """Follow the branch from a converged orbit until the frequency passes
+        `stop_frequency` (either direction). Steps are in W-norm arclength; a failed
+        step is halved, down to `min_step`, after which the sweep ends with that failure
+        recorded."""
+        branch = Branch(orbits=[start])
+        direction = np.sign(stop_frequency - start.drive.frequency) or 1.0
+        t = direction * self.tangent(start, None)
+        current = start
+        while len(branch.orbits) < max_points:
+            y = np.concatenate([current.z, [current.drive.frequency / self.f_ref]])
+            orbit = self._corrector(current, y + step * t, t)
+            if not orbit.converged:
+                if step > min_step:
+                    step /= 2
+                    continue
+                branch.orbits.append(orbit)
+                break
+            t_new = self.tangent(orbit, t)
+            if np.sign(t_new[-1]) != np.sign(t[-1]):
+                branch.folds_hz.append(orbit.drive.frequency)
+            branch.orbits.append(orbit)
+            if progress:
+                progress(orbit)
+            current, t = orbit, t_new
+            if orbit.iterations <= 3:
+                step = min(1.5 * step, max_step)
+            elif orbit.iterations > 6:
+                step /= 2
+            if direction * (orbit.drive.frequency - stop_frequency) >= 0:
+                # end exactly at the stop frequency (the branch is single-valued here)
+                guess = orbit.z + self.solver.drive_tangent(orbit) * (
+                    stop_frequency - orbit.drive.frequency)
+                last = self.solver.solve(replace(orbit.drive, frequency=stop_frequency),
+                                         orbit.p, guess)
+                if last.converged:
+                    branch.orbits[-1] = last
+                break
+        return branch

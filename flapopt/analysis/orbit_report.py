@@ -1,0 +1,135 @@
+"""What a periodic steady state reports: amplitudes, first harmonics and relative phase,
+mean and peak lift, input power, hinge bending against its allowed angle (3.1), and the
+output time series, from a collocation orbit or a simulated cycle alike.
+
+Integrals over the period (means, Fourier coefficients) use quadrature weights: the
+collocation weights for an orbit (exact for polynomials of degree 2d - 1 on each piece),
+the rectangle rule on uniform samples of a simulated cycle (spectrally accurate for
+periodic functions). Extremes use dense samples of the collocation polynomials.
+
+Phase convention: `phase_deg` = angle(phi_1) - angle(psi_1) of the first harmonics, with
+psi in the dissertation's sign, which is opposite to the sign-consistent psi of the
+flap-pitch model (Sec. 4.3.1 calls that model's first mode, psi in anti-phase with phi,
+"zero degree relative phase"); positive when psi lags phi, wrapped to (-180, 180].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from flapopt.analysis.periodic import Drive, PeriodicOrbit, unscale
+from flapopt.analysis.simulation import SimulatedCycle
+from flapopt.models import Model
+
+# output name -> (unit, factor from SI)
+OUTPUT_UNITS: dict[str, tuple[str, float]] = {
+    "phi": ("deg", math.degrees(1.0)),
+    "psi": ("deg", math.degrees(1.0)),
+    "x": ("um", 1e6),
+    "coupler_stretch": ("um", 1e6),
+    "normal_force": ("uN", 1e6),
+    "lift": ("uN", 1e6),
+    "input_power": ("uW", 1e6),
+}
+
+
+def output_unit(name: str) -> tuple[str, float]:
+    if name.endswith("_angle"):
+        return "deg", math.degrees(1.0)
+    return OUTPUT_UNITS.get(name, ("1", 1.0))
+
+
+@dataclass(frozen=True)
+class Samples:
+    """Physical states [q; q'] (2n, k) at tau (k,), and quadrature weights over one
+    period (sum 1) when the samples serve for integrals."""
+
+    tau: np.ndarray
+    states: np.ndarray
+    weights: np.ndarray | None = None
+
+
+def orbit_samples(orbit: PeriodicOrbit, dense_per_interval: int = 8) -> tuple[Samples,
+                                                                              Samples]:
+    """(collocation-point samples with their weights, dense samples) of an orbit."""
+    mesh, states = orbit.mesh, orbit.states
+    columns = mesh.collocation_columns
+    quadrature = Samples(mesh.times[columns], states[:, columns], mesh.weights)
+    dense = Samples(mesh.sample_times(dense_per_interval),
+                    states @ mesh.interpolation_matrix(dense_per_interval).T)
+    return quadrature, dense
+
+
+def cycle_samples(model: Model, cycle: SimulatedCycle) -> tuple[Samples, Samples]:
+    """Uniform samples of a simulated cycle (the duplicated end point dropped)."""
+    states = unscale(model, cycle.z[:, :-1], 1.0 / cycle.drive.frequency)
+    k = states.shape[1]
+    uniform = Samples(cycle.tau[:-1], states, np.full(k, 1.0 / k))
+    return uniform, uniform
+
+
+def evaluate_outputs(model: Model, samples: Samples, drive: Drive,
+                     p: np.ndarray) -> dict[str, np.ndarray]:
+    """Every model output (SI) at the samples."""
+    n, k = model.n, samples.tau.size
+    voltage = drive.dc + drive.ac * np.sin(2 * np.pi * samples.tau)
+    y = np.asarray(model.outputs.map(k)(samples.states[:n], samples.states[n:], voltage, p))
+    return dict(zip(model.output_names, y, strict=True))
+
+
+def first_harmonic(values: np.ndarray, samples: Samples) -> complex:
+    """c_1 with values ~ mean + Re(c_1 e^{2 pi i tau}) = mean + |c_1| cos(2 pi tau + arg)."""
+    return complex(2 * np.sum(samples.weights * values * np.exp(-2j * np.pi * samples.tau)))
+
+
+def wrap_degrees(angle: float) -> float:
+    """Angle in (-180, 180]."""
+    wrapped = (angle + 180.0) % 360.0 - 180.0
+    return 180.0 if wrapped == -180.0 else wrapped
+
+
+def report(model: Model, drive: Drive, p: np.ndarray, quadrature: Samples,
+           dense: Samples) -> dict:
+    """The scalar results of one steady state (units in the key names)."""
+    on_quadrature = evaluate_outputs(model, quadrature, drive, p)
+    mean = {k: float(np.sum(quadrature.weights * v)) for k, v in on_quadrature.items()}
+    on_dense = evaluate_outputs(model, dense, drive, p)
+    deg = math.degrees(1.0)
+    out: dict = {"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac,
+                 "frequency_hz": drive.frequency}
+    harmonics = {}
+    for name in model.coordinates:
+        unit, factor = output_unit(name)
+        values = on_dense[name]
+        out[f"{name}_pp_{unit}"] = float(np.ptp(values) * factor)
+        harmonics[name] = first_harmonic(on_quadrature[name], quadrature)
+        out[f"{name}_amplitude_{unit}"] = abs(harmonics[name]) * factor
+        out[f"{name}_mean_{unit}"] = mean[name] * factor
+    if "phi" in harmonics and "psi" in harmonics:
+        out["phase_deg"] = wrap_degrees(
+            deg * (np.angle(harmonics["phi"]) - np.angle(-harmonics["psi"])))
+    if "lift" in on_dense:
+        out["mean_lift_uN"] = mean["lift"] * 1e6
+        out["peak_lift_uN"] = float(np.max(on_dense["lift"]) * 1e6)
+    out["mean_input_power_uW"] = mean["input_power"] * 1e6
+    out["peak_bending_ratio"] = {
+        name.removesuffix("_bending_ratio"): float(np.max(np.abs(values)))
+        for name, values in on_dense.items() if name.endswith("_bending_ratio")}
+    return out
+
+
+def time_series(model: Model, samples: Samples, drive: Drive, p: np.ndarray
+                ) -> tuple[list[str], np.ndarray]:
+    """CSV header and rows of every output over one period, units in the header."""
+    outputs = evaluate_outputs(model, samples, drive, p)
+    header = ["tau", "time_ms", "voltage_V"]
+    columns = [samples.tau, samples.tau / drive.frequency * 1e3,
+               drive.dc + drive.ac * np.sin(2 * np.pi * samples.tau)]
+    for name, values in outputs.items():
+        unit, factor = output_unit(name)
+        header.append(f"{name}_{unit}")
+        columns.append(values * factor)
+    return header, np.column_stack(columns)

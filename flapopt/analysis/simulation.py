@@ -1,0 +1,95 @@
+"""Time integration of the harmonically driven model (CVODES through CasADi): the period
+map used to verify orbits, variational monodromy, and the dissertation's method of
+simulating from rest to steady state (Sec. 4.3.1).
+
+The integrated equations are the same scaled, tau-time equations as the collocation
+(`periodic.scaled_dynamics`), so an orbit and a simulation differ only by the
+discretisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from flapopt.analysis.periodic import Drive, PeriodicOrbit, scaled_dynamics
+from flapopt.models import Model
+
+
+@dataclass(frozen=True)
+class SimulatedCycle:
+    """The last period of a simulation: scaled states at tau = k / samples, k = 0..samples
+    (the last column is the state one period later), the number of periods simulated,
+    whether it reached a steady state and the last period-to-period change."""
+
+    drive: Drive
+    p: np.ndarray
+    tau: np.ndarray
+    z: np.ndarray
+    periods: int
+    steady: bool
+    status: str
+    change: float
+
+
+class PeriodIntegrator:
+    """z(tau) over one period from z(0), for any drive and parameters (built once).
+
+    Args:
+        model: the device model.
+        samples: output points per period (uniform in tau).
+        tolerance: CVODES relative tolerance (absolute: tolerance x 1e-2 on the scaled
+            state, whose entries are O(amplitude / coordinate scale)).
+    """
+
+    def __init__(self, model: Model, samples: int = 128, tolerance: float = 1e-10):
+        self.model = model
+        self.samples = samples
+        z = ca.SX.sym("z", 2 * model.n)
+        tau = ca.SX.sym("tau")
+        theta = ca.SX.sym("theta", 3 + len(model.parameter_names))
+        rate = scaled_dynamics(model)(z, tau, theta, model.derived_parameters(theta[3:]))
+        self.tau = np.linspace(0.0, 1.0, samples + 1)
+        dae = {"x": z, "t": tau, "p": theta, "ode": rate}
+        options = {"abstol": 1e-2 * tolerance, "reltol": tolerance, "max_num_steps": 100000}
+        self._integrator = ca.integrator("period", "cvodes", dae, 0.0, self.tau[1:], options)
+        self._final = ca.integrator("period_end", "cvodes", dae, 0.0, 1.0, options)
+        self._monodromy = self._final.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
+
+    def run(self, z0: np.ndarray, drive: Drive, p: np.ndarray) -> np.ndarray:
+        """Scaled states (2n, samples + 1) at self.tau, starting from z0."""
+        out = self._integrator(x0=z0, p=drive.theta(p))["xf"]
+        return np.column_stack([np.asarray(z0, dtype=float), np.asarray(out)])
+
+    def monodromy(self, z0: np.ndarray, drive: Drive, p: np.ndarray) -> np.ndarray:
+        """d z(1) / d z(0) by variational (forward-sensitivity) integration."""
+        return np.asarray(self._monodromy(z0, drive.theta(p)))
+
+    def closure_error(self, orbit: PeriodicOrbit) -> float:
+        """|z(T) - z(0)|_inf of the orbit's initial state integrated over one period,
+        relative to the largest peak-to-peak swing of a scaled state."""
+        z = orbit.z.reshape(-1, 2 * self.model.n).T
+        end = np.asarray(self._final(x0=z[:, 0], p=orbit.drive.theta(orbit.p))["xf"]).ravel()
+        swing = np.max(np.ptp(z, axis=1))
+        return float(np.max(np.abs(end - z[:, 0])) / swing)
+
+    def to_steady_state(self, z0: np.ndarray, drive: Drive, p: np.ndarray,
+                        tolerance: float = 1e-6, max_periods: int = 2000) -> SimulatedCycle:
+        """Integrate period after period from z0 until the state changes by less than
+        `tolerance` (relative to the largest swing) over one period."""
+        z_start = np.asarray(z0, dtype=float)
+        change = np.inf
+        for period in range(1, max_periods + 1):
+            z = self.run(z_start, drive, p)
+            swing = max(float(np.max(np.ptp(z, axis=1))), 1e-300)
+            change = float(np.max(np.abs(z[:, -1] - z[:, 0])) / swing)
+            if not np.isfinite(change):
+                return SimulatedCycle(drive, p, self.tau, z, period, False,
+                                      "non-finite state", change)
+            if change < tolerance:
+                return SimulatedCycle(drive, p, self.tau, z, period, True, "steady", change)
+            z_start = z[:, -1]
+        return SimulatedCycle(drive, p, self.tau, z, max_periods, False,
+                              f"not steady after {max_periods} periods", change)

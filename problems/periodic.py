@@ -1,0 +1,271 @@
+"""Nonlinear periodic steady states against frequency by collocation and continuation
+(Figs. 4.3.6-4.3.8): amplitudes, relative phase, lift, Floquet stability, folds."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+from tqdm import tqdm
+
+from flapopt import plots
+from flapopt.analysis.collocation import CollocationMesh
+from flapopt.analysis.continuation import ArclengthContinuation, Branch, natural_sweep
+from flapopt.analysis.orbit_report import orbit_samples, report, time_series
+from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
+from flapopt.analysis.simulation import PeriodIntegrator
+from flapopt.analysis.statics import rest_guess
+from flapopt.models import build_model
+from flapopt.results import ResultWriter
+from problems.settings import (
+    DriveSetting,
+    Frequency,
+    FrequencyRange,
+    ModelOptions,
+    check_drives,
+)
+
+
+class MeshSettings(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    intervals: Annotated[int, Field(ge=1, le=2000)] = 40
+    degree: Annotated[int, Field(ge=1, le=9)] = 4
+    scheme: Literal["legendre", "radau"] = "legendre"
+
+
+class Settings(ModelOptions):
+    """`continuation: arclength` follows folds (points are where the continuation
+    stepped, at most one grid spacing apart in frequency); `natural` solves exactly at
+    the grid frequencies, each warm-started from the last converged point."""
+
+    drives: Annotated[list[DriveSetting], Field(min_length=1)]
+    frequency: FrequencyRange
+    continuation: Literal["arclength", "natural"] = "arclength"
+    mesh: MeshSettings = MeshSettings()
+    floquet: Literal["collocation", "variational"] = "collocation"
+    tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
+    trace_frequency: Frequency | None = None
+
+    @model_validator(mode="after")
+    def _trace_in_range(self) -> Settings:
+        f = self.trace_frequency
+        if f is not None and not self.frequency.start <= f <= self.frequency.stop:
+            raise ValueError("trace_frequency: expected a frequency within frequency.start"
+                             "..frequency.stop")
+        return self
+
+
+def check(settings: Settings, device, source: str) -> None:
+    check_drives(settings.drives, device, source)
+
+
+class OrbitEvaluator:
+    """Everything a sweep point reports, from an orbit: report, Floquet multipliers,
+    closure error of the re-integrated orbit, solver status."""
+
+    def __init__(self, solver: PeriodicOrbitSolver, floquet: str):
+        self.solver = solver
+        self.integrator = PeriodIntegrator(solver.model)
+        self.floquet = floquet
+
+    def multipliers(self, orbit: PeriodicOrbit) -> np.ndarray:
+        if self.floquet == "variational":
+            return np.linalg.eigvals(self.integrator.monodromy(
+                orbit.z[: 2 * orbit.model.n], orbit.drive, orbit.p))
+        return np.linalg.eigvals(self.solver.monodromy(orbit))
+
+    def point(self, orbit: PeriodicOrbit) -> dict:
+        d = orbit.drive
+        base = {"voltage_dc_V": d.dc, "voltage_ac_V": d.ac, "frequency_hz": d.frequency}
+        status = {"solver_status": orbit.status, "converged": orbit.converged,
+                  "iterations": orbit.iterations, "residual": orbit.residual_norm}
+        if not orbit.converged:
+            return {**base, "phi_pp_deg": None, "psi_pp_deg": None, "phase_deg": None,
+                    "mean_lift_uN": None, "peak_lift_uN": None, "floquet_max_abs": None,
+                    "stable": None, "closure_error": None, **status}
+        multipliers = self.multipliers(orbit)
+        largest = float(np.max(np.abs(multipliers)))
+        return {**report(orbit.model, d, orbit.p, *orbit_samples(orbit)),
+                "floquet_max_abs": largest, "stable": largest < 1.0,
+                "floquet_multipliers": [[float(m.real), float(m.imag)] for m in multipliers],
+                "closure_error": self.integrator.closure_error(orbit), **status}
+
+
+def sweep_drive(solver: PeriodicOrbitSolver, settings: Settings, drive: DriveSetting,
+                p: np.ndarray, rest: np.ndarray) -> Branch:
+    """One drive's branch of orbits over the frequency range, with a progress bar."""
+    fr = settings.frequency
+    label = f"{drive.dc:g} VDC / {drive.ac:g} VAC"
+    with tqdm(total=round(fr.stop - fr.start, 6), unit="Hz", desc=label, leave=False,
+              bar_format="{desc}: {bar} {n:.1f}/{total:.1f} Hz [{elapsed}]") as bar:
+        reached = [fr.start]
+
+        def progress(orbit: PeriodicOrbit) -> None:
+            reached.append(min(max(reached[-1], orbit.drive.frequency), fr.stop))
+            bar.update(reached[-1] - reached[-2])
+
+        if settings.continuation == "natural":
+            frequencies = np.linspace(fr.start, fr.stop, fr.points)
+            return natural_sweep(solver, frequencies, drive.dc, drive.ac, p, rest, progress)
+        start = solver.solve_from_rest(Drive(fr.start, drive.dc, drive.ac), p, rest)
+        if not start.converged:
+            return Branch(orbits=[start])
+        spacing = (fr.stop - fr.start) / (fr.points - 1)
+        continuation = ArclengthContinuation(solver, reference_frequency=spacing)
+        return continuation.sweep(start, fr.stop, step=0.5, max_step=1.0, min_step=1e-3,
+                                  progress=progress)
+
+
+def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> PeriodicOrbit:
+    """The orbit at a frequency, warm-started from the nearest converged branch point
+    (on a folded branch, the first in continuation order)."""
+    converged = [o for o in branch.orbits if o.converged]
+    nearest = min(converged, key=lambda o: abs(o.drive.frequency - frequency))
+    drive = Drive(frequency, nearest.drive.dc, nearest.drive.ac)
+    guess = nearest.z + solver.drive_tangent(nearest) * (frequency - nearest.drive.frequency)
+    return solver.solve(drive, nearest.p, guess)
+
+
+def run(study, destination: Path) -> dict:
+    s = study.settings
+    device = study.device
+    model = build_model(device, s.environment, s.transmission, s.d31_model)
+    p = model.parameter_vector(device.parameters)
+    rest = rest_guess(model, device.parameters)
+    mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
+    print(f"  building collocation equations ({mesh.intervals} x degree {mesh.degree} "
+          f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)", flush=True)
+    solver = PeriodicOrbitSolver(model, mesh, tolerance=s.tolerance)
+    evaluator = OrbitEvaluator(solver, s.floquet)
+    points, folds, traces = [], [], {}
+    for drive in s.drives:
+        branch = sweep_drive(solver, s, drive, p, rest)
+        drive_points = [evaluator.point(o) for o in branch.orbits]
+        points += drive_points
+        folds += [{"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac, "frequency_hz": f}
+                  for f in branch.folds_hz]
+        failed = sum(not o.converged for o in branch.orbits)
+        print(f"  {drive.dc:g} VDC / {drive.ac:g} VAC: {len(branch.orbits)} orbits"
+              f"{f', {failed} failed' if failed else ''}"
+              f"{', folds at ' + ', '.join(f'{f:.2f}' for f in branch.folds_hz) + ' Hz' if branch.folds_hz else ''}",  # noqa: E501
+              flush=True)
+        if s.trace_frequency is not None and any(o.converged for o in branch.orbits):
+            traces[(drive.dc, drive.ac)] = orbit_at(solver, branch, s.trace_frequency)
+
+    summary = {
+        "study": study.name, "device": device.config.name, "problem": "periodic",
+        "model": model.name, "continuation": s.continuation,
+        "mesh": {"intervals": mesh.intervals, "degree": mesh.degree, "scheme": mesh.scheme},
+        "phase_convention": "angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign); "
+                            "positive when pitch lags flap",
+        "points": points, "folds": folds,
+        "traces": [evaluator.point(o) for o in traces.values()],
+    }
+    with ResultWriter(destination, study.resolved()) as out:
+        out.write_summary(summary)
+        columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                     if not isinstance(v, dict | list)))
+        out.write_csv("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
+        fig = _sweep_figure(study, points, folds)
+        out.save_figure("sweep.png", fig)
+        plots.close(fig)
+        for (dc, ac), orbit in traces.items():
+            _, dense = orbit_samples(orbit, dense_per_interval=8)
+            header, rows = time_series(model, dense, orbit.drive, orbit.p)
+            name = f"trace_{dc:g}VDC_{ac:g}VAC"
+            out.write_csv(f"{name}.csv", header, rows.tolist())
+        if traces:
+            fig = _trace_figure(study, model, traces)
+            out.save_figure("trace.png", fig)
+            plots.close(fig)
+    return summary
+
+
+def headline(summary: dict) -> list[str]:
+    """Lines for the terminal: the peak mean lift of each drive."""
+    lines = []
+    by_drive: dict[tuple, list[dict]] = {}
+    for pt in summary["points"]:
+        by_drive.setdefault((pt["voltage_dc_V"], pt["voltage_ac_V"]), []).append(pt)
+    for (dc, ac), pts in by_drive.items():
+        good = [pt for pt in pts if pt["converged"]]
+        if not good:
+            lines.append(f"{dc:g} VDC / {ac:g} VAC: no converged orbit")
+            continue
+        best = max(good, key=lambda pt: pt.get("mean_lift_uN") or -math.inf)
+        widest = max(good, key=lambda pt: pt["phi_pp_deg"])
+        lift = best.get("mean_lift_uN")
+        lift_text = f", peak mean lift {lift:.3g} uN at {best['frequency_hz']:.2f} Hz" \
+            if lift is not None else ""
+        lines.append(f"{dc:g} VDC / {ac:g} VAC: largest flap {widest['phi_pp_deg']:.1f} deg "
+                     f"p-p at {widest['frequency_hz']:.2f} Hz{lift_text}")
+    return lines
+
+
+def _drive_groups(points: list[dict]) -> dict[tuple, list[dict]]:
+    groups: dict[tuple, list[dict]] = {}
+    for pt in points:
+        if pt["converged"]:
+            groups.setdefault((pt["voltage_dc_V"], pt["voltage_ac_V"]), []).append(pt)
+    return groups
+
+
+def _sweep_figure(study, points: list[dict], folds: list[dict]):
+    has_lift = any(pt.get("mean_lift_uN") is not None for pt in points)
+    fig, axes = plots.figure(3 if has_lift else 2, height=2.4)
+    colors = plots.cycle()
+    for (dc, ac), pts in _drive_groups(points).items():
+        color = next(colors)
+        f = np.array([pt["frequency_hz"] for pt in pts])
+        label = f"{dc:g} VDC/{ac:g} VAC"
+        axes[0].plot(f, [pt["phi_pp_deg"] / 2 for pt in pts], color=color, ls="-",
+                     label=f"phi, {label}")
+        if pts[0].get("psi_pp_deg") is not None:
+            axes[0].plot(f, [pt["psi_pp_deg"] / 2 for pt in pts], color=color, ls="--",
+                         label=f"psi, {label}")
+            axes[1].plot(f, [pt["phase_deg"] for pt in pts], color=color, label=label)
+        unstable = [pt for pt in pts if not pt["stable"]]
+        if unstable:
+            axes[0].plot([pt["frequency_hz"] for pt in unstable],
+                         [pt["phi_pp_deg"] / 2 for pt in unstable], "x", color=color,
+                         label=f"unstable, {label}")
+        if has_lift:
+            axes[2].plot(f, [pt["mean_lift_uN"] for pt in pts], color=color, label=label)
+    for fold in folds:
+        for ax in axes:
+            ax.axvline(fold["frequency_hz"], color="0.6", lw=0.8, ls=":")
+    axes[0].set_ylabel("amplitude, p-p/2 (deg)")
+    axes[1].set_ylabel("phase phi - psi_d (deg)")
+    if has_lift:
+        axes[2].set_ylabel("mean lift (uN)")
+    axes[-1].set_xlabel("frequency (Hz)")
+    plots.finish(fig, f"{study.device.config.name}: nonlinear steady state "
+                      f"(dotted: folds)")
+    return fig
+
+
+def _trace_figure(study, model, traces: dict):
+    fig, axes = plots.figure(2, height=2.6)
+    colors = plots.cycle()
+    for (dc, ac), orbit in traces.items():
+        color = next(colors)
+        _, dense = orbit_samples(orbit, dense_per_interval=8)
+        header, rows = time_series(model, dense, orbit.drive, orbit.p)
+        column = dict(zip(header, rows.T, strict=True))
+        t = column["time_ms"]
+        label = f"{dc:g} VDC/{ac:g} VAC"
+        axes[0].plot(t, column["phi_deg"], color=color, label=f"phi, {label}")
+        if "psi_deg" in column:
+            axes[0].plot(t, -column["psi_deg"], color=color, ls="--",
+                         label=f"psi_d = -psi, {label}")
+        if "lift_uN" in column:
+            axes[1].plot(t, column["lift_uN"], color=color, label=label)
+    axes[0].set_ylabel("angle (deg)")
+    axes[1].set_ylabel("lift (uN)")
+    axes[1].set_xlabel("time (ms)")
+    frequency = next(iter(traces.values())).drive.frequency
+    plots.finish(fig, f"{study.device.config.name}: one period at {frequency:g} Hz")
+    return fig

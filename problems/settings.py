@@ -1,0 +1,54 @@
+"""Settings pieces shared by problem kinds (frequency ranges, drives, model options)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from flapopt.config import ConfigError, quantity
+from flapopt.device import Device
+
+Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
+VoltageAny = quantity("V", "a voltage", "0 V")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class FrequencyRange(_Strict):
+    start: Frequency
+    stop: Frequency
+    points: Annotated[int, Field(ge=2, le=100000)] = 400
+
+    @model_validator(mode="after")
+    def _ordered(self) -> FrequencyRange:
+        if not self.stop > self.start:
+            raise ValueError("frequency: expected stop > start")
+        return self
+
+
+class ModelOptions(_Strict):
+    """Which model of the device: environment, transmission stiffness, d31 law."""
+
+    environment: Literal["air", "vacuum"] = "air"
+    transmission: Literal["nonlinear", "linear"] = "nonlinear"
+    d31_model: Literal["linear", "quadratic"] = "linear"
+
+
+class DriveSetting(_Strict):
+    """V(t) = dc + ac sin(2 pi f t)."""
+
+    dc: VoltageAny = 0.0
+    ac: VoltageAny
+
+
+def check_drives(drives: list[DriveSetting], device: Device, source: str) -> None:
+    """Every drive within the actuator's rated voltage, if the device states one."""
+    rated = device.config.actuator.rated_voltage
+    for i, drive in enumerate(drives):
+        if rated is not None and abs(drive.dc) + abs(drive.ac) > rated * (1 + 1e-12):
+            raise ConfigError(
+                f"{source}: settings.drives.{i}: |dc| + |ac| = {abs(drive.dc) + abs(drive.ac):g}"
+                f" V exceeds the actuator's rated voltage {rated:g} V")
