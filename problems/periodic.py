@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 from tqdm import tqdm
 
 from flapopt import plots
@@ -49,13 +49,13 @@ class Settings(ModelOptions):
     tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
     trace_frequency: Frequency | None = None
 
-    @model_validator(mode="after")
-    def _trace_in_range(self) -> Settings:
-        f = self.trace_frequency
-        if f is not None and not self.frequency.start <= f <= self.frequency.stop:
-            raise ValueError("trace_frequency: expected a frequency within frequency.start"
-                             "..frequency.stop")
-        return self
+    @field_validator("trace_frequency")
+    @classmethod
+    def _trace_in_range(cls, f: float | None, info: ValidationInfo) -> float | None:
+        span = info.data.get("frequency")
+        if f is not None and span is not None and not span.start <= f <= span.stop:
+            raise ValueError("expected a frequency within frequency.start..frequency.stop")
+        return f
 
 
 def check(settings: Settings, device, source: str) -> None:

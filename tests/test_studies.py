@@ -13,8 +13,11 @@ runner = CliRunner()
 STUDY = ROOT / "configs" / "studies" / "lf1203_freqresp.yaml"
 
 
-def _study(tmp_path: Path, edit) -> Path:
-    data = yaml.safe_load(STUDY.read_text())
+PERIODIC = ROOT / "configs" / "studies" / "lf1203_periodic.yaml"
+
+
+def _study(tmp_path: Path, edit, study: Path = STUDY) -> Path:
+    data = yaml.safe_load(study.read_text())
     data["device"] = str(ROOT / "configs" / "devices" / "lf1203.yaml")
     edit(data)
     path = tmp_path / "study.yaml"
@@ -50,3 +53,42 @@ def test_freqresp_study_writes_summary_data_and_figures(tmp_path):
         assert modes == sorted(modes) and len(modes) == 2
         assert abs(summary[env]["resonance_hz"] - modes[0]) < 1.0
     assert summary["air"]["resonance_hz"] < summary["vacuum"]["resonance_hz"]
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda d: d["settings"]["drives"][1].update(ac="100 V"), "settings.drives.1"),
+    (lambda d: d["settings"].update(trace_frequency="50 Hz"), "settings.trace_frequency"),
+    (lambda d: d["settings"]["mesh"].update(degree=12), "settings.mesh.degree"),
+    (lambda d: d["settings"].update(continuation="guess"), "settings.continuation"),
+])
+def test_bad_periodic_study_exits_2_and_names_field(tmp_path, edit, field):
+    out = tmp_path / "out"
+    path = _study(tmp_path, edit, PERIODIC)
+    result = runner.invoke(app, ["run", str(path), "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert field in result.output
+    assert not out.exists()
+
+
+def test_periodic_study_writes_points_traces_and_figures(tmp_path):
+    def small(d):
+        d["settings"].update(frequency={"start": "36 Hz", "stop": "38 Hz", "points": 3},
+                             continuation="natural", mesh={"intervals": 20, "degree": 3},
+                             drives=[{"dc": "75 V", "ac": "75 V"}])
+    out = tmp_path / "periodic"
+    result = runner.invoke(app, ["run", str(_study(tmp_path, small, PERIODIC)),
+                                 "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    names = {p.name for p in out.iterdir()}
+    assert {"summary.json", "points.csv", "sweep.png", "trace.png",
+            "trace_75VDC_75VAC.csv", "config.resolved.json"} <= names
+    points = json.loads((out / "summary.json").read_text())["points"]
+    assert [pt["frequency_hz"] for pt in points] == [36.0, 37.0, 38.0]
+    keys = {"voltage_dc_V", "voltage_ac_V", "frequency_hz", "phi_pp_deg", "psi_pp_deg",
+            "phase_deg", "mean_lift_uN", "peak_lift_uN", "floquet_max_abs", "stable",
+            "closure_error", "solver_status"}
+    for pt in points:
+        assert keys <= set(pt)
+        assert pt["solver_status"] == "success" and pt["stable"]
+        assert pt["closure_error"] < 1e-4
+        assert pt["peak_lift_uN"] > pt["mean_lift_uN"] > 0
