@@ -7,6 +7,6 @@ that need the device."""
 
 from __future__ import annotations
 
-from problems import freqresp, periodic
+from problems import freqresp, periodic, simulate
 
-KINDS = {"freqresp": freqresp, "periodic": periodic}
+KINDS = {"freqresp": freqresp, "periodic": periodic, "simulate": simulate}

@@ -169,7 +169,7 @@ def run(study, destination: Path) -> dict:
         columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
                                      if not isinstance(v, dict | list)))
         out.write_csv("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
-        fig = _sweep_figure(study, points, folds)
+        fig = sweep_figure(study, points, folds)
         out.save_figure("sweep.png", fig)
         plots.close(fig)
         for (dc, ac), orbit in traces.items():
@@ -213,7 +213,9 @@ def _drive_groups(points: list[dict]) -> dict[tuple, list[dict]]:
     return groups
 
 
-def _sweep_figure(study, points: list[dict], folds: list[dict]):
+def sweep_figure(study, points: list[dict], folds: list[dict],
+                 title: str = "nonlinear steady state by collocation"):
+    """Amplitudes (half peak-to-peak), relative phase and mean lift against frequency."""
     has_lift = any(pt.get("mean_lift_uN") is not None for pt in points)
     fig, axes = plots.figure(3 if has_lift else 2, height=2.4)
     colors = plots.cycle()
@@ -242,8 +244,9 @@ def _sweep_figure(study, points: list[dict], folds: list[dict]):
     if has_lift:
         axes[2].set_ylabel("mean lift (uN)")
     axes[-1].set_xlabel("frequency (Hz)")
-    plots.finish(fig, f"{study.device.config.name}: nonlinear steady state "
-                      f"(dotted: folds)")
+    transmission = study.settings.transmission
+    plots.finish(fig, f"{study.device.config.name}: {title}, {transmission} transmission"
+                      f"{' (dotted: folds)' if folds else ''}")
     return fig
 
 

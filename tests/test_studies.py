@@ -92,3 +92,19 @@ def test_periodic_study_writes_points_traces_and_figures(tmp_path):
         assert pt["solver_status"] == "success" and pt["stable"]
         assert pt["closure_error"] < 1e-4
         assert pt["peak_lift_uN"] > pt["mean_lift_uN"] > 0
+
+
+def test_simulate_study_reaches_the_collocation_steady_state(tmp_path):
+    data = yaml.safe_load((ROOT / "configs/studies/lf1203_simulate.yaml").read_text())
+    data["device"] = str(ROOT / "configs" / "devices" / "lf1203.yaml")
+    data["settings"].update(frequency={"start": "37 Hz", "stop": "38 Hz", "points": 2})
+    study = tmp_path / "sim.yaml"
+    study.write_text(yaml.safe_dump(data))
+    result = runner.invoke(app, ["run", str(study), "--out", str(tmp_path / "sim")])
+    assert result.exit_code == 0, result.output
+    points = json.loads((tmp_path / "sim" / "summary.json").read_text())["points"]
+    assert [pt["steady"] for pt in points] == [True, True]
+    orbit = json.loads((ROOT / "results/lf1203_periodic/summary.json").read_text())["traces"]
+    at_37 = next(t for t in orbit if t["voltage_ac_V"] == 75.0)
+    assert points[0]["mean_lift_uN"] == pytest.approx(at_37["mean_lift_uN"], rel=1e-3)
+    assert points[0]["phi_pp_deg"] == pytest.approx(at_37["phi_pp_deg"], rel=1e-3)

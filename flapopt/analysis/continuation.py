@@ -25,29 +25,43 @@ Progress = Callable[[PeriodicOrbit], None]
 @dataclass
 class Branch:
     """Orbits along a sweep in continuation order, with the folds passed (frequencies at
-    which df/ds changed sign) and each point's Newton iterations."""
+    which df/ds changed sign) and each point's Newton steps."""
 
     orbits: list[PeriodicOrbit] = field(default_factory=list)
     folds_hz: list[float] = field(default_factory=list)
 
 
+def hermite_predictor(points: list[tuple[float, np.ndarray, np.ndarray]],
+                      frequency: float) -> np.ndarray:
+    """Predicted z at `frequency` from the last converged (f, z, dz/df): linear from one
+    point, cubic Hermite through the last two."""
+    f1, z1, d1 = points[-1]
+    if len(points) == 1:
+        return z1 + d1 * (frequency - f1)
+    f0, z0, d0 = points[-2]
+    h = f1 - f0
+    t = (frequency - f0) / h
+    return ((2 * t**3 - 3 * t**2 + 1) * z0 + (t**3 - 2 * t**2 + t) * h * d0
+            + (-2 * t**3 + 3 * t**2) * z1 + (t**3 - t**2) * h * d1)
+
+
 def natural_sweep(solver: PeriodicOrbitSolver, frequencies: Sequence[float], dc: float,
                   ac: float, p: np.ndarray, rest: np.ndarray,
                   progress: Progress | None = None) -> Branch:
-    """Orbits at the given frequencies; a failed point keeps its status and the sweep goes
-    on from the last converged orbit."""
+    """Orbits at the given frequencies, each predicted from the last converged ones and
+    their tangents dz/df (`hermite_predictor`). A failed point keeps its status and the
+    sweep goes on from the last converged orbits."""
     branch = Branch()
-    last: PeriodicOrbit | None = None
+    converged: list[tuple[float, np.ndarray, np.ndarray]] = []
     for frequency in frequencies:
         drive = Drive(float(frequency), dc, ac)
-        if last is None:
+        if not converged:
             orbit = solver.solve_from_rest(drive, p, rest)
         else:
-            guess = last.z + solver.drive_tangent(last) * (drive.frequency
-                                                           - last.drive.frequency)
-            orbit = solver.solve(drive, p, guess)
+            orbit = solver.solve(drive, p, hermite_predictor(converged, drive.frequency))
         if orbit.converged:
-            last = orbit
+            converged = [*converged[-1:], (drive.frequency, orbit.z,
+                                           solver.drive_tangent(orbit))]
         branch.orbits.append(orbit)
         if progress:
             progress(orbit)
@@ -76,23 +90,23 @@ class ArclengthContinuation:
         """Newton's method on r(z, f) = 0, <t, y - y_pred>_W = 0 from y_pred."""
         n, y = self.solver.size, predicted.copy()
         row = self.weights * t
-        stats = {"success": False, "return_status": "max_iteration_reached", "iter_count": 0}
-        while stats["iter_count"] < self.max_iterations:
-            stats["iter_count"] += 1
+        stats = {"success": False, "return_status": "max_iteration_reached", "steps": 0}
+        while True:
             drive = replace(current.drive, frequency=float(y[n] * self.f_ref))
-            trial = replace(current, drive=drive, z=y[:n])
             residual = np.concatenate([
                 np.asarray(self.solver.residual(y[:n], drive.theta(current.p))).ravel(),
                 [row @ (y - predicted)]])
             if not np.all(np.isfinite(residual)):
                 stats["return_status"] = "non-finite residual"
                 break
-            step = scipy.sparse.linalg.splu(self._bordered(trial, row)).solve(-residual)
-            y = y + step
-            if np.max(np.abs(step)) < 1e-12 or np.max(np.abs(residual)) < \
-                    self.solver.tolerance:
+            if np.max(np.abs(residual)) < self.solver.tolerance:
                 stats.update(success=True, return_status="success")
                 break
+            if stats["steps"] == self.max_iterations:
+                break
+            trial = replace(current, drive=drive, z=y[:n])
+            y = y + scipy.sparse.linalg.splu(self._bordered(trial, row)).solve(-residual)
+            stats["steps"] += 1
         drive = replace(current.drive, frequency=float(y[n] * self.f_ref))
         return self.solver.orbit(drive, current.p, y[:n], stats)
 

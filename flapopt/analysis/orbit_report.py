@@ -74,9 +74,10 @@ def cycle_samples(model: Model, cycle: SimulatedCycle) -> tuple[Samples, Samples
 def evaluate_outputs(model: Model, samples: Samples, drive: Drive,
                      p: np.ndarray) -> dict[str, np.ndarray]:
     """Every model output (SI) at the samples."""
-    n, k = model.n, samples.tau.size
+    n = model.n
     voltage = drive.dc + drive.ac * np.sin(2 * np.pi * samples.tau)
-    y = np.asarray(model.outputs.map(k)(samples.states[:n], samples.states[n:], voltage, p))
+    # a CasADi Function called with k columns evaluates column by column
+    y = np.asarray(model.outputs(samples.states[:n], samples.states[n:], voltage[None, :], p))
     return dict(zip(model.output_names, y, strict=True))
 
 

@@ -60,7 +60,7 @@ class PeriodicOrbit:
     z: np.ndarray = field(repr=False)
     converged: bool
     status: str
-    iterations: int
+    iterations: int          # Newton steps (Jacobian factorisations) taken
     residual_norm: float
 
     @property
@@ -201,8 +201,11 @@ class PeriodicOrbitSolver:
         status = str(stats.get("return_status", "unknown"))
         if not np.isfinite(norm):
             status = "non-finite residual"
+        # CasADi's iter_count includes the evaluation that finds the residual small
+        steps = int(stats["steps"]) if "steps" in stats else max(int(stats["iter_count"]) - 1,
+                                                                  0)
         return PeriodicOrbit(self.model, self.mesh, drive, np.asarray(p, dtype=float), z,
-                             converged, status, int(stats.get("iter_count", -1)), norm)
+                             converged, status, steps, norm)
 
     def jacobians(self, orbit: PeriodicOrbit) -> tuple[scipy.sparse.csc_matrix, np.ndarray]:
         """d residual / d z (sparse) and d residual / d [f, V_DC, V_AC] (dense, 3 columns)
@@ -237,7 +240,7 @@ class PeriodicOrbitSolver:
             trial = self.solve(trial_drive, p, guess)
             if trial.converged:
                 current, fraction = trial, target
-                step = min(2 * step, 0.25) if trial.iterations <= 4 else step
+                step = min(2 * step, 0.25) if trial.iterations <= 3 else step
             elif step > 1e-3:
                 step /= 2
             else:

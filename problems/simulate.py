@@ -1,0 +1,82 @@
+"""Steady states by time-stepping from rest, the dissertation's method (Sec. 4.3.1): at
+each frequency the model is integrated period after period (CVODES) until the state
+repeats, then the last period is reported like a collocation orbit, for comparison with
+`periodic` studies on the same device.
+
+"From rest" is the static equilibrium at V_DC with zero velocity; the AC drive starts at
+t = 0."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+from pydantic import Field
+from tqdm import tqdm
+
+from flapopt import plots
+from flapopt.analysis.orbit_report import cycle_samples, report
+from flapopt.analysis.periodic import Drive, scale
+from flapopt.analysis.simulation import PeriodIntegrator
+from flapopt.analysis.statics import StaticSolver, rest_guess
+from flapopt.models import build_model
+from flapopt.results import ResultWriter
+from problems import periodic
+from problems.settings import DriveSetting, FrequencyRange, ModelOptions, check_drives
+
+
+class Settings(ModelOptions):
+    drives: Annotated[list[DriveSetting], Field(min_length=1)]
+    frequency: FrequencyRange
+    steady_tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
+    max_periods: Annotated[int, Field(ge=1, le=100000)] = 3000
+    samples_per_period: Annotated[int, Field(ge=16, le=4096)] = 128
+    integrator_tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
+
+
+def check(settings: Settings, device, source: str) -> None:
+    check_drives(settings.drives, device, source)
+
+
+def run(study, destination: Path) -> dict:
+    s = study.settings
+    device = study.device
+    model = build_model(device, s.environment, s.transmission, s.d31_model)
+    p = model.parameter_vector(device.parameters)
+    integrator = PeriodIntegrator(model, s.samples_per_period, s.integrator_tolerance)
+    statics = StaticSolver(model)
+    rest = rest_guess(model, device.parameters)
+    frequencies = np.linspace(s.frequency.start, s.frequency.stop, s.frequency.points)
+    points = []
+    jobs = [(d, f) for d in s.drives for f in frequencies]
+    for drive_setting, frequency in tqdm(jobs, desc="simulating", unit="point", leave=False):
+        drive = Drive(float(frequency), drive_setting.dc, drive_setting.ac)
+        q0 = statics.solve(drive.dc, p, rest).q
+        z0 = scale(model, np.concatenate([q0, np.zeros(model.n)])[:, None],
+                   1.0 / frequency).ravel()
+        cycle = integrator.to_steady_state(z0, drive, p, s.steady_tolerance, s.max_periods)
+        result = report(model, drive, p, *cycle_samples(model, cycle))
+        points.append({**result, "periods": cycle.periods, "steady": cycle.steady,
+                       "period_change": cycle.change, "solver_status": cycle.status,
+                       "converged": cycle.steady, "stable": True})
+    summary = {"study": study.name, "device": device.config.name, "problem": "simulate",
+               "model": model.name, "start": "static equilibrium at V_DC, at rest",
+               "phase_convention": "as in periodic studies", "points": points}
+    with ResultWriter(destination, study.resolved()) as out:
+        out.write_summary(summary)
+        columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                     if not isinstance(v, dict | list)))
+        out.write_csv("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
+        fig = periodic.sweep_figure(study, points, [], "time-stepped steady state")
+        out.save_figure("sweep.png", fig)
+        plots.close(fig)
+    return summary
+
+
+def headline(summary: dict) -> list[str]:
+    periods = [pt["periods"] for pt in summary["points"]]
+    unsteady = sum(not pt["steady"] for pt in summary["points"])
+    return [f"{len(periods)} points, {min(periods)}-{max(periods)} periods to steady state"
+            f"{f', {unsteady} not steady' if unsteady else ''}",
+            *periodic.headline(summary)]
