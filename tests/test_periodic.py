@@ -152,3 +152,16 @@ def test_a_failed_sweep_point_is_recorded_and_the_sweep_goes_on(lf1203_linear, m
     assert [o.converged for o in branch.orbits] == [True, True, False, True, True]
     assert branch.orbits[2].status != "success"
     assert branch.orbits[3].drive.frequency == 36.5
+
+
+def test_stiff_lf07_orbit_converges_at_its_rounding_floor(lf07):
+    """LF07's compliant coupler (a 6.3 kHz mode) puts the scaled residual's rounding floor
+    near 2e-9, above the default tolerance: Newton stops on its step and the orbit is
+    accepted; re-integration confirms it."""
+    model = build_model(lf07, "air")
+    p = model.parameter_vector(lf07.parameters)
+    solver = PeriodicOrbitSolver(model)
+    drive = Drive(30.0, 0.0, 1.0)
+    orbit = solver.solve_from_rest(drive, p, rest_guess(model, lf07.parameters))
+    assert orbit.converged, orbit.status
+    assert PeriodIntegrator(model).closure_error(orbit) < 1e-5

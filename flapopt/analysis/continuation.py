@@ -17,7 +17,12 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
+from flapopt.analysis.periodic import (
+    STEP_STOP_RESIDUAL,
+    Drive,
+    PeriodicOrbit,
+    PeriodicOrbitSolver,
+)
 
 Progress = Callable[[PeriodicOrbit], None]
 
@@ -91,6 +96,7 @@ class ArclengthContinuation:
         n, y = self.solver.size, predicted.copy()
         row = self.weights * t
         stats = {"success": False, "return_status": "max_iteration_reached", "steps": 0}
+        previous_norm = np.inf
         while True:
             drive = replace(current.drive, frequency=float(y[n] * self.f_ref))
             residual = np.concatenate([
@@ -105,6 +111,11 @@ class ArclengthContinuation:
             if stats["steps"] == self.max_iterations:
                 break
             trial = replace(current, drive=drive, z=y[:n])
+            norm = np.max(np.abs(residual))
+            if norm < STEP_STOP_RESIDUAL and norm > 0.5 * previous_norm:
+                stats["return_status"] = "step below tolerance"   # at the rounding floor
+                break
+            previous_norm = norm
             y = y + scipy.sparse.linalg.splu(self._bordered(trial, row)).solve(-residual)
             stats["steps"] += 1
         drive = replace(current.drive, frequency=float(y[n] * self.f_ref))

@@ -117,6 +117,10 @@ def scaled_dynamics(model: Model) -> ca.Function:
                        ["z", "tau", "theta", "c"], ["dz"])
 
 
+STEP_STOP_RESIDUAL = 1e-6
+"""Largest scaled residual accepted when Newton stops because its step became negligible."""
+
+
 class PeriodicOrbitSolver:
     """Collocation equations of one model on one mesh, built once; solve for any drive
     and parameter vector.
@@ -133,6 +137,7 @@ class PeriodicOrbitSolver:
         self.model = model
         self.mesh = mesh = mesh or CollocationMesh()
         self.tolerance = tolerance
+        self.max_iterations = max_iterations
         ns = 2 * model.n
         self.size = ns * mesh.size
         w = ca.MX.sym("w", self.size)
@@ -196,11 +201,16 @@ class PeriodicOrbitSolver:
         """The orbit of a Newton result, converged if the solver succeeded and the
         residual is within 10 x tolerance."""
         norm = float(np.max(np.abs(np.asarray(self.residual(z, drive.theta(p))))))
-        converged = bool(stats.get("success", False)) and np.isfinite(norm) \
-            and norm <= 10 * self.tolerance
         status = str(stats.get("return_status", "unknown"))
+        converged = bool(stats.get("success", False)) and norm <= 10 * self.tolerance
+        if not status and int(stats.get("iter_count", 0)) < self.max_iterations:
+            status = "step below tolerance"     # how CasADi's Newton reports it
+        if status == "step below tolerance":
+            # Newton stopped because its step became negligible: the residual has reached
+            # its rounding floor (stiff models, e.g. a compliant coupler); accept a small one
+            converged = norm <= STEP_STOP_RESIDUAL
         if not np.isfinite(norm):
-            status = "non-finite residual"
+            status, converged = "non-finite residual", False
         # CasADi's iter_count includes the evaluation that finds the residual small
         steps = int(stats["steps"]) if "steps" in stats else max(int(stats["iter_count"]) - 1,
                                                                   0)
@@ -231,7 +241,7 @@ class PeriodicOrbitSolver:
         step = first_step
         current = self.solve(replace(drive, ac=step * drive.ac), p,
                              self.linear_guess(replace(drive, ac=step * drive.ac), p, rest))
-        fraction = step
+        fraction, failure = step, current.status
         while current.converged and fraction < 1.0:
             target = min(1.0, fraction + step)
             trial_drive = replace(drive, ac=target * drive.ac)
@@ -241,13 +251,17 @@ class PeriodicOrbitSolver:
             if trial.converged:
                 current, fraction = trial, target
                 step = min(2 * step, 0.25) if trial.iterations <= 3 else step
-            elif step > 1e-3:
+                continue
+            failure = trial.status
+            if step > 1e-3:
                 step /= 2
             else:
-                return trial
-        return current if current.converged and fraction >= 1.0 else \
-            replace(current, converged=False, status=f"amplitude homotopy stopped at "
-                    f"{fraction * drive.ac:.4g} V: {current.status}")
+                break
+        if current.converged and fraction >= 1.0:
+            return current
+        return replace(current, drive=drive, converged=False,
+                       status=f"amplitude homotopy stopped at {fraction * drive.ac:.4g} V: "
+                              f"{failure}")
 
     def monodromy(self, orbit: PeriodicOrbit) -> np.ndarray:
         """Monodromy matrix (in scaled state coordinates) from the collocation Jacobian.
