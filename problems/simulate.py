@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from flapopt import plots
 from flapopt.analysis.orbit_report import cycle_samples, report
-from flapopt.analysis.periodic import Drive, scale
+from flapopt.analysis.periodic import Drive, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import build_model
@@ -53,8 +53,7 @@ def run(study, destination: Path) -> dict:
     for drive_setting, frequency in tqdm(jobs, desc="simulating", unit="point", leave=False):
         drive = Drive(float(frequency), drive_setting.dc, drive_setting.ac)
         q0 = statics.solve(drive.dc, p, rest).q
-        z0 = scale(model, np.concatenate([q0, np.zeros(model.n)])[:, None],
-                   1.0 / frequency).ravel()
+        z0 = rest_state(model, q0, drive.frequency)
         cycle = integrator.to_steady_state(z0, drive, p, s.steady_tolerance, s.max_periods)
         result = report(model, drive, p, *cycle_samples(model, cycle))
         points.append({**result, "periods": cycle.periods, "steady": cycle.steady,

@@ -9,7 +9,7 @@ import pytest
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.continuation import natural_sweep
 from flapopt.analysis.orbit_report import cycle_samples, orbit_samples, report
-from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, scale
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import build_model
@@ -111,7 +111,7 @@ def test_lf1203_orbit_matches_time_integration_from_rest(lf1203_linear):
     integrator = PeriodIntegrator(model, samples=256, tolerance=1e-11)
     assert integrator.closure_error(orbit) < 1e-5
     q_rest = StaticSolver(model).solve(drive.dc, p, rest).q
-    z0 = scale(model, np.concatenate([q_rest, [0.0, 0.0]])[:, None], 1 / 40.0).ravel()
+    z0 = rest_state(model, q_rest, drive.frequency)
     cycle = integrator.to_steady_state(z0, drive, p, tolerance=1e-9)
     assert cycle.steady and cycle.periods > 20        # a lightly damped start-up
     by_orbit = report(model, drive, p, *orbit_samples(orbit))

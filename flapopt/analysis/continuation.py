@@ -29,8 +29,8 @@ Progress = Callable[[PeriodicOrbit], None]
 
 @dataclass
 class Branch:
-    """Orbits along a sweep in continuation order, with the folds passed (frequencies at
-    which df/ds changed sign) and each point's Newton steps."""
+    """Orbits along a sweep in continuation order (each with its Newton steps), and the
+    folds passed: frequencies at which df/ds changed sign."""
 
     orbits: list[PeriodicOrbit] = field(default_factory=list)
     folds_hz: list[float] = field(default_factory=list)

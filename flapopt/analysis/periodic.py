@@ -71,11 +71,6 @@ class PeriodicOrbit:
     def states(self) -> np.ndarray:
         return unscale(self.model, self.z.reshape(-1, 2 * self.model.n).T, self.period)
 
-    @property
-    def initial_state(self) -> np.ndarray:
-        """[q, q'] at t = 0 (physical)."""
-        return self.states[:, 0]
-
 
 def state_scale(model: Model) -> np.ndarray:
     """Scale of z = [q / s_q, v / (2 pi s_q)]: physical [q, v] = scale * z."""
@@ -95,6 +90,11 @@ def scale(model: Model, states: np.ndarray, period: float) -> np.ndarray:
     tau_states = np.array(states, dtype=float)
     tau_states[model.n:] *= period
     return tau_states / state_scale(model)[:, None]
+
+
+def rest_state(model: Model, q: np.ndarray, frequency: float) -> np.ndarray:
+    """Scaled state z of the model at rest at coordinates q (zero velocity)."""
+    return scale(model, np.concatenate([q, np.zeros(model.n)])[:, None], 1.0 / frequency).ravel()
 
 
 def scaled_dynamics(model: Model) -> ca.Function:
