@@ -9,6 +9,7 @@ an unknown key, a YAML syntax error, a mechanism that cannot assemble) raises on
 
 from __future__ import annotations
 
+import copy
 import functools
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -140,6 +141,11 @@ class Transmission(_Strict):
 
     reference 'operating': the actuator and all flexures are unstrained at the initial flap
     angle phi_0 (the LF1203 reading of Sec. 4.2.1; reproduces x_ref = 53.40 um).
+    `linearisation_angle` (reference 'operating' only, used by the linearised transmission
+    of (4.16)): the flap angle at which the flap stiffness k_phi and the amplification a are
+    evaluated, with the mechanism unstrained there; by default the initial angle phi_0.
+    It expresses a device whose rest angle phi_0 differs from the angle its transmission
+    was characterised at (e.g. the redesign of Sec. 4.4 without recomputing k_phi and a).
     reference 'flat': the reference positions of Table 3.4.2 (LF07): flexures relaxed with
     the links flat (phi_ref = 0, theta_A,ref = 0, theta_B,ref = pi), the coupler relaxed
     at r3,ref = r3 of (4.5), x measured from the toggle position r1_0 of (4.3), and the
@@ -153,6 +159,7 @@ class Transmission(_Strict):
     coupler_stiffness: LinearStiffness | None = None
     reference: Literal["operating", "flat"] = "operating"
     initial_flap_angle: Angle | None = None
+    linearisation_angle: Angle | None = None
     actuator_reference_position: Offset | None = None
 
     @model_validator(mode="after")
@@ -161,6 +168,8 @@ class Transmission(_Strict):
             raise ValueError("reference 'operating' needs initial_flap_angle, e.g. '2.5 deg'")
         if self.reference == "flat" and self.actuator_reference_position is None:
             raise ValueError("reference 'flat' needs actuator_reference_position, e.g. '98 um'")
+        if self.reference == "flat" and self.linearisation_angle is not None:
+            raise ValueError("linearisation_angle needs reference 'operating'")
         return self
 
 
@@ -398,6 +407,29 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str) -> Any:
 @functools.lru_cache(maxsize=64)
 def _load_device_cached(path: str, mtime: float) -> DeviceConfig:
     return validate(DeviceConfig, read_yaml(Path(path)), path)
+
+
+def with_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """A copy of a YAML mapping with values replaced by dotted path
+    ('wing.pitch_hinge.width': '2 mm'); a value may be a whole mapping."""
+    result = copy.deepcopy(data)
+    for path, value in overrides.items():
+        node = result
+        *parents, last = path.split(".")
+        for part in parents:
+            child = node.get(part)
+            if not isinstance(child, dict):
+                child = node[part] = {}
+            node = child
+        node[last] = copy.deepcopy(value)
+    return result
+
+
+def load_device_with_overrides(path: str | Path, overrides: dict[str, Any],
+                               source: str) -> DeviceConfig:
+    """A device YAML file with values replaced by dotted path, validated; errors name
+    `source` and the field."""
+    return validate(DeviceConfig, with_overrides(read_yaml(Path(path)), overrides), source)
 
 
 def load_device(path: str | Path) -> DeviceConfig:

@@ -142,7 +142,7 @@ class Device:
                 continue
             for part in path:
                 node = node[part]
-            node[last] = None
+            node[last] = "<parameter>"   # present, value irrelevant (None = absent)
         return json.dumps(dump, sort_keys=True)
 
     def derived(self) -> dict[str, float]:

@@ -67,6 +67,6 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
         prefix = f"{path}: "
         raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
     if hasattr(kind, "check"):
-        kind.check(settings, device, str(path))
+        kind.check(settings, device, str(path), device_path)
     return Study(spec.name, spec.description, path, device_path, spec.device, device,
                  spec.problem, settings)

@@ -4,8 +4,9 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
@@ -18,7 +19,9 @@ from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
-from flapopt.models import build_model
+from flapopt.config import load_device_with_overrides
+from flapopt.device import Device
+from flapopt.models import Model, build_model
 from flapopt.results import ResultWriter
 from problems.settings import (
     DriveSetting,
@@ -36,10 +39,23 @@ class MeshSettings(BaseModel):
     scheme: Literal["legendre", "radau"] = "legendre"
 
 
+class Variant(BaseModel):
+    """A what-if of the study's device: config values replaced by dotted path (with units,
+    as in the device file; a value may be a whole mapping) and, optionally, another
+    transmission model. The study sweeps it with the same drives and reports its lift
+    peak next to the device's own."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    description: str = ""
+    device: dict[str, Any] = {}
+    transmission: Literal["nonlinear", "linear"] | None = None
+
+
 class Settings(ModelOptions):
     """`continuation: arclength` follows folds (points are where the continuation
     stepped, at most one grid spacing apart in frequency); `natural` solves exactly at
-    the grid frequencies, each warm-started from the last converged point."""
+    the grid frequencies, each warm-started from the last converged point. `variants`
+    name what-ifs of the device (see `Variant`)."""
 
     drives: Annotated[list[DriveSetting], Field(min_length=1)]
     frequency: FrequencyRange
@@ -48,6 +64,7 @@ class Settings(ModelOptions):
     floquet: Literal["collocation", "variational"] = "collocation"
     tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
     trace_frequency: Frequency | None = None
+    variants: dict[str, Variant] = {}
 
     @field_validator("trace_frequency")
     @classmethod
@@ -58,8 +75,17 @@ class Settings(ModelOptions):
         return f
 
 
-def check(settings: Settings, device, source: str) -> None:
+def check(settings: Settings, device: Device, source: str, device_path: Path) -> None:
     check_drives(settings.drives, device, source)
+    for name, variant_device in variant_devices(settings, device_path, source).items():
+        check_drives(settings.drives, variant_device, f"{source}: settings.variants.{name}")
+
+
+def variant_devices(settings: Settings, device_path: Path, source: str) -> dict[str, Device]:
+    """The validated device of each variant; errors name the variant's field."""
+    return {name: Device.from_config(load_device_with_overrides(
+                device_path, variant.device, f"{source}: settings.variants.{name}.device"))
+            for name, variant in settings.variants.items()}
 
 
 class OrbitEvaluator:
@@ -129,10 +155,22 @@ def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> P
     return solver.solve(drive, nearest.p, guess)
 
 
-def run(study, destination: Path) -> dict:
-    s = study.settings
-    device = study.device
-    model = build_model(device, s.environment, s.transmission, s.d31_model)
+@dataclass
+class Sweep:
+    """The orbits of every drive of a study over its frequency range, for one device."""
+
+    model: Model
+    solver: PeriodicOrbitSolver
+    evaluator: OrbitEvaluator
+    points: list[dict]
+    folds: list[dict]
+    traces: dict[tuple[float, float], PeriodicOrbit]
+
+
+def sweep_device(device: Device, s: Settings, transmission: str) -> Sweep:
+    """Sweep every drive of the settings over frequency for one device, printing a line
+    per drive; orbits at the trace frequency are kept."""
+    model = build_model(device, s.environment, transmission, s.d31_model)
     p = model.parameter_vector(device.parameters)
     rest = rest_guess(model, device.parameters)
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
@@ -143,8 +181,7 @@ def run(study, destination: Path) -> dict:
     points, folds, traces = [], [], {}
     for drive in s.drives:
         branch = sweep_drive(solver, s, drive, p, rest)
-        drive_points = [evaluator.point(o) for o in branch.orbits]
-        points += drive_points
+        points += [evaluator.point(o) for o in branch.orbits]
         folds += [{"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac, "frequency_hz": f}
                   for f in branch.folds_hz]
         failed = sum(not o.converged for o in branch.orbits)
@@ -154,16 +191,69 @@ def run(study, destination: Path) -> dict:
               flush=True)
         if s.trace_frequency is not None and any(o.converged for o in branch.orbits):
             traces[(drive.dc, drive.ac)] = orbit_at(solver, branch, s.trace_frequency)
+    return Sweep(model, solver, evaluator, points, folds, traces)
+
+
+def lift_peak(points: list[dict], weight: float) -> dict:
+    """Headline numbers of a sweep with lift: the highest mean lift over all drives, its
+    frequency and drive, the flap resonance of that drive (frequency of its largest flap
+    peak-to-peak) and the lift-to-weight ratio there. Empty without lift."""
+    good = [pt for pt in points if pt["converged"] and pt.get("mean_lift_uN") is not None]
+    if not good:
+        return {}
+    best = max(good, key=lambda pt: pt["mean_lift_uN"])
+    same_drive = [pt for pt in good if (pt["voltage_dc_V"], pt["voltage_ac_V"])
+                  == (best["voltage_dc_V"], best["voltage_ac_V"])]
+    resonance = max(same_drive, key=lambda pt: pt["phi_pp_deg"])
+    return {"peak_mean_lift_uN": best["mean_lift_uN"],
+            "peak_frequency_hz": best["frequency_hz"],
+            "flap_resonance_hz": resonance["frequency_hz"],
+            "flap_pp_at_resonance_deg": resonance["phi_pp_deg"],
+            "weight_uN": weight * 1e6,
+            "lift_to_weight": best["mean_lift_uN"] * 1e-6 / weight,
+            "peak_drive": {"voltage_dc_V": best["voltage_dc_V"],
+                           "voltage_ac_V": best["voltage_ac_V"]},
+            "at_peak": {k: best[k] for k in ("phi_pp_deg", "psi_pp_deg", "phase_deg",
+                                            "peak_lift_uN", "mean_input_power_uW")}}
+
+
+def _peak_line(label: str, peak: dict) -> str:
+    drive = peak["peak_drive"]
+    return (f"{label}: peak mean lift {peak['peak_mean_lift_uN']:.4g} uN at "
+            f"{peak['peak_frequency_hz']:.2f} Hz ({drive['voltage_dc_V']:g} VDC / "
+            f"{drive['voltage_ac_V']:g} VAC), flap resonance {peak['flap_resonance_hz']:.2f} Hz,"
+            f" lift/weight {peak['lift_to_weight']:.3f}")
+
+
+def run(study, destination: Path) -> dict:
+    s = study.settings
+    device = study.device
+    base = sweep_device(device, s, s.transmission)
+    model, points, folds, traces = base.model, base.points, base.folds, base.traces
+    variants = {}
+    for name, device_variant in variant_devices(s, study.device_path, str(study.path)).items():
+        variant = s.variants[name]
+        transmission = variant.transmission or s.transmission
+        print(f"  variant {name}: {variant.description}", flush=True)
+        swept = sweep_device(device_variant, s, transmission)
+        variants[name] = {"description": variant.description, "device": variant.device,
+                          "transmission": transmission, "points": swept.points,
+                          **lift_peak(swept.points, device_variant.derived()["weight"])}
 
     summary = {
         "study": study.name, "device": device.config.name, "problem": "periodic",
         "model": model.name, "continuation": s.continuation,
-        "mesh": {"intervals": mesh.intervals, "degree": mesh.degree, "scheme": mesh.scheme},
+        "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
+                 "scheme": s.mesh.scheme},
         "phase_convention": "angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign); "
                             "positive when pitch lags flap",
+        **lift_peak(points, device.derived()["weight"]),
         "points": points, "folds": folds,
-        "traces": [evaluator.point(o) for o in traces.values()],
+        "traces": [base.evaluator.point(o) for o in traces.values()],
     }
+    if variants:
+        summary["variants"] = {name: {k: v for k, v in entry.items() if k != "points"}
+                               for name, entry in variants.items()}
     with ResultWriter(destination, study.resolved()) as out:
         out.write_summary(summary)
         columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
@@ -181,11 +271,22 @@ def run(study, destination: Path) -> dict:
             fig = _trace_figure(study, model, traces)
             out.save_figure("trace.png", fig)
             plots.close(fig)
+        if variants:
+            rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
+                     pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]
+                    for name, entry in (("device", {"points": points}), *variants.items())
+                    for pt in entry["points"]]
+            out.write_csv("variants.csv", ["variant", "voltage_dc_V", "voltage_ac_V",
+                                           "frequency_hz", "phi_pp_deg", "psi_pp_deg",
+                                           "mean_lift_uN"], rows)
+            fig = _variants_figure(study, summary, points, variants)
+            out.save_figure("variants.png", fig)
+            plots.close(fig)
     return summary
 
 
 def headline(summary: dict) -> list[str]:
-    """Lines for the terminal: the peak mean lift of each drive."""
+    """Lines for the terminal: the peak mean lift of each drive, and of each variant."""
     lines = []
     by_drive: dict[tuple, list[dict]] = {}
     for pt in summary["points"]:
@@ -202,6 +303,11 @@ def headline(summary: dict) -> list[str]:
             if lift is not None else ""
         lines.append(f"{dc:g} VDC / {ac:g} VAC: largest flap {widest['phi_pp_deg']:.1f} deg "
                      f"p-p at {widest['frequency_hz']:.2f} Hz{lift_text}")
+    if "peak_mean_lift_uN" in summary:
+        lines.append(_peak_line("device", summary))
+    for name, variant in summary.get("variants", {}).items():
+        lines.append(_peak_line(f"variant {name}", variant) if "peak_mean_lift_uN" in variant
+                     else f"variant {name}: no converged orbit with lift")
     return lines
 
 
@@ -271,4 +377,28 @@ def _trace_figure(study, model, traces: dict):
     axes[1].set_xlabel("time (ms)")
     frequency = next(iter(traces.values())).drive.frequency
     plots.finish(fig, f"{study.device.config.name}: one period at {frequency:g} Hz")
+    return fig
+
+
+def _variants_figure(study, summary: dict, points: list[dict], variants: dict):
+    """Mean lift against frequency at the device's peak drive, the device and each
+    variant."""
+    drive = summary.get("peak_drive") or {"voltage_dc_V": points[0]["voltage_dc_V"],
+                                          "voltage_ac_V": points[0]["voltage_ac_V"]}
+    key = (drive["voltage_dc_V"], drive["voltage_ac_V"])
+    fig, axes = plots.figure(2, height=2.6)
+    colors = plots.cycle()
+    for name, pts in (("device", points), *((n, v["points"]) for n, v in variants.items())):
+        group = _drive_groups(pts).get(key, [])
+        if not group:
+            continue
+        color = next(colors)
+        f = [pt["frequency_hz"] for pt in group]
+        axes[0].plot(f, [pt["phi_pp_deg"] / 2 for pt in group], color=color, label=name)
+        axes[1].plot(f, [pt["mean_lift_uN"] for pt in group], color=color, label=name)
+    axes[0].set_ylabel("flap, p-p/2 (deg)")
+    axes[1].set_ylabel("mean lift (uN)")
+    axes[1].set_xlabel("frequency (Hz)")
+    plots.finish(fig, f"{study.device.config.name}: variants at {key[0]:g} VDC / "
+                      f"{key[1]:g} VAC")
     return fig

@@ -35,7 +35,7 @@ class Settings(ModelOptions):
     integrator_tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
 
 
-def check(settings: Settings, device, source: str) -> None:
+def check(settings: Settings, device, source: str, device_path) -> None:
     check_drives(settings.drives, device, source)
 
 

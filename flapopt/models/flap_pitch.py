@@ -9,7 +9,8 @@ U (4.12) = 1/2 k_O (phi - phi_0)^2 + 1/2 sum_{A,B} k_i (theta_i(phi) - theta_i0)
   with the actuator and the flexures unstrained at the operating angle phi_0
   (x_ref = x_eq, Sec. 4.2.1). With transmission 'linear' the mechanism part is replaced
   by 1/2 k_phi (phi - phi_0)^2, k_phi = d^2U/dphi^2 at phi_0 = (1/a^2) d^2U/dx^2 (4.16), and
-  x(phi) by x_eq + (phi - phi_0)/a (4.11).
+  x(phi) by x_eq + (phi - phi_0)/a (4.11); k_phi and a may instead be taken at another
+  angle (transmission.linearisation_angle, see `linearised_transmission`).
 T (4.14-4.15) = 1/2 q'^T J q' + 1/2 m_eq (dx/dphi phi')^2, J with the added inertias in air.
   The reflected actuator mass is small (Sec. 4.2.2) but kept: it comes from the energies.
 dW (4.13) = (G_act V dx/dphi - F_N r_cp,x cos(psi) cos(phi) - c_phi phi') dphi
@@ -44,18 +45,17 @@ from flapopt.models.common import (
 from flapopt.models.lagrangian import Model, lagrangian_model
 
 
-def mechanism_potential(D: dict, P: dict, phi: ca.SX) -> tuple[ca.SX, ca.SX, dict]:
+def mechanism_potential(D: dict, phi: ca.SX, phi_ref: ca.SX, x_ref: ca.SX
+                        ) -> tuple[ca.SX, ca.SX, dict]:
     """Strain energy of actuator and slider-rocker as a function of phi, the actuator
-    position x(phi) and the hinge deflections, for a rigid coupler and the operating
-    reference state."""
+    position x(phi) and the hinge deflections, for a rigid coupler with the actuator and
+    the flexures unstrained at flap angle phi_ref and actuator position x_ref."""
     r1_0, r2, r3, r4 = (D[f"transmission.{k}"] for k in ("r1_0", "r2", "r3", "r4"))
-    phi0 = P["transmission.initial_flap_angle"]
-    x_eq = D["transmission.x_eq"]
     x = sr.actuator_position(phi, r1_0, r2, r3, r4)
     theta_A, theta_B = sr.hinge_angles(phi, x, r1_0, r2, r4)
-    theta_A0, theta_B0 = sr.hinge_angles(phi0, x_eq, r1_0, r2, r4)
+    theta_A0, theta_B0 = sr.hinge_angles(phi_ref, x_ref, r1_0, r2, r4)
     deflections = {
-        "flexure_O_angle": phi - phi0,
+        "flexure_O_angle": phi - phi_ref,
         "flexure_A_angle": theta_A - theta_A0,
         "flexure_B_angle": theta_B - theta_B0,
     }
@@ -63,9 +63,22 @@ def mechanism_potential(D: dict, P: dict, phi: ca.SX) -> tuple[ca.SX, ca.SX, dic
         D["flexure.O.stiffness"] * deflections["flexure_O_angle"] ** 2
         + D["flexure.A.stiffness"] * deflections["flexure_A_angle"] ** 2
         + D["flexure.B.stiffness"] * deflections["flexure_B_angle"] ** 2
-        + D["actuator.stiffness"] * (x - x_eq) ** 2
+        + D["actuator.stiffness"] * (x - x_ref) ** 2
     )
     return energy, x, deflections
+
+
+def linearised_transmission(D: dict, P: dict) -> tuple[ca.SX, ca.SX]:
+    """Flap stiffness k_phi = d^2U/dphi^2 (4.16) and amplification a (4.11) at the
+    linearisation angle (transmission.linearisation_angle, by default phi_0), with the
+    mechanism unstrained there."""
+    r1_0, r2, r3, r4 = (D[f"transmission.{k}"] for k in ("r1_0", "r2", "r3", "r4"))
+    phi_lin = P.get("transmission.linearisation_angle", P["transmission.initial_flap_angle"])
+    x_lin = sr.actuator_position(phi_lin, r1_0, r2, r3, r4)
+    phi_s = ca.SX.sym("phi_s")
+    energy, _, _ = mechanism_potential(D, phi_s, phi_lin, x_lin)
+    stiffness = ca.substitute(ca.hessian(energy, phi_s)[0], phi_s, phi_lin)
+    return stiffness, sr.amplification(phi_lin, x_lin, r1_0, r2, r4)
 
 
 def build(
@@ -85,13 +98,12 @@ def build(
     phid, psid = qd[0], qd[1]
     phi0 = P["transmission.initial_flap_angle"]
 
-    mech_energy, x_of_phi, deflections = mechanism_potential(D, P, phi)
+    mech_energy, x_of_phi, deflections = mechanism_potential(
+        D, phi, phi0, D["transmission.x_eq"])
     if transmission == "linear":
-        phi_s = ca.SX.sym("phi_s")
-        energy_s, _, _ = mechanism_potential(D, P, phi_s)
-        flap_stiffness = ca.substitute(ca.hessian(energy_s, phi_s)[0], phi_s, phi0)
+        flap_stiffness, amplification = linearised_transmission(D, P)
         mech_energy = 0.5 * flap_stiffness * (phi - phi0) ** 2
-        x_of_phi = D["transmission.x_eq"] + (phi - phi0) / D["transmission.amplification"]
+        x_of_phi = D["transmission.x_eq"] + (phi - phi0) / amplification
     dx_dphi = ca.jacobian(x_of_phi, phi)
     potential = mech_energy + 0.5 * D["wing.hinge_stiffness"] * psi**2
 
