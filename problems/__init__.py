@@ -7,6 +7,7 @@ for checks that need the device."""
 
 from __future__ import annotations
 
-from problems import freqresp, periodic, simulate
+from problems import freqresp, optimize, periodic, simulate
 
-KINDS = {"freqresp": freqresp, "periodic": periodic, "simulate": simulate}
+KINDS = {"freqresp": freqresp, "periodic": periodic, "simulate": simulate,
+         "optimize": optimize}

@@ -14,7 +14,7 @@ from tqdm import tqdm
 
 from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.continuation import ArclengthContinuation, Branch, natural_sweep
+from flapopt.analysis.continuation import Branch, frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.analysis.simulation import PeriodIntegrator
@@ -120,11 +120,10 @@ class OrbitEvaluator:
                 "closure_error": self.integrator.closure_error(orbit), **status}
 
 
-def sweep_drive(solver: PeriodicOrbitSolver, settings: Settings, drive: DriveSetting,
-                p: np.ndarray, rest: np.ndarray) -> Branch:
-    """One drive's branch of orbits over the frequency range, with a progress bar."""
-    fr = settings.frequency
-    label = f"{drive.dc:g} VDC / {drive.ac:g} VAC"
+def sweep_drive(solver: PeriodicOrbitSolver, fr: FrequencyRange, continuation: str,
+                dc: float, ac: float, p: np.ndarray, rest: np.ndarray) -> Branch:
+    """One drive's branch of orbits over a frequency range, with a progress bar."""
+    label = f"{dc:g} VDC / {ac:g} VAC"
     with tqdm(total=round(fr.stop - fr.start, 6), unit="Hz", desc=label, leave=False,
               bar_format="{desc}: {bar} {n:.1f}/{total:.1f} Hz [{elapsed}]") as bar:
         reached = [fr.start]
@@ -133,16 +132,8 @@ def sweep_drive(solver: PeriodicOrbitSolver, settings: Settings, drive: DriveSet
             reached.append(min(max(reached[-1], orbit.drive.frequency), fr.stop))
             bar.update(reached[-1] - reached[-2])
 
-        if settings.continuation == "natural":
-            frequencies = np.linspace(fr.start, fr.stop, fr.points)
-            return natural_sweep(solver, frequencies, drive.dc, drive.ac, p, rest, progress)
-        start = solver.solve_from_rest(Drive(fr.start, drive.dc, drive.ac), p, rest)
-        if not start.converged:
-            return Branch(orbits=[start])
-        spacing = (fr.stop - fr.start) / (fr.points - 1)
-        continuation = ArclengthContinuation(solver, reference_frequency=spacing)
-        return continuation.sweep(start, fr.stop, step=0.5, max_step=1.0, min_step=1e-3,
-                                  progress=progress)
+        return frequency_branch(solver, fr.start, fr.stop, fr.points, dc, ac, p, rest,
+                                continuation, progress)
 
 
 def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> PeriodicOrbit:
@@ -180,7 +171,7 @@ def sweep_device(device: Device, s: Settings, transmission: str) -> Sweep:
     evaluator = OrbitEvaluator(solver, s.floquet)
     points, folds, traces = [], [], {}
     for drive in s.drives:
-        branch = sweep_drive(solver, s, drive, p, rest)
+        branch = sweep_drive(solver, s.frequency, s.continuation, drive.dc, drive.ac, p, rest)
         points += [evaluator.point(o) for o in branch.orbits]
         folds += [{"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac, "frequency_hz": f}
                   for f in branch.folds_hz]

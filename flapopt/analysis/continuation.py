@@ -177,3 +177,21 @@ class ArclengthContinuation:
                     branch.orbits[-1] = last
                 break
         return branch
+
+
+def frequency_branch(solver: PeriodicOrbitSolver, start: float, stop: float, points: int,
+                     dc: float, ac: float, p: np.ndarray, rest: np.ndarray,
+                     method: str = "arclength", progress: Progress | None = None) -> Branch:
+    """Orbits from `start` to `stop` Hz for one drive: natural continuation at `points`
+    equally spaced frequencies, or pseudo-arclength continuation from the orbit at `start`
+    with steps of at most one grid spacing."""
+    if method == "natural":
+        return natural_sweep(solver, np.linspace(start, stop, points), dc, ac, p, rest,
+                             progress)
+    first = solver.solve_from_rest(Drive(start, dc, ac), p, rest)
+    if not first.converged:
+        return Branch(orbits=[first])
+    continuation = ArclengthContinuation(solver, reference_frequency=(stop - start)
+                                         / (points - 1))
+    return continuation.sweep(first, stop, step=0.5, max_step=1.0, min_step=1e-3,
+                              progress=progress)

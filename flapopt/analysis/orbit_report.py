@@ -33,6 +33,7 @@ OUTPUT_UNITS: dict[str, tuple[str, float]] = {
     "normal_force": ("uN", 1e6),
     "lift": ("uN", 1e6),
     "input_power": ("uW", 1e6),
+    "actuator_force": ("mN", 1e3),
 }
 
 

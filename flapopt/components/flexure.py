@@ -63,3 +63,13 @@ def critical_buckling_load(
     F_crit = pi^2 E_f w_f t_f^3 / (48 L_f^2)
     """
     return 3.141592653589793**2 * youngs_modulus * width * thickness**3 / (48 * length**2)
+
+
+#: End conditions of a flexure under axial load and their critical loads relative to the
+#: fixed-free column of (3.2): F_crit ~ 1 / (K L)^2 with K = 2 (fixed-free), 1 (pinned-
+#: pinned), 0.5 (fixed-fixed).
+BUCKLING_END_CONDITIONS: dict[str, float] = {
+    "fixed-free": 1.0,
+    "pinned-pinned": 4.0,
+    "fixed-fixed": 16.0,
+}

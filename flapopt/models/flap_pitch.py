@@ -118,7 +118,8 @@ def build(
     kinetic = 0.5 * (J_phi * phid**2 + 2 * J_phipsi * phid * psid + J_psi * psid**2)
     kinetic = kinetic + 0.5 * D["actuator.equivalent_mass"] * (dx_dphi * phid) ** 2
 
-    drive_torque = actuator_force(cfg, P, D, V, d31_model) * dx_dphi
+    piezo_force = actuator_force(cfg, P, D, V, d31_model)
+    drive_torque = piezo_force * dx_dphi
     Q_phi = drive_torque
     Q_phi = Q_phi - damping(P, "flap", environment) * phid
     Q_psi = -damping(P, "pitch", environment) * psid
@@ -138,6 +139,10 @@ def build(
         "normal_force": normal,
         "lift": lift,
         "input_power": drive_torque * phid,
+        # force of the bimorph tip on the slider, positive away from O (negative:
+        # the coupler is in compression)
+        "actuator_force": piezo_force
+        - D["actuator.stiffness"] * (x_of_phi - D["transmission.x_eq"]),
     }
     return lagrangian_model(
         name=f"{cfg.name} flap-pitch ({environment}, {transmission} transmission)",

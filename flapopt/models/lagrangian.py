@@ -37,6 +37,7 @@ class Model:
         state_derivative: [q', q''](state = [q, q'], V, p), for integrators.
         outputs: named scalar outputs y(q, q', V, p) (e.g. 'x', 'theta_A', 'lift').
         derived_parameters: c(p), the derived quantities (stiffnesses, inertias, ...).
+        derived_names: their names (`device.derive` keys), in the order of c.
         state_derivative_c, outputs_c: the same as state_derivative and outputs with c
             supplied as a last input, so that c(p) can be evaluated once for many states.
     """
@@ -55,6 +56,7 @@ class Model:
     output_names: tuple[str, ...]
     outputs: ca.Function
     derived_parameters: ca.Function
+    derived_names: tuple[str, ...]
     state_derivative_c: ca.Function
     outputs_c: ca.Function
     symbols: dict = field(repr=False, default_factory=dict)
@@ -118,6 +120,7 @@ def lagrangian_model(
         output_names=tuple(outputs),
         outputs=function("y", args, names, y, "y"),
         derived_parameters=ca.Function("c", [p], [c_of_p], ["p"], ["c"]),
+        derived_names=tuple(parameters.D),
         state_derivative_c=ca.Function("f_c", [state, voltage, p, c],
                                        [ca.vertcat(qd, qdd)], ["s", "V", "p", "c"], ["sd"]),
         outputs_c=ca.Function("y_c", [*args, p, c], [y], [*names, "p", "c"], ["y"]),

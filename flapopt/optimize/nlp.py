@@ -1,0 +1,335 @@
+"""The simultaneous design NLP: design variables and the periodic orbit in one program.
+
+Decision vector x = [u, w, phi_hi, phi_lo]:
+  u       the design variables, scaled (`design.DesignVariable`);
+  w       the collocation unknowns of the orbit, scaled as in `analysis.periodic`;
+  phi_hi, phi_lo  bounds on the flap angle over the orbit (exact peak-to-peak bound).
+The parameter vector p of the model is the base design with the design variables put in
+place, p(u); every derived quantity (stiffnesses, inertias, added mass, amplification,
+weight) follows from p(u) through the model's derived-parameter Function, so IPOPT gets
+exact first and second derivatives by automatic differentiation.
+
+Constraints (each a named group, so active ones can be reported with their multipliers):
+  orbit            collocation and periodicity equations = 0 (scaled residual);
+  <hinge>_bending  SF_y |theta| / theta_max (3.1) <= 1 at every mesh point;
+  buckling_<H>     SF_b (compressive actuator force) / F_crit (3.2, times the end-condition
+                   factor) <= 1 at every mesh point, for the coupler hinges;
+  assembly         condition (4.1): assembly margin >= 0;
+  voltage          (|V_DC| + V_AC) / rated voltage <= 1;
+  flap_pp          phi_lo <= phi <= phi_hi, phi_hi - phi_lo <= bound;
+  pitch            |psi| <= bound;
+  min_lift, min_lift_to_weight   optional floors.
+The objective (maximised) is mean lift over weight, mean lift, or mean lift per mean input
+power; IPOPT minimises its negative divided by its value at the start, so it sees O(1).
+Mean values use the collocation quadrature; bounds hold at the mesh points.
+
+The NLP is built once per model, mesh, variable set and limits; the base parameters, the
+fixed drive settings and the objective scale are NLP parameters, so multi-start and
+re-solves reuse it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Literal
+
+import casadi as ca
+import numpy as np
+
+from flapopt.analysis.collocation import CollocationMesh
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, state_scale
+from flapopt.components.flexure import BUCKLING_END_CONDITIONS
+from flapopt.models import Model
+from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
+
+Objective = Literal["lift_per_weight", "lift", "lift_per_power"]
+ASSEMBLY_SCALE = 1e-3   # m: the assembly margin is compared in millimetres
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Strength, validity and performance limits of a design (SI, radians).
+
+    `buckling_safety_factor` None leaves buckling out; the critical load is (3.2) for a
+    fixed-free flexure times the factor of `buckling_end_condition`."""
+
+    yield_safety_factor: float = 1.0
+    buckling_safety_factor: float | None = 1.0
+    buckling_end_condition: str = "fixed-free"
+    buckling_hinges: tuple[str, ...] = ("A", "B")
+    rated_voltage: float | None = None
+    max_flap_pp: float | None = None
+    max_pitch: float | None = None
+    min_mean_lift: float | None = None
+    min_lift_to_weight: float | None = None
+
+
+@dataclass(frozen=True)
+class ConstraintGroup:
+    """Rows of g belonging to one named constraint, with their bounds."""
+
+    name: str
+    start: int
+    stop: int
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return self.stop - self.start
+
+
+@dataclass
+class DesignSolution:
+    """The result of one NLP solve, in SI."""
+
+    values: dict[str, float]
+    p: np.ndarray
+    drive: Drive
+    z: np.ndarray = field(repr=False)
+    objective: float
+    mean_lift: float
+    weight: float
+    mean_input_power: float
+    status: str
+    success: bool
+    iterations: int
+    wall_time_s: float
+    active_constraints: list[dict]
+    x: np.ndarray = field(repr=False)
+
+
+class DesignProblem:
+    """The simultaneous NLP of one model, mesh, set of design variables and limits.
+
+    Args:
+        model: the device model (its outputs must include 'lift' unless the objective is
+            evaluated otherwise; 'phi', 'psi', '<hinge>_bending_ratio', 'actuator_force'
+            and 'input_power' are used when present).
+        variables: the design variables (device parameters by name, or drive settings).
+        objective: what to maximise.
+        limits: the constraints' settings.
+        mesh: collocation mesh of the orbit.
+        solver: an orbit solver of the same model and mesh to reuse (its residual).
+        ipopt: extra IPOPT options.
+    """
+
+    def __init__(self, model: Model, variables: list[DesignVariable],
+                 objective: Objective = "lift_per_weight", limits: Limits | None = None,
+                 mesh: CollocationMesh | None = None,
+                 solver: PeriodicOrbitSolver | None = None, ipopt: dict | None = None):
+        self.model = model
+        self.variables = list(variables)
+        self.objective_name = objective
+        self.limits = limits = limits or Limits()
+        self.solver = solver or PeriodicOrbitSolver(model, mesh)
+        self.mesh = mesh = self.solver.mesh
+        names = model.parameter_names
+        for v in self.variables:
+            if not v.is_drive and v.name not in names:
+                raise ValueError(f"{v.name}: not a parameter of the model")
+        n, size = model.n, mesh.size
+        n_design, n_orbit = len(self.variables), self.solver.size
+        u = ca.MX.sym("u", n_design)
+        w = ca.MX.sym("w", n_orbit)
+        phi_hi, phi_lo = ca.MX.sym("phi_hi"), ca.MX.sym("phi_lo")
+        base_p = ca.MX.sym("p_base", len(names))
+        base_drive = ca.MX.sym("drive_base", 3)
+        objective_scale = ca.MX.sym("objective_scale")
+
+        p, drive = base_p, base_drive
+        for k, v in enumerate(self.variables):
+            value = v.from_nlp(u[k])
+            if v.is_drive:
+                i = DRIVE_VARIABLES.index(v.name)
+                drive = drive + ca.DM(np.eye(3)[:, i]) * (value - base_drive[i])
+            else:
+                i = names.index(v.name)
+                p = p + ca.DM(np.eye(len(names))[:, i]) * (value - base_p[i])
+        frequency, dc, ac = drive[0], drive[1], drive[2]
+        derived = model.derived_parameters(p)
+        self._derived_index = {name: i for i, name in enumerate(model.derived_names)}
+
+        Z = ca.reshape(w, 2 * n, size)
+        s = state_scale(model)
+        q = ca.mtimes(ca.DM(np.diag(s[:n])), Z[:n, :])
+        qd = ca.mtimes(ca.DM(np.diag(s[n:])), Z[n:, :]) * frequency
+        voltage = dc + ac * ca.sin(2 * np.pi * ca.DM(mesh.times).T)
+        Y = model.outputs_c.map(size)(q, qd, voltage, p, derived)
+        out = {name: Y[i, :] for i, name in enumerate(model.output_names)}
+        quadrature = mesh.collocation_columns.tolist()
+        weights = ca.DM(mesh.weights)
+
+        def mean(name: str) -> ca.MX:
+            return ca.mtimes(out[name][quadrature], weights)
+
+        mean_lift = mean("lift") if "lift" in out else ca.MX(0)
+        mean_power = mean("input_power") if "input_power" in out else ca.MX(1)
+        weight = self._derived(derived, "weight", ca.MX(1))
+        objective_value = {"lift_per_weight": mean_lift / weight, "lift": mean_lift,
+                           "lift_per_power": mean_lift / mean_power}[objective]
+
+        groups: list[tuple[str, ca.MX, float | np.ndarray, float | np.ndarray]] = [
+            ("orbit", self.solver.residual(w, ca.vertcat(frequency, dc, ac, p)), 0.0, 0.0)]
+        for name in model.output_names:
+            if name.endswith("_bending_ratio"):
+                groups.append((name.removesuffix("_ratio"),
+                               limits.yield_safety_factor * out[name].T, -1.0, 1.0))
+        if limits.buckling_safety_factor is not None and "actuator_force" in out:
+            end_factor = BUCKLING_END_CONDITIONS[limits.buckling_end_condition]
+            for hinge in limits.buckling_hinges:
+                critical = self._derived(derived, f"flexure.{hinge}.buckling_load")
+                if critical is not None:
+                    compression = -out["actuator_force"].T * limits.buckling_safety_factor
+                    groups.append((f"buckling_{hinge}", compression / (critical * end_factor),
+                                   -np.inf, 1.0))
+        margin = self._derived(derived, "transmission.assembly_margin")
+        if margin is not None:
+            groups.append(("assembly", margin / ASSEMBLY_SCALE, 0.0, np.inf))
+        if limits.rated_voltage is not None:
+            groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / limits.rated_voltage,
+                           -np.inf, 1.0))
+        if limits.max_flap_pp is not None:
+            phi = q[0, :].T
+            groups.append(("flap_pp", ca.vertcat(phi - phi_hi, phi_lo - phi,
+                                                 (phi_hi - phi_lo) / limits.max_flap_pp),
+                           np.r_[np.full(2 * size, -np.inf), -np.inf],
+                           np.r_[np.zeros(2 * size), 1.0]))
+        if limits.max_pitch is not None and "psi" in model.coordinates:
+            psi = q[model.coordinates.index("psi"), :].T
+            groups.append(("pitch", psi / limits.max_pitch, -1.0, 1.0))
+        if limits.min_mean_lift is not None:
+            groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
+        if limits.min_lift_to_weight is not None:
+            groups.append(("min_lift_to_weight", mean_lift / weight
+                           / limits.min_lift_to_weight, 1.0, np.inf))
+
+        self.groups: list[ConstraintGroup] = []
+        rows = 0
+        for name, expression, lower, upper in groups:
+            count = expression.shape[0]
+            self.groups.append(ConstraintGroup(
+                name, rows, rows + count, np.broadcast_to(lower, count).astype(float),
+                np.broadcast_to(upper, count).astype(float)))
+            rows += count
+        g = ca.vertcat(*(expression for _, expression, _, _ in groups))
+        x = ca.vertcat(u, w, phi_hi, phi_lo)
+        parameters = ca.vertcat(base_p, base_drive, objective_scale)
+        self.n_design, self.n_orbit = n_design, n_orbit
+        self.evaluate = ca.Function(
+            "design_evaluate", [x, parameters],
+            [objective_value, mean_lift, weight, mean_power, p, drive, g],
+            ["x", "parameters"],
+            ["objective", "mean_lift", "weight", "mean_power", "p", "drive", "g"])
+        options = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
+                   "ipopt.tol": 1e-8,
+                   "ipopt.max_iter": 500, "ipopt.mu_strategy": "adaptive",
+                   "ipopt.linear_solver": "mumps", "expand": True, **(ipopt or {})}
+        self.nlp = ca.nlpsol("design", "ipopt",
+                             {"x": x, "p": parameters, "f": -objective_value / objective_scale,
+                              "g": g}, options)
+        self.lbg = np.concatenate([grp.lower for grp in self.groups])
+        self.ubg = np.concatenate([grp.upper for grp in self.groups])
+
+    def _derived(self, derived: ca.MX, name: str, default=None):
+        index = self._derived_index.get(name)
+        return default if index is None else derived[index]
+
+    # -- decision vectors -------------------------------------------------------------
+
+    def initial_x(self, values: dict[str, float], z: np.ndarray) -> np.ndarray:
+        """Decision vector from design values (SI) and an orbit's scaled unknowns."""
+        u = [v.to_nlp(values[v.name]) for v in self.variables]
+        phi = self.model.coordinate_scales[0] * z.reshape(-1, 2 * self.model.n)[:, 0]
+        return np.concatenate([u, z, [phi.max(), phi.min()]])
+
+    def parameters(self, p_base: np.ndarray, drive: Drive, objective_scale: float = 1.0
+                   ) -> np.ndarray:
+        return np.concatenate([p_base, [drive.frequency, drive.dc, drive.ac],
+                               [objective_scale]])
+
+    def values_of(self, x: np.ndarray) -> dict[str, float]:
+        return {v.name: float(v.from_nlp(float(x[k]))) for k, v in enumerate(self.variables)}
+
+    def objective_at(self, x: np.ndarray, p_base: np.ndarray, drive: Drive) -> float:
+        return float(self.evaluate(x, self.parameters(p_base, drive))[0])
+
+    def violations(self, x: np.ndarray, p_base: np.ndarray, drive: Drive,
+                   tolerance: float = 1e-6) -> list[dict]:
+        """Inequality constraints violated at x (e.g. by the initial design): the largest
+        excess of each group over its bound, in the group's dimensionless ratio."""
+        g = np.asarray(self.evaluate(x, self.parameters(p_base, drive))[6]).ravel()
+        found = []
+        for grp in self.groups:
+            if grp.name == "orbit":
+                continue
+            values = g[grp.start:grp.stop]
+            excess = np.maximum(values - grp.upper, grp.lower - values)
+            if np.max(excess) > tolerance:
+                found.append({"constraint": grp.name, "excess": float(np.max(excess))})
+        return found
+
+    # -- solving ----------------------------------------------------------------------
+
+    def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive) -> DesignSolution:
+        """Solve from x0; `drive` gives the drive settings that are not design variables.
+        The objective is scaled by its magnitude at x0."""
+        scale = abs(self.objective_at(x0, p_base, drive)) or 1.0
+        parameters = self.parameters(p_base, drive, scale)
+        lbx = np.full(x0.size, -np.inf)
+        ubx = np.full(x0.size, np.inf)
+        for k, v in enumerate(self.variables):
+            lbx[k], ubx[k] = v.nlp_bounds
+        start = time.perf_counter()
+        result = self.nlp(x0=x0, p=parameters, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        wall = time.perf_counter() - start
+        stats = self.nlp.stats()
+        x = np.asarray(result["x"]).ravel()
+        objective, lift, weight, power, p, drive_values, g = (
+            np.asarray(v).ravel() for v in self.evaluate(x, parameters))
+        solved_drive = Drive(*(float(d) for d in drive_values))
+        return DesignSolution(
+            values=self.values_of(x), p=p, drive=solved_drive,
+            z=x[self.n_design:self.n_design + self.n_orbit],
+            objective=float(objective[0]), mean_lift=float(lift[0]), weight=float(weight[0]),
+            mean_input_power=float(power[0]), status=str(stats["return_status"]),
+            success=bool(stats["success"]), iterations=int(stats["iter_count"]),
+            wall_time_s=wall,
+            active_constraints=self._active(x, g, np.asarray(result["lam_g"]).ravel(),
+                                            np.asarray(result["lam_x"]).ravel(), scale),
+            x=x)
+
+    def _active(self, x: np.ndarray, g: np.ndarray, lam_g: np.ndarray, lam_x: np.ndarray,
+                scale: float, tolerance: float = 1e-5) -> list[dict]:
+        """Active inequality constraints and variable bounds with their multipliers.
+
+        `multiplier` is d(objective)/d(bound) in objective units per unit of the
+        constraint's (dimensionless) ratio; for a design-variable bound it is per SI unit
+        of the variable (`sensitivity_per_si`)."""
+        active = []
+        for grp in self.groups:
+            if grp.name == "orbit":
+                continue
+            values, lam = g[grp.start:grp.stop], lam_g[grp.start:grp.stop]
+            near = ((np.abs(values - grp.upper) <= tolerance)
+                    | (np.abs(values - grp.lower) <= tolerance))
+            if np.any(near):
+                index = int(np.argmax(np.abs(lam) * near))
+                active.append({
+                    "constraint": grp.name, "active_rows": int(near.sum()),
+                    "rows": grp.size, "value": float(values[index]),
+                    "side": "upper" if abs(values[index] - grp.upper[index]) <= tolerance
+                    else "lower",
+                    "multiplier": float(np.abs(lam[near]).max() * scale)})
+        for k, v in enumerate(self.variables):
+            lower, upper = v.nlp_bounds
+            at = "lower" if abs(x[k] - lower) <= tolerance else (
+                "upper" if abs(x[k] - upper) <= tolerance else None)
+            if at is not None:
+                value = float(v.from_nlp(float(x[k])))
+                multiplier = float(abs(lam_x[k]) * scale)
+                active.append({"constraint": f"{v.name} {at} bound", "value": value,
+                               "side": at, "multiplier": multiplier,
+                               "sensitivity_per_si": multiplier / v.si_per_nlp_unit(value)})
+        return active

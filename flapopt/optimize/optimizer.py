@@ -1,0 +1,138 @@
+"""A design optimisation run: start the NLP from a continuation sweep at the initial
+design, solve it (optionally from several random starts), and verify the optimum by
+re-solving its orbit alone and re-integrating it in time."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from flapopt.analysis.continuation import frequency_branch
+from flapopt.analysis.orbit_report import orbit_samples, report
+from flapopt.analysis.periodic import Drive, PeriodicOrbit
+from flapopt.analysis.simulation import PeriodIntegrator
+from flapopt.analysis.statics import rest_guess
+from flapopt.optimize.design import DRIVE_VARIABLES
+from flapopt.optimize.nlp import DesignProblem, DesignSolution
+
+#: limits of the verification: relative change of the mean lift when the orbit is
+#: re-solved alone, and closure error of the re-integrated orbit (scaled state)
+VERIFY_LIFT_CHANGE = 1e-6
+VERIFY_CLOSURE = 1e-5
+
+
+@dataclass(frozen=True)
+class Start:
+    """An NLP starting point: the design values, the orbit and its decision vector."""
+
+    values: dict[str, float]
+    orbit: PeriodicOrbit
+    x0: np.ndarray
+    objective: float
+    sweep: list[tuple[float, float]]   # (frequency, objective) of the initial sweep
+
+
+class DesignOptimizer:
+    """Runs a DesignProblem from a base device (parameter vector and drive)."""
+
+    def __init__(self, problem: DesignProblem, p_base: np.ndarray, drive: Drive):
+        self.problem = problem
+        self.solver = problem.solver
+        self.model = problem.model
+        self.p_base = np.asarray(p_base, dtype=float)
+        self.drive = drive
+        self.integrator = PeriodIntegrator(self.model)
+
+    # -- designs ----------------------------------------------------------------------
+
+    def parameters_of(self, values: dict[str, float]) -> np.ndarray:
+        p = self.p_base.copy()
+        for name, value in values.items():
+            if name not in DRIVE_VARIABLES:
+                p[self.model.parameter_names.index(name)] = value
+        return p
+
+    def drive_of(self, values: dict[str, float]) -> Drive:
+        return Drive(values.get("drive.frequency", self.drive.frequency),
+                     values.get("drive.dc", self.drive.dc), values.get("drive.ac", self.drive.ac))
+
+    def _rest(self, p: np.ndarray) -> np.ndarray:
+        return rest_guess(self.model, dict(zip(self.model.parameter_names, p, strict=True)))
+
+    # -- start ------------------------------------------------------------------------
+
+    def start(self, values: dict[str, float], window: tuple[float, float, int] | None
+              ) -> Start | None:
+        """The starting point at a design: with the frequency free, the best orbit of an
+        arclength sweep over `window` (start, stop, points); otherwise the orbit at the
+        design's frequency. None if no orbit converges."""
+        p, drive = self.parameters_of(values), self.drive_of(values)
+        rest = self._rest(p)
+        values = dict(values)
+        if "drive.frequency" in values and window is not None:
+            branch = frequency_branch(self.solver, window[0], window[1], window[2], drive.dc,
+                                      drive.ac, p, rest)
+            candidates = []
+            for orbit in branch.orbits:
+                if orbit.converged:
+                    trial = {**values, "drive.frequency": orbit.drive.frequency}
+                    x0 = self.problem.initial_x(trial, orbit.z)
+                    candidates.append((self.problem.objective_at(x0, self.p_base, self.drive),
+                                       orbit, x0, trial))
+            if not candidates:
+                return None
+            objective, orbit, x0, values = max(candidates, key=lambda c: c[0])
+            sweep = [(c[1].drive.frequency, c[0]) for c in candidates]
+            return Start(values, orbit, x0, objective, sweep)
+        orbit = self.solver.solve_from_rest(drive, p, rest)
+        if not orbit.converged:
+            return None
+        x0 = self.problem.initial_x(values, orbit.z)
+        return Start(values, orbit, x0, self.problem.objective_at(x0, self.p_base, self.drive),
+                     [])
+
+    def solve(self, start: Start) -> DesignSolution:
+        return self.problem.solve(start.x0, self.p_base, self.drive)
+
+    def multistart(self, starts: int, seed: int, window: tuple[float, float, int] | None,
+                   progress: Callable[[], None] | None = None
+                   ) -> list[tuple[dict[str, float], DesignSolution | None]]:
+        """Solves from random designs within the bounds (log-uniform for log variables)."""
+        rng = np.random.default_rng(seed)
+        runs = []
+        for _ in range(starts):
+            values = {}
+            for v in self.problem.variables:
+                lo, hi = v.nlp_bounds
+                values[v.name] = float(v.from_nlp(float(rng.uniform(lo, hi))))
+            start = self.start(values, window)
+            runs.append((values, None if start is None else self.solve(start)))
+            if progress:
+                progress()
+        return runs
+
+    # -- verification -----------------------------------------------------------------
+
+    def orbit_of(self, solution: DesignSolution) -> PeriodicOrbit:
+        """The optimal orbit re-solved on its own (Newton at the optimal design)."""
+        return self.solver.solve(solution.drive, solution.p, solution.z)
+
+    def verify(self, solution: DesignSolution) -> tuple[dict, PeriodicOrbit]:
+        """Re-solve the orbit alone and re-integrate it over one period (CVODES)."""
+        orbit = self.orbit_of(solution)
+        checks: dict = {"orbit_resolved": orbit.converged, "newton_steps": orbit.iterations,
+                        "newton_status": orbit.status}
+        if not orbit.converged:
+            return {**checks, "verified": False}, orbit
+        result = report(self.model, orbit.drive, orbit.p, *orbit_samples(orbit))
+        lift = result.get("mean_lift_uN", 0.0) * 1e-6
+        change = abs(lift - solution.mean_lift) / max(abs(solution.mean_lift), 1e-300)
+        closure = self.integrator.closure_error(orbit)
+        largest = float(np.max(np.abs(np.linalg.eigvals(self.solver.monodromy(orbit)))))
+        verified = (solution.success and change <= VERIFY_LIFT_CHANGE
+                    and closure <= VERIFY_CLOSURE and largest < 1.0)
+        return {**checks, "mean_lift_relative_change": change, "closure_error": closure,
+                "floquet_max_abs": largest, "stable": largest < 1.0,
+                "verified": bool(verified)}, orbit

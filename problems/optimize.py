@@ -1,0 +1,396 @@
+"""Design optimisation: maximise lift per weight (or lift, or lift per power) over named
+device parameters and drive settings, with the periodic orbit inside one NLP (IPOPT),
+under fabrication, strength, validity and voltage limits; verified at the optimum."""
+
+from __future__ import annotations
+
+import difflib
+import time
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+from tqdm import tqdm
+
+from flapopt import plots
+from flapopt.analysis.collocation import CollocationMesh
+from flapopt.analysis.orbit_report import orbit_samples, report, time_series
+from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
+from flapopt.analysis.statics import rest_guess
+from flapopt.config import ConfigError, quantity
+from flapopt.device import Device
+from flapopt.models import build_model
+from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
+from flapopt.optimize.nlp import DesignProblem, DesignSolution, Limits
+from flapopt.optimize.optimizer import DesignOptimizer
+from flapopt.optimize.processes import PROCESSES, thickness_limit
+from flapopt.results import ResultWriter
+from flapopt.units import UnitError, to_si
+from problems.periodic import MeshSettings, sweep_drive
+from problems.settings import DriveSetting, Frequency, FrequencyRange, ModelOptions, check_drives
+
+Angle = quantity("rad", "an angle", "60 deg", positive=True)
+Force = quantity("N", "a force", "100 uN", positive=True)
+Value = str | float
+
+_DRIVE_UNITS = {"drive.frequency": ("Hz", "Hz"), "drive.dc": ("V", "V"),
+                "drive.ac": ("V", "V")}
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class DesignSetting(_Strict):
+    """One design variable: a device parameter by config path, or drive.frequency /
+    drive.dc / drive.ac; values carry the parameter's unit. `initial` defaults to the
+    device's (or drive's) value, `scale` to the initial value's magnitude."""
+
+    path: str
+    lower: Value
+    upper: Value
+    initial: Value | None = None
+    scale: Value | None = None
+    transform: Literal["linear", "log"] = "linear"
+
+
+class BucklingSetting(_Strict):
+    """Buckling of the coupler hinges (3.2) under the compressive actuator force."""
+
+    safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    end_condition: Literal["fixed-free", "pinned-pinned", "fixed-fixed"] = "fixed-free"
+    hinges: list[Literal["O", "A", "B"]] = ["A", "B"]
+
+
+class LimitSettings(_Strict):
+    yield_safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    buckling: BucklingSetting | None = BucklingSetting()
+    max_flap_pp: Angle | None = None
+    max_pitch: Angle | None = None
+    min_mean_lift: Force | None = None
+    min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
+
+
+class MultistartSetting(_Strict):
+    starts: Annotated[int, Field(ge=0, le=1000)] = 0
+    seed: int = 0
+
+
+class Settings(ModelOptions):
+    """`drive` and `frequency` are the fixed drive, or the initial values of the drive
+    settings that are design variables. `start` is the frequency window of the sweep that
+    initialises the NLP (default: the frequency bounds); `compare` the window of the lift
+    against frequency of the initial and optimal designs (default: `start`)."""
+
+    drive: DriveSetting
+    frequency: Frequency
+    design: Annotated[list[DesignSetting], Field(min_length=1)]
+    objective: Literal["lift_per_weight", "lift", "lift_per_power"] = "lift_per_weight"
+    process: Literal[tuple(PROCESSES)] = "suex"  # type: ignore[valid-type]
+    limits: LimitSettings = LimitSettings()
+    mesh: MeshSettings = MeshSettings()
+    start: FrequencyRange | None = None
+    compare: FrequencyRange | None = None
+    multistart: MultistartSetting = MultistartSetting()
+    tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
+
+
+# -- validation against the device -----------------------------------------------------
+
+def _parse(value: Value, unit: str, field: str) -> float:
+    try:
+        return to_si(value, unit, f"a value in {unit}" if unit else "a number",
+                     f"1 {unit}".strip())
+    except UnitError as err:
+        raise ConfigError(f"{field}: {err}") from None
+
+
+def design_variables(settings: Settings, device: Device, source: str) -> list[DesignVariable]:
+    """The SI design variables of the settings, checked against the device and the
+    fabrication process; errors name the field."""
+    drive_values = {"drive.frequency": settings.frequency, "drive.dc": settings.drive.dc,
+                    "drive.ac": settings.drive.ac}
+    variables, seen = [], set()
+    for i, item in enumerate(settings.design):
+        field = f"{source}: settings.design.{i}"
+        if item.path in seen:
+            raise ConfigError(f"{field}.path: {item.path!r} appears twice")
+        seen.add(item.path)
+        if item.path in DRIVE_VARIABLES:
+            unit = _DRIVE_UNITS[item.path][0]
+            default = drive_values[item.path]
+        elif item.path in device.parameters:
+            unit = device.parameter_units[item.path][0]
+            default = device.parameters[item.path]
+        else:
+            close = difflib.get_close_matches(item.path, [*device.parameters, *DRIVE_VARIABLES])
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ConfigError(f"{field}.path: {item.path!r} is not a parameter of device "
+                              f"{device.config.name} nor a drive setting{hint}")
+        lower = _parse(item.lower, unit, f"{field}.lower")
+        upper = _parse(item.upper, unit, f"{field}.upper")
+        if not lower < upper:
+            raise ConfigError(f"{field}.upper: expected upper > lower "
+                              f"(got {item.lower} and {item.upper})")
+        initial = default if item.initial is None else _parse(item.initial, unit,
+                                                              f"{field}.initial")
+        if not lower <= initial <= upper:
+            raise ConfigError(f"{field}.initial: {initial:g} {unit} is outside "
+                              f"[{item.lower}, {item.upper}]")
+        if item.transform == "log" and lower <= 0:
+            raise ConfigError(f"{field}.lower: a log transform needs lower > 0")
+        limit = thickness_limit(settings.process, item.path)
+        if limit is not None:
+            for name, value in (("lower", lower), ("upper", upper)):
+                if not limit.lower * (1 - 1e-9) <= value <= limit.upper * (1 + 1e-9):
+                    raise ConfigError(
+                        f"{field}.{name}: {value * 1e6:g} um is outside the {settings.process}"
+                        f" process limits {limit.lower * 1e6:g}-{limit.upper * 1e6:g} um "
+                        f"({limit.reason})")
+        scale = (abs(initial) or abs(upper)) if item.scale is None else _parse(
+            item.scale, unit, f"{field}.scale")
+        if scale <= 0:
+            raise ConfigError(f"{field}.scale: expected a positive scale")
+        variables.append(DesignVariable(item.path, lower, upper, initial, scale,
+                                        item.transform == "log"))
+    return variables
+
+
+def check(settings: Settings, device: Device, source: str, device_path: Path) -> None:
+    design_variables(settings, device, source)
+    check_drives([settings.drive], device, source)
+    if device.config.model != "flap_pitch":
+        raise ConfigError(f"{source}: device: optimisation needs a flap_pitch device (lift)")
+    if settings.start is not None and _bounds_window(settings, device, source) is None:
+        raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
+                          "among the design variables")
+
+
+def _bounds_window(settings: Settings, device: Device, source: str) -> FrequencyRange | None:
+    for v in design_variables(settings, device, source):
+        if v.name == "drive.frequency":
+            return FrequencyRange(start=f"{v.lower} Hz", stop=f"{v.upper} Hz", points=41)
+    return None
+
+
+def _limits(settings: Settings, device: Device) -> Limits:
+    lim = settings.limits
+    buckling = lim.buckling
+    return Limits(
+        yield_safety_factor=lim.yield_safety_factor,
+        buckling_safety_factor=None if buckling is None else buckling.safety_factor,
+        buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
+        buckling_hinges=() if buckling is None else tuple(buckling.hinges),
+        rated_voltage=device.config.actuator.rated_voltage,
+        max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch,
+        min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight)
+
+
+# -- run --------------------------------------------------------------------------------
+
+def _display(device: Device, name: str, value: float) -> tuple[float, str]:
+    si, display = _DRIVE_UNITS.get(name) or device.parameter_units.get(name, ("", ""))
+    if not si or si == display:
+        return value, si
+    return float(to_si(f"{value} {si}", display, "a value", f"1 {display}")), display
+
+
+def _orbit_report(orbit: PeriodicOrbit) -> dict:
+    return report(orbit.model, orbit.drive, orbit.p, *orbit_samples(orbit))
+
+
+def run(study, destination: Path) -> dict:
+    s = study.settings
+    device = study.device
+    source = str(study.path)
+    variables = design_variables(s, device, source)
+    model = build_model(device, s.environment, s.transmission, s.d31_model)
+    p0 = model.parameter_vector(device.parameters)
+    base_drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
+    mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
+    clock = time.perf_counter()
+    print(f"  building the NLP: {len(variables)} design variables + "
+          f"{2 * model.n * mesh.size} orbit unknowns ({mesh.intervals} x degree {mesh.degree}"
+          f" {mesh.scheme})", flush=True)
+    solver = PeriodicOrbitSolver(model, mesh)
+    problem = DesignProblem(model, variables, s.objective, _limits(s, device), solver=solver,
+                            ipopt={"ipopt.tol": s.tolerance})
+    build_time = time.perf_counter() - clock
+    optimizer = DesignOptimizer(problem, p0, base_drive)
+    window_range = s.start or _bounds_window(s, device, source)
+    window = None if window_range is None else (window_range.start, window_range.stop,
+                                                window_range.points)
+    initial_values = {v.name: v.initial for v in variables}
+    start = optimizer.start(initial_values, window)
+    if start is None:
+        raise RuntimeError("no periodic orbit converged at the initial design; "
+                           "cannot start the optimisation")
+    initial = _design_point(problem, optimizer, start.x0, device)
+    initial["violations"] = problem.violations(start.x0, p0, base_drive)
+    print(f"  initial design: lift/weight {initial['lift_to_weight']:.4g} "
+          f"({initial['mean_lift_uN']:.4g} uN) at {start.values.get('drive.frequency', s.frequency):.2f} Hz"  # noqa: E501
+          + (f"; violates {', '.join(v['constraint'] for v in initial['violations'])}"
+             if initial["violations"] else ""), flush=True)
+
+    solution = optimizer.solve(start)
+    print(f"  IPOPT: {solution.status} after {solution.iterations} iterations "
+          f"({solution.wall_time_s:.2f} s)", flush=True)
+    runs = []
+    if s.multistart.starts:
+        with tqdm(total=s.multistart.starts, desc="multi-start", leave=False) as bar:
+            runs = optimizer.multistart(s.multistart.starts, s.multistart.seed, window,
+                                        progress=lambda: bar.update(1))
+        better = [r for _, r in runs if r is not None and r.success
+                  and r.objective > solution.objective * (1 + 1e-9)]
+        if better:
+            solution = max(better, key=lambda r: r.objective)
+    verification, orbit = optimizer.verify(solution)
+    print(f"  verification: {'passed' if verification['verified'] else 'FAILED'} "
+          f"(re-solve {verification['newton_status']}, closure "
+          f"{verification.get('closure_error', float('nan')):.2g}, Floquet "
+          f"{verification.get('floquet_max_abs', float('nan')):.3f})", flush=True)
+
+    optimum = _design_point(problem, optimizer, solution.x, device)
+    summary = {
+        "study": study.name, "device": device.config.name, "problem": "optimize",
+        "model": model.name, "objective": s.objective, "process": s.process,
+        "lift_to_weight": solution.mean_lift / solution.weight,
+        "mean_lift_uN": solution.mean_lift * 1e6, "weight_uN": solution.weight * 1e6,
+        "frequency_hz": solution.drive.frequency,
+        "design": solution.values,
+        "design_display": optimum["design_display"],
+        "active_constraints": solution.active_constraints,
+        "solver_status": solution.status, "success": solution.success,
+        "verified": verification["verified"], "verification": verification,
+        "solver": {"iterations": solution.iterations, "wall_time_s": solution.wall_time_s,
+                   "build_time_s": build_time, "nlp_variables": int(solution.x.size),
+                   "nlp_constraints": int(problem.lbg.size)},
+        "drive": {"frequency_hz": solution.drive.frequency, "voltage_dc_V": solution.drive.dc,
+                  "voltage_ac_V": solution.drive.ac},
+        "orbit": _orbit_report(orbit) if orbit.converged else None,
+        "initial": initial,
+        "limits": {**_limits(s, device).__dict__, "process": s.process},
+    }
+    if runs:
+        objectives = [r.objective for _, r in runs if r is not None and r.success]
+        summary["multistart"] = {
+            "starts": len(runs), "succeeded": len(objectives),
+            "objective_min": min(objectives, default=None),
+            "objective_max": max(objectives, default=None),
+            "runs": [{"start": values, "status": None if r is None else r.status,
+                      "objective": None if r is None else r.objective,
+                      "design": None if r is None else r.values} for values, r in runs]}
+
+    compare_range = s.compare or window_range
+    comparison = _compare(solver, compare_range, optimizer, start.values,
+                          solution) if compare_range else {}
+    with ResultWriter(destination, study.resolved()) as out:
+        out.write_summary(summary)
+        out.write_csv("design.csv", ["variable", "unit", "lower", "initial", "optimal",
+                                     "upper"], _design_rows(device, variables, solution))
+        if orbit.converged:
+            header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
+            out.write_csv("orbit.csv", header, rows.tolist())
+            fig = _orbit_figure(study, start.orbit, orbit)
+            out.save_figure("orbit.png", fig)
+            plots.close(fig)
+        if comparison:
+            out.write_csv("lift_vs_frequency.csv",
+                          ["design", "frequency_hz", "phi_pp_deg", "mean_lift_uN"],
+                          [[name, *row] for name, rows in comparison.items() for row in rows])
+            fig = _comparison_figure(study, comparison, solution)
+            out.save_figure("lift_vs_frequency.png", fig)
+            plots.close(fig)
+    return summary
+
+
+def _design_point(problem: DesignProblem, optimizer: DesignOptimizer, x: np.ndarray,
+                  device: Device) -> dict:
+    objective, lift, weight, power, *_ = (
+        float(np.asarray(v).ravel()[0]) for v in problem.evaluate(
+            x, problem.parameters(optimizer.p_base, optimizer.drive)))
+    values = problem.values_of(x)
+    return {"lift_to_weight": lift / weight, "mean_lift_uN": lift * 1e6,
+            "weight_uN": weight * 1e6, "mean_input_power_uW": power * 1e6,
+            "objective": objective, "design": values,
+            "design_display": {name: dict(zip(("value", "unit"), _display(device, name, v),
+                                              strict=True)) for name, v in values.items()}}
+
+
+def _design_rows(device: Device, variables: list[DesignVariable],
+                 solution: DesignSolution) -> list[list]:
+    rows = []
+    for v in variables:
+        converted = [_display(device, v.name, value) for value in
+                     (v.lower, v.initial, solution.values[v.name], v.upper)]
+        rows.append([v.name, converted[0][1], *(c[0] for c in converted)])
+    return rows
+
+
+def _compare(solver: PeriodicOrbitSolver, window: FrequencyRange,
+             optimizer: DesignOptimizer, initial_values: dict,
+             solution: DesignSolution) -> dict[str, list[list[float]]]:
+    """Mean lift against frequency of the initial and the optimal design."""
+    curves = {}
+    for name, values in (("initial", initial_values), ("optimal", solution.values)):
+        p, drive = optimizer.parameters_of(values), optimizer.drive_of(values)
+        rest = rest_guess(optimizer.model, dict(zip(optimizer.model.parameter_names, p,
+                                                    strict=True)))
+        branch = sweep_drive(solver, window, "arclength", drive.dc, drive.ac, p, rest)
+        curves[name] = [[o.drive.frequency, r["phi_pp_deg"], r["mean_lift_uN"]]
+                        for o in branch.orbits if o.converged
+                        for r in (_orbit_report(o),)]
+    return curves
+
+
+def _orbit_figure(study, initial: PeriodicOrbit, optimal: PeriodicOrbit):
+    fig, axes = plots.figure(2, height=2.6, sharex=True)
+    for label, orbit, style in (("initial", initial, "--"), ("optimal", optimal, "-")):
+        header, rows = time_series(orbit.model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
+        column = dict(zip(header, rows.T, strict=True))
+        tau = column["tau"]
+        axes[0].plot(tau, column["phi_deg"], "tab:blue", ls=style, label=f"phi, {label} "
+                     f"({orbit.drive.frequency:.1f} Hz)")
+        axes[0].plot(tau, -column["psi_deg"], "tab:green", ls=style,
+                     label=f"psi_d = -psi, {label}")
+        axes[1].plot(tau, column["lift_uN"], "tab:red", ls=style, label=label)
+    axes[0].set_ylabel("angle (deg)")
+    axes[1].set_ylabel("lift (uN)")
+    axes[1].set_xlabel("time / period")
+    plots.finish(fig, f"{study.device.config.name}: orbit over one period, initial and "
+                      "optimal design")
+    return fig
+
+
+def _comparison_figure(study, curves: dict, solution: DesignSolution):
+    fig, axes = plots.figure(2, height=2.6)
+    for (name, rows), color in zip(curves.items(), plots.cycle(), strict=False):
+        if not rows:
+            continue
+        data = np.array(rows, dtype=float)
+        axes[0].plot(data[:, 0], data[:, 1] / 2, color=color, label=name)
+        axes[1].plot(data[:, 0], data[:, 2], color=color, label=name)
+    axes[1].axvline(solution.drive.frequency, color="0.5", ls=":", lw=0.8)
+    axes[0].set_ylabel("flap, p-p/2 (deg)")
+    axes[1].set_ylabel("mean lift (uN)")
+    axes[1].set_xlabel("frequency (Hz)")
+    plots.finish(fig, f"{study.device.config.name}: lift against frequency, initial and "
+                      "optimal design (dotted: optimum)")
+    return fig
+
+
+def headline(summary: dict) -> list[str]:
+    design = ", ".join(f"{name} = {entry['value']:.4g} {entry['unit']}"
+                       for name, entry in summary["design_display"].items())
+    active = ", ".join(a["constraint"] for a in summary["active_constraints"]) or "none"
+    return [
+        f"optimum ({summary['solver_status']}, verified: {summary['verified']}): "
+        f"lift/weight {summary['lift_to_weight']:.4g}, mean lift "
+        f"{summary['mean_lift_uN']:.4g} uN, weight {summary['weight_uN']:.4g} uN at "
+        f"{summary['frequency_hz']:.2f} Hz",
+        f"initial: lift/weight {summary['initial']['lift_to_weight']:.4g}",
+        f"design: {design}",
+        f"active constraints: {active}",
+    ]
+
