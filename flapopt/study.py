@@ -2,19 +2,26 @@
 
     name: lf1203_freqresp
     device: ../devices/lf1203.yaml      # relative to the study file
+    device_overrides: {...}             # optional: device values replaced by dotted path
     problem: freqresp
     settings: {...}                     # validated by the problem kind's own schema
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict
 
-from flapopt.config import ConfigError, load_device, read_yaml, validate
+from flapopt.config import (
+    ConfigError,
+    load_device,
+    load_device_with_overrides,
+    read_yaml,
+    validate,
+)
 from flapopt.device import Device
 
 
@@ -24,6 +31,7 @@ class StudyFile(BaseModel):
     name: str
     description: str = ""
     device: str
+    device_overrides: dict[str, Any] = {}
     problem: str
     settings: dict[str, Any] = {}
 
@@ -38,11 +46,17 @@ class Study:
     device: Device
     problem: str
     settings: BaseModel
+    device_overrides: dict[str, Any] = field(default_factory=dict)
+
+    def device_with(self, overrides: dict[str, Any], source: str) -> Device:
+        """The study's device with further values replaced (e.g. a what-if variant)."""
+        return _device(self.device_path, {**self.device_overrides, **overrides}, source)
 
     def resolved(self) -> dict[str, Any]:
         """Everything the study ran with, in SI: for config.resolved.json."""
         return {"study": self.name, "problem": self.problem,
                 "device_file": self.device_file,
+                "device_overrides": self.device_overrides,
                 "settings": self.settings.model_dump(),
                 "device": self.device.config.model_dump()}
 
@@ -59,14 +73,21 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
     device_path = (path.parent / spec.device).resolve()
     if not device_path.is_file():
         raise ConfigError(f"{path}: device: device file not found: {device_path}")
-    device = Device.from_config(load_device(device_path))
+    device = _device(device_path, spec.device_overrides, f"{path}: device_overrides")
     kind = problem_kinds[spec.problem]
     try:
         settings = validate(kind.Settings, spec.settings, str(path))
     except ConfigError as err:
         prefix = f"{path}: "
         raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
+    study = Study(spec.name, spec.description, path, device_path, spec.device, device,
+                  spec.problem, settings, spec.device_overrides)
     if hasattr(kind, "check"):
-        kind.check(settings, device, str(path), device_path)
-    return Study(spec.name, spec.description, path, device_path, spec.device, device,
-                 spec.problem, settings)
+        kind.check(study)
+    return study
+
+
+def _device(path: Path, overrides: dict[str, Any], source: str) -> Device:
+    if not overrides:
+        return Device.from_config(load_device(path))
+    return Device.from_config(load_device_with_overrides(path, overrides, source))

@@ -2,8 +2,8 @@
 
 Each module handles one kind that a study YAML can name (`problem: freqresp`) and has a
 `Settings` schema, a `run(study, destination) -> summary` function, a `headline(summary)`
-giving the terminal lines, and optionally `check(settings, device, source, device_path)`
-for checks that need the device."""
+giving the terminal lines, and optionally `check(study)` for checks that need
+the device."""
 
 from __future__ import annotations
 

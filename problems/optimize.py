@@ -68,6 +68,7 @@ class LimitSettings(_Strict):
     buckling: BucklingSetting | None = BucklingSetting()
     max_flap_pp: Angle | None = None
     max_pitch: Angle | None = None
+    toggle_margin: Angle | None = None
     min_mean_lift: Force | None = None
     min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
 
@@ -157,7 +158,8 @@ def design_variables(settings: Settings, device: Device, source: str) -> list[De
     return variables
 
 
-def check(settings: Settings, device: Device, source: str, device_path: Path) -> None:
+def check(study) -> None:
+    settings, device, source = study.settings, study.device, str(study.path)
     design_variables(settings, device, source)
     check_drives([settings.drive], device, source)
     if device.config.model != "flap_pitch":
@@ -183,7 +185,7 @@ def _limits(settings: Settings, device: Device) -> Limits:
         buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
         buckling_hinges=() if buckling is None else tuple(buckling.hinges),
         rated_voltage=device.config.actuator.rated_voltage,
-        max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch,
+        max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch, toggle_margin=lim.toggle_margin,
         min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight)
 
 

@@ -19,7 +19,6 @@ from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
-from flapopt.config import load_device_with_overrides
 from flapopt.device import Device
 from flapopt.models import Model, build_model
 from flapopt.results import ResultWriter
@@ -75,17 +74,18 @@ class Settings(ModelOptions):
         return f
 
 
-def check(settings: Settings, device: Device, source: str, device_path: Path) -> None:
-    check_drives(settings.drives, device, source)
-    for name, variant_device in variant_devices(settings, device_path, source).items():
-        check_drives(settings.drives, variant_device, f"{source}: settings.variants.{name}")
+def check(study) -> None:
+    source = str(study.path)
+    check_drives(study.settings.drives, study.device, source)
+    for name, variant_device in variant_devices(study).items():
+        check_drives(study.settings.drives, variant_device, f"{source}: settings.variants.{name}")
 
 
-def variant_devices(settings: Settings, device_path: Path, source: str) -> dict[str, Device]:
+def variant_devices(study) -> dict[str, Device]:
     """The validated device of each variant; errors name the variant's field."""
-    return {name: Device.from_config(load_device_with_overrides(
-                device_path, variant.device, f"{source}: settings.variants.{name}.device"))
-            for name, variant in settings.variants.items()}
+    return {name: study.device_with(variant.device,
+                                    f"{study.path}: settings.variants.{name}.device")
+            for name, variant in study.settings.variants.items()}
 
 
 class OrbitEvaluator:
@@ -222,7 +222,7 @@ def run(study, destination: Path) -> dict:
     base = sweep_device(device, s, s.transmission)
     model, points, folds, traces = base.model, base.points, base.folds, base.traces
     variants = {}
-    for name, device_variant in variant_devices(s, study.device_path, str(study.path)).items():
+    for name, device_variant in variant_devices(study).items():
         variant = s.variants[name]
         transmission = variant.transmission or s.transmission
         print(f"  variant {name}: {variant.description}", flush=True)

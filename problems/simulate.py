@@ -35,8 +35,8 @@ class Settings(ModelOptions):
     integrator_tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
 
 
-def check(settings: Settings, device, source: str, device_path) -> None:
-    check_drives(settings.drives, device, source)
+def check(study) -> None:
+    check_drives(study.settings.drives, study.device, str(study.path))
 
 
 def run(study, destination: Path) -> dict:

@@ -18,6 +18,8 @@ Constraints (each a named group, so active ones can be reported with their multi
   voltage          (|V_DC| + V_AC) / rated voltage <= 1;
   flap_pp          phi_lo <= phi <= phi_hi, phi_hi - phi_lo <= bound;
   pitch            |psi| <= bound;
+  toggle           phi >= toggle angle (dead point of the slider-rocker) + margin, which
+                   keeps the linearised transmission of (4.16) meaningful;
   min_lift, min_lift_to_weight   optional floors.
 The objective (maximised) is mean lift over weight, mean lift, or mean lift per mean input
 power; IPOPT minimises its negative divided by its value at the start, so it sees O(1).
@@ -61,6 +63,7 @@ class Limits:
     rated_voltage: float | None = None
     max_flap_pp: float | None = None
     max_pitch: float | None = None
+    toggle_margin: float | None = None
     min_mean_lift: float | None = None
     min_lift_to_weight: float | None = None
 
@@ -98,6 +101,9 @@ class DesignSolution:
     wall_time_s: float
     active_constraints: list[dict]
     x: np.ndarray = field(repr=False)
+    lam_g: np.ndarray = field(repr=False)
+    lam_x: np.ndarray = field(repr=False)
+    parameters: np.ndarray = field(repr=False)
 
 
 class DesignProblem:
@@ -199,6 +205,10 @@ class DesignProblem:
         if limits.max_pitch is not None and "psi" in model.coordinates:
             psi = q[model.coordinates.index("psi"), :].T
             groups.append(("pitch", psi / limits.max_pitch, -1.0, 1.0))
+        toggle = self._derived(derived, "transmission.toggle_flap_angle")
+        if limits.toggle_margin is not None and toggle is not None:
+            groups.append(("toggle", (q[0, :].T - toggle) / limits.toggle_margin, 1.0,
+                           np.inf))
         if limits.min_mean_lift is not None:
             groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
         if limits.min_lift_to_weight is not None:
@@ -225,7 +235,8 @@ class DesignProblem:
         options = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
                    "ipopt.tol": 1e-8,
                    "ipopt.max_iter": 500, "ipopt.mu_strategy": "adaptive",
-                   "ipopt.linear_solver": "mumps", "expand": True, **(ipopt or {})}
+                   "ipopt.linear_solver": "mumps", "expand": True,
+                   "show_eval_warnings": False, **(ipopt or {})}
         self.nlp = ca.nlpsol("design", "ipopt",
                              {"x": x, "p": parameters, "f": -objective_value / objective_scale,
                               "g": g}, options)
@@ -286,6 +297,7 @@ class DesignProblem:
         wall = time.perf_counter() - start
         stats = self.nlp.stats()
         x = np.asarray(result["x"]).ravel()
+        lam_g, lam_x = np.asarray(result["lam_g"]).ravel(), np.asarray(result["lam_x"]).ravel()
         objective, lift, weight, power, p, drive_values, g = (
             np.asarray(v).ravel() for v in self.evaluate(x, parameters))
         solved_drive = Drive(*(float(d) for d in drive_values))
@@ -296,9 +308,19 @@ class DesignProblem:
             mean_input_power=float(power[0]), status=str(stats["return_status"]),
             success=bool(stats["success"]), iterations=int(stats["iter_count"]),
             wall_time_s=wall,
-            active_constraints=self._active(x, g, np.asarray(result["lam_g"]).ravel(),
-                                            np.asarray(result["lam_x"]).ravel(), scale),
-            x=x)
+            active_constraints=self._active(x, g, lam_g, lam_x, scale),
+            x=x, lam_g=lam_g, lam_x=lam_x, parameters=parameters)
+
+    def stationarity(self, solution: DesignSolution) -> float:
+        """inf-norm of the gradient of the Lagrangian of the scaled NLP at a solution,
+        grad f + J_g^T lam_g + lam_x (first KKT condition)."""
+        grad_f = self.nlp.get_function("nlp_grad_f")
+        jac_g = self.nlp.get_function("nlp_jac_g")
+        gradient = np.asarray(grad_f(solution.x, solution.parameters)[1]).ravel()
+        jacobian = jac_g(solution.x, solution.parameters)[1]
+        residual = gradient + np.asarray(ca.mtimes(jacobian.T, solution.lam_g)).ravel() \
+            + solution.lam_x
+        return float(np.max(np.abs(residual)))
 
     def _active(self, x: np.ndarray, g: np.ndarray, lam_g: np.ndarray, lam_x: np.ndarray,
                 scale: float, tolerance: float = 1e-5) -> list[dict]:

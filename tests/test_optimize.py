@@ -1,0 +1,194 @@
+"""Design optimisation: known optima of a forced oscillator, KKT conditions and a
+perturbation grid at an LF1203 optimum, and studies with inconsistent bounds rejected."""
+
+import itertools
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from flapopt.analysis.collocation import CollocationMesh
+from flapopt.analysis.orbit_report import orbit_samples, report
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+from flapopt.cli import app
+from flapopt.config import load_device
+from flapopt.device import Device
+from flapopt.models import build_model
+from flapopt.models.common import SymbolicParameters
+from flapopt.models.lagrangian import lagrangian_model
+from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.nlp import DesignProblem, Limits
+from flapopt.optimize.optimizer import DesignOptimizer
+
+from .conftest import ROOT
+
+MASS, STIFFNESS, DAMPING, GAIN = 2e-9, 5e-5, 4e-9, 3e-6
+DRIVE = Drive(frequency=31.0, dc=0.0, ac=40.0)
+NO_LIMITS = Limits(buckling_safety_factor=None)
+
+
+def dissipating_oscillator():
+    """m q'' + c q' + k q = b V with 'lift' = c q'^2, the dissipated power. Its mean,
+    1/2 c omega^2 |X|^2 with X = b V_AC / (k - m omega^2 + i c omega), is largest at
+    k = m omega^2 (for fixed omega) and at omega^2 = k / m (for fixed k)."""
+    p = ca.SX.sym("p", 4)
+    params = SymbolicParameters(p, ("m", "k", "c", "b"), {}, {}, ca.SX.sym("c", 0),
+                                ca.SX(0, 1))
+    q, qd, V = ca.SX.sym("q", 1), ca.SX.sym("qd", 1), ca.SX.sym("V")
+    model = lagrangian_model(
+        "oscillator", ("phi",), (0.1,), q, qd, V, params,
+        kinetic=0.5 * p[0] * qd[0] ** 2, potential=0.5 * p[1] * q[0] ** 2,
+        generalized_force=p[3] * V - p[2] * qd,
+        outputs={"phi": q[0], "lift": p[2] * qd[0] ** 2, "input_power": p[3] * V * qd[0]})
+    return model, np.array([MASS, STIFFNESS, DAMPING, GAIN])
+
+
+def mean_dissipation(k: float, frequency: float) -> float:
+    omega = 2 * np.pi * frequency
+    amplitude = GAIN * DRIVE.ac / abs(k - MASS * omega**2 + 1j * DAMPING * omega)
+    return 0.5 * DAMPING * omega**2 * amplitude**2
+
+
+@pytest.fixture(scope="module")
+def oscillator_solver():
+    model, p = dissipating_oscillator()
+    return PeriodicOrbitSolver(model, CollocationMesh(20, 4)), p
+
+
+def _solve(solver, p, variable, limits=NO_LIMITS):
+    problem = DesignProblem(solver.model, [variable], "lift", limits, solver=solver)
+    orbit = solver.solve(DRIVE, p, np.zeros(solver.size))
+    solution = problem.solve(problem.initial_x({variable.name: variable.initial}, orbit.z),
+                             p, DRIVE)
+    return problem, solution
+
+
+def test_stiffness_optimum_of_a_forced_oscillator_is_m_omega_squared(oscillator_solver):
+    solver, p = oscillator_solver
+    variable = DesignVariable("k", 1e-5, 2e-4, STIFFNESS, 1e-4, log=True)
+    problem, solution = _solve(solver, p, variable)
+    assert solution.success, solution.status
+    expected = MASS * (2 * np.pi * DRIVE.frequency) ** 2
+    assert solution.values["k"] == pytest.approx(expected, rel=1e-6)
+    assert solution.mean_lift == pytest.approx(mean_dissipation(expected, DRIVE.frequency),
+                                               rel=1e-8)
+    assert solution.active_constraints == []
+    assert problem.stationarity(solution) < 1e-6
+
+
+def test_free_frequency_optimum_is_the_natural_frequency(oscillator_solver):
+    solver, p = oscillator_solver
+    variable = DesignVariable("drive.frequency", 10.0, 60.0, DRIVE.frequency, 30.0)
+    _, solution = _solve(solver, p, variable)
+    assert solution.success, solution.status
+    natural = math.sqrt(STIFFNESS / MASS) / (2 * math.pi)
+    assert solution.drive.frequency == pytest.approx(natural, rel=1e-6)
+
+
+def test_active_bound_reports_the_analytic_sensitivity(oscillator_solver):
+    """With k capped below its optimum the bound is active, and its multiplier is
+    d(mean dissipation)/dk at the bound."""
+    solver, p = oscillator_solver
+    cap = 0.6 * MASS * (2 * np.pi * DRIVE.frequency) ** 2
+    variable = DesignVariable("k", 1e-5, cap, 0.5 * cap, 1e-4, log=True)
+    _, solution = _solve(solver, p, variable)
+    assert solution.values["k"] == pytest.approx(cap, rel=1e-6)
+    [bound] = solution.active_constraints
+    assert bound["constraint"] == "k upper bound"
+    step = cap * 1e-6
+    slope = (mean_dissipation(cap + step, DRIVE.frequency)
+             - mean_dissipation(cap - step, DRIVE.frequency)) / (2 * step)
+    assert bound["sensitivity_per_si"] == pytest.approx(slope, rel=1e-4)
+
+
+@pytest.fixture(scope="module")
+def lf1203_optimum():
+    """LF1203 at 75/75 V: pitch-hinge thickness and drive frequency for lift per weight,
+    pitch within 60 deg, hinges within yield."""
+    device = Device.from_config(load_device(ROOT / "configs" / "devices" / "lf1203.yaml"))
+    model = build_model(device, "air", "linear")
+    p = model.parameter_vector(device.parameters)
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 5e-6, 75e-6, 25.74e-6, 25e-6,
+                                log=True),
+                 DesignVariable("drive.frequency", 25.0, 50.0, 37.0, 37.0)]
+    limits = Limits(buckling_safety_factor=None, max_pitch=math.radians(60))
+    problem = DesignProblem(model, variables, "lift_per_weight", limits)
+    optimizer = DesignOptimizer(problem, p, Drive(37.0, 75.0, 75.0))
+    start = optimizer.start({v.name: v.initial for v in variables}, (25.0, 50.0, 26))
+    return problem, optimizer, optimizer.solve(start)
+
+
+def test_lf1203_optimum_satisfies_kkt(lf1203_optimum):
+    problem, _, solution = lf1203_optimum
+    assert solution.success, solution.status
+    assert problem.stationarity(solution) < 1e-6
+    g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
+    assert np.all(g >= problem.lbg - 1e-7) and np.all(g <= problem.ubg + 1e-7)
+    # complementarity: a multiplier is nonzero only where its constraint is at a bound
+    slack = np.minimum(np.abs(g - problem.lbg), np.abs(g - problem.ubg))
+    orbit_rows = problem.groups[0].size
+    assert np.max(np.abs(solution.lam_g[orbit_rows:] * slack[orbit_rows:])) < 1e-7
+
+
+def test_no_feasible_neighbour_of_the_lf1203_optimum_is_better(lf1203_optimum):
+    """Each neighbour on a 3 x 3 grid (+-1 % in each variable) is solved on its own by
+    Newton; none that satisfies the pitch bound lifts more per weight."""
+    problem, optimizer, solution = lf1203_optimum
+    orbit = optimizer.orbit_of(solution)
+    best = solution.objective
+    weight = solution.weight
+    checked = 0
+    for factors in itertools.product((0.99, 1.0, 1.01), repeat=2):
+        if factors == (1.0, 1.0):
+            continue
+        values = {name: value * f for (name, value), f in
+                  zip(solution.values.items(), factors, strict=True)}
+        p, drive = optimizer.parameters_of(values), optimizer.drive_of(values)
+        neighbour = optimizer.solver.solve(drive, p, orbit.z)
+        assert neighbour.converged, neighbour.status
+        result = report(neighbour.model, drive, p, *orbit_samples(neighbour))
+        if np.max(np.abs(neighbour.states[1])) > math.radians(60):
+            continue
+        checked += 1
+        # the weight does not depend on the hinge thickness or the frequency
+        assert result["mean_lift_uN"] * 1e-6 / weight <= best * (1 + 1e-9)
+    assert checked >= 4
+
+
+def _optimize_study(tmp_path: Path, edit) -> Path:
+    data = yaml.safe_load((ROOT / "configs" / "studies" / "max_lift_per_weight_suex.yaml")
+                          .read_text())
+    data["device"] = str(ROOT / "configs" / "devices" / "lf1203.yaml")
+    edit(data)
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _design(index: int, **changes):
+    def edit(data):
+        data["settings"]["design"][index].update(changes)
+    return edit
+
+
+@pytest.mark.parametrize("edit, field, words", [
+    (_design(2, lower="60 um", upper="30 um"), "settings.design.2.upper", "upper > lower"),
+    (_design(0, lower="5 um"), "settings.design.0.lower", "process limits"),
+    (_design(2, upper="100 um"), "settings.design.2.upper", "process limits"),
+    (_design(3, initial="3 mm"), "settings.design.3.initial", "outside"),
+    (_design(3, lower="0.3 s"), "settings.design.3.lower", "length"),
+    (_design(1, path="wing.mass_properties.vien_thickness"), "settings.design.1.path",
+     "vein_thickness"),
+    (lambda d: d["settings"].update(process="lithography"), "settings.process", ""),
+])
+def test_inconsistent_design_bounds_are_rejected(tmp_path, edit, field, words):
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["run", str(_optimize_study(tmp_path, edit)),
+                                      "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert field in result.output and words in result.output
+    assert not out.exists()
