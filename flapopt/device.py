@@ -44,6 +44,8 @@ DERIVED_UNITS: dict[str, tuple[str, str]] = {
     "wing.center_of_pressure_x": ("m", "mm"),
     "wing.flap_second_moment": ("", ""),
     "wing.rotational_damping_arm": ("", ""),
+    "wing.chordwise_cp_offset": ("", ""),
+    "wing.chordwise_cp_spread": ("", ""),
     "wing.mass": ("kg", "mg"),
     "wing.inertia_yy": ("kg*m^2", "mg*mm^2"),
     "wing.inertia_xy": ("kg*m^2", "mg*mm^2"),
@@ -279,6 +281,8 @@ def _wing_quantities(
         out["wing.flap_second_moment"] = wing.flap_second_moment(planform, x_r, span)
         out["wing.center_of_pressure_x"] = wing.spanwise_center_of_pressure(planform, span, x_r)
         out["wing.rotational_damping_arm"] = wing.rotational_damping_arm(planform, mean_chord, y_r)
+        out["wing.chordwise_cp_offset"], out["wing.chordwise_cp_spread"] = (
+            wing.chordwise_pressure_moments(planform, span, mean_chord, x_r, y_r))
 
     mp = spec.mass_properties
     if isinstance(mp, GivenWingMass):

@@ -106,6 +106,37 @@ def spanwise_center_of_pressure(
     return span * sqrt(flap_second_moment(planform, root_offset_x, span))
 
 
+def chordwise_pressure_moments(
+    planform: Planform,
+    span: Scalar,
+    mean_chord: Scalar,
+    root_offset_x: Scalar,
+    root_offset_y: Scalar,
+) -> tuple[Scalar, Scalar]:
+    """The two force-weighted planform integrals of the chordwise centre of pressure
+    (4.25)-(4.26), non-dimensional: (offset, spread) with
+
+        offset = int (y_r_hat + y_LE_hat) (r_hat + x_r_hat)^2 c_hat / int (r_hat + x_r_hat)^2 c_hat
+        spread = int (r_hat + x_r_hat)^2 c_hat^2 / int (r_hat + x_r_hat)^2 c_hat,
+
+    constant for a wing, so that r_cp,y(alpha) costs two multiplications per time step."""
+    a = root_offset_x / span
+    b = root_offset_y / mean_chord
+    denominator = planform.integrate(lambda r, c, y: (r + a) ** 2 * c)
+    offset = planform.integrate(lambda r, c, y: (b + y) * (r + a) ** 2 * c) / denominator
+    spread = planform.integrate(lambda r, c, y: (r + a) ** 2 * c * c) / denominator
+    return offset, spread
+
+
+def center_of_pressure_from_moments(
+    mean_chord: Scalar, offset: Scalar, spread: Scalar, angle_of_attack: Scalar
+) -> Scalar:
+    """r_cp,y [m] from the moments of `chordwise_pressure_moments`:
+    y'_cp_hat(r, alpha) = -c_hat (0.82 |alpha| / pi + 0.05) (Dickson et al. 2006), so
+    r_cp,y = c_bar (offset - (0.82 |alpha| / pi + 0.05) spread)."""
+    return mean_chord * (offset - (0.82 * fabs(angle_of_attack) / math.pi + 0.05) * spread)
+
+
 def chordwise_center_of_pressure(
     planform: Planform,
     span: Scalar,
@@ -114,18 +145,12 @@ def chordwise_center_of_pressure(
     root_offset_y: Scalar,
     angle_of_attack: Scalar,
 ) -> Scalar:
-    """Chordwise centre of pressure r_cp,y in the xy frame [m], eqs. (4.25)-(4.26).
-
-    y'_cp_hat(r, alpha) = -c_hat (0.82 |alpha| / pi + 0.05) (Dickson et al. 2006), averaged
-    with the force weight (r_hat + x_r_hat)^2 c_hat; r_cp,y = c_bar y_cp_hat.
-    """
-    a = root_offset_x / span
-    b = root_offset_y / mean_chord
-    spread = 0.82 * fabs(angle_of_attack) / math.pi + 0.05
-    numerator_fixed = planform.integrate(lambda r, c, y: (b + y) * (r + a) ** 2 * c)
-    numerator_spread = planform.integrate(lambda r, c, y: (r + a) ** 2 * c * c)
-    denominator = planform.integrate(lambda r, c, y: (r + a) ** 2 * c)
-    return mean_chord * (numerator_fixed - spread * numerator_spread) / denominator
+    """Chordwise centre of pressure r_cp,y in the xy frame [m], eqs. (4.25)-(4.26): the
+    chordwise position y'_cp_hat(r, alpha) averaged with the force weight
+    (r_hat + x_r_hat)^2 c_hat over the span."""
+    offset, spread = chordwise_pressure_moments(planform, span, mean_chord, root_offset_x,
+                                                root_offset_y)
+    return center_of_pressure_from_moments(mean_chord, offset, spread, angle_of_attack)
 
 
 def rotational_damping_arm(planform: Planform, mean_chord: Scalar, root_offset_y: Scalar) -> Scalar:

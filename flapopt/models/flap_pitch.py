@@ -31,7 +31,7 @@ import casadi as ca
 from flapopt.components import aerodynamics as aero
 from flapopt.components import slider_rocker as sr
 from flapopt.components import wing as wing_geometry
-from flapopt.device import Device, planform_of
+from flapopt.device import Device
 from flapopt.models.common import (
     D31Model,
     Environment,
@@ -158,7 +158,6 @@ def _aerodynamic_loads(device: Device, P: dict, D: dict, phid, psi, psid):
     """Normal force (4.27), rotational damping moment (4.33) and chordwise centre of
     pressure (4.25-4.26) of the quasi-steady model."""
     cfg = device.config
-    planform = planform_of(cfg)
     alpha = aero.geometric_angle_of_attack(psi)
     if cfg.aerodynamics.normal_force_model == "sine":
         coefficient = aero.normal_force_coefficient_sine(
@@ -172,7 +171,6 @@ def _aerodynamic_loads(device: Device, P: dict, D: dict, phid, psi, psid):
         psid, P["aerodynamics.rotational_damping_coefficient"], rho, chord, span,
         D["wing.rotational_damping_arm"],
     )
-    cp_y = wing_geometry.chordwise_center_of_pressure(
-        planform, span, chord, P["wing.root_offset_x"], P["wing.root_offset_y"], alpha
-    )
+    cp_y = wing_geometry.center_of_pressure_from_moments(
+        chord, D["wing.chordwise_cp_offset"], D["wing.chordwise_cp_spread"], alpha)
     return normal, moment, cp_y
