@@ -1,17 +1,18 @@
 """Benchmark: the simultaneous design NLP against a nested optimisation, from the same start
-to the same optimum, on configs/studies/max_lift_per_weight_suex.yaml (LF1203 under the
-SUEX limits: membrane, vein and pitch-hinge thickness, crank length, frequency, V_AC).
+to the same optimum, on the max_lift_per_weight studies (membrane, vein and pitch-hinge
+thickness, crank length, frequency, V_AC).
 
   (a) flapopt: one IPOPT solve of design variables and collocation orbit together, exact
       derivatives by automatic differentiation;
-  (b) nested: scipy.optimize.minimize (L-BFGS-B, finite-difference gradients) over the same
-      scaled design variables and bounds, each evaluation solving the periodic orbit by
-      Newton's method (warm-started from the previous orbit) and evaluating the same
-      objective Function.
+  (b) nested: scipy.optimize.minimize (SLSQP, finite-difference gradients) over the same
+      scaled design variables, bounds and inequality constraints, each evaluation solving
+      the periodic orbit by Newton's method (warm-started from the previous orbit) and
+      evaluating the same objective and constraint Function.
 
-At this optimum only variable bounds are active (the V_AC bound and the voltage rating
-coincide), so (b) with bounds alone solves the same problem; the script checks that.
-Prints wall times, iterations, orbit solves, the two optima and the ratio. Run:
+Two cases: the SUEX study from its initial design (only bounds active at the optimum), and
+the redesign study (max_lift_per_weight.yaml) from one of its multi-start points, whose
+optimum has path constraints active (hinge bending, buckling). Prints wall times,
+iterations, orbit solves, the two optima and the ratio. Run:
 
     python benchmarks/design_nlp.py
 """
@@ -34,13 +35,58 @@ from problems import KINDS
 from problems.optimize import _bounds_window, _limits, design_variables
 
 ROOT = Path(__file__).resolve().parents[1]
-STUDY = ROOT / "configs" / "studies" / "max_lift_per_weight_suex.yaml"
+STUDIES = ROOT / "configs" / "studies"
 
 
-def main() -> None:
-    study = load_study(STUDY, KINDS)
+class Nested:
+    """The nested formulation: design u -> orbit z(u) by Newton -> objective and the same
+    inequality constraints as the NLP (its orbit rows are satisfied by the inner solve; the
+    flap extremes are taken from the orbit). Evaluations at the same u are cached."""
+
+    def __init__(self, problem, optimizer, p0, drive, z0, scale):
+        self.problem, self.optimizer, self.p0, self.drive = problem, optimizer, p0, drive
+        self.z, self.scale = z0, scale
+        self.cache: dict[bytes, tuple[float, np.ndarray]] = {}
+        self.orbit_solves = self.newton_steps = 0
+        rows = [np.arange(g.start, g.stop) for g in problem.groups if g.name != "orbit"]
+        self.rows = np.concatenate(rows)
+
+    def evaluate(self, u: np.ndarray) -> tuple[float, np.ndarray]:
+        key = u.tobytes()
+        if key not in self.cache:
+            values = self.problem.values_of(u)
+            p, trial = self.optimizer.parameters_of(values), self.optimizer.drive_of(values)
+            orbit = self.optimizer.solver.solve(trial, p, self.z)
+            self.orbit_solves += 1
+            self.newton_steps += orbit.iterations
+            if orbit.converged:
+                self.z = orbit.z
+                x = self.problem.initial_x(values, orbit.z)
+                out = self.problem.evaluate(x, self.problem.parameters(self.p0, self.drive))
+                g = np.asarray(out[6]).ravel()[self.rows]
+                self.cache[key] = (-float(out[0]) / self.scale, g)
+            else:
+                self.cache[key] = (1e3, np.full(self.rows.size, 1e3))
+        return self.cache[key]
+
+    def constraints(self) -> list[dict]:
+        lower, upper = self.problem.lbg[self.rows], self.problem.ubg[self.rows]
+        has_lower, has_upper = np.isfinite(lower), np.isfinite(upper)
+        def below_upper(u: np.ndarray) -> np.ndarray:
+            return upper[has_upper] - self.evaluate(u)[1][has_upper]
+
+        def above_lower(u: np.ndarray) -> np.ndarray:
+            return self.evaluate(u)[1][has_lower] - lower[has_lower]
+
+        return [{"type": "ineq", "fun": below_upper}, {"type": "ineq", "fun": above_lower}]
+
+
+def compare(study_path: Path, start_index: int | None = None) -> None:
+    """Both methods from the study's initial design (or from its multi-start point
+    `start_index`, drawn as the study's multi-start draws it)."""
+    study = load_study(study_path, KINDS)
     s, device = study.settings, study.device
-    variables = design_variables(s, device, str(STUDY))
+    variables = design_variables(s, device, str(study_path))
     model = build_model(device, s.environment, s.transmission, s.d31_model)
     p0 = model.parameter_vector(device.parameters)
     drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
@@ -53,57 +99,53 @@ def main() -> None:
                             ipopt={"ipopt.tol": s.tolerance})
     nlp_build = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, p0, drive)
-    window = s.start or _bounds_window(s, device, str(STUDY))
-    start = optimizer.start({v.name: v.initial for v in variables},
-                            (window.start, window.stop, window.points))
-    print(f"start: lift/weight {start.objective:.6g} at "
-          f"{start.values['drive.frequency']:.2f} Hz "
-          f"(collocation build {solver_build:.2f} s, NLP build {nlp_build:.2f} s)")
+    window = s.start or _bounds_window(s, device, str(study_path))
+    values = {v.name: v.initial for v in variables}
+    if start_index is not None:
+        rng = np.random.default_rng(s.multistart.seed)
+        for _ in range(start_index + 1):
+            values = {v.name: float(v.from_nlp(float(rng.uniform(*v.nlp_bounds))))
+                      for v in variables}
+    start = optimizer.start(values, (window.start, window.stop, window.points))
+    label = "initial design" if start_index is None else f"multi-start point {start_index}"
+    print(f"\n== {study.name}, from the {label}: lift/weight {start.objective:.6g} at "
+          f"{start.values['drive.frequency']:.2f} Hz")
+    print(f"   one-off builds: collocation {solver_build:.2f} s, NLP {nlp_build:.2f} s")
 
     clock = time.perf_counter()
     simultaneous = optimizer.solve(start)
     t_simultaneous = time.perf_counter() - clock
-    bounds_only = all(a["constraint"].endswith("bound") or a["constraint"] == "voltage"
-                      for a in simultaneous.active_constraints)
-    print(f"(a) simultaneous: {simultaneous.status}, {simultaneous.iterations} IPOPT "
+    active = [a["constraint"] for a in simultaneous.active_constraints]
+    print(f"(a) simultaneous IPOPT: {simultaneous.status}, {simultaneous.iterations} "
           f"iterations, {t_simultaneous:.2f} s, lift/weight {simultaneous.objective:.8g}")
+    print(f"    active: {', '.join(active)}")
 
-    n = problem.n_design
-    last_z = [start.orbit.z]
-    counts = {"orbit solves": 0, "Newton steps": 0}
-
-    def negative_objective(u: np.ndarray) -> float:
-        values = problem.values_of(u)
-        p, trial = optimizer.parameters_of(values), optimizer.drive_of(values)
-        orbit = solver.solve(trial, p, last_z[0])
-        counts["orbit solves"] += 1
-        counts["Newton steps"] += orbit.iterations
-        if not orbit.converged:
-            return 1e3
-        last_z[0] = orbit.z
-        x = problem.initial_x(values, orbit.z)
-        return -problem.objective_at(x, p0, drive) / start.objective
-
+    nested = Nested(problem, optimizer, p0, drive, start.orbit.z, start.objective)
     clock = time.perf_counter()
-    nested = minimize(negative_objective, start.x0[:n], method="L-BFGS-B",
-                      bounds=[v.nlp_bounds for v in variables],
-                      options={"ftol": 1e-12, "gtol": 1e-9, "maxiter": 500})
+    result = minimize(lambda u: nested.evaluate(u)[0], start.x0[:problem.n_design],
+                      method="SLSQP", bounds=[v.nlp_bounds for v in variables],
+                      constraints=nested.constraints(),
+                      options={"ftol": 1e-12, "maxiter": 500})
     t_nested = time.perf_counter() - clock
-    nested_objective = -nested.fun * start.objective
-    print(f"(b) nested L-BFGS-B: {nested.message}, {nested.nit} iterations, "
-          f"{counts['orbit solves']} orbit solves ({counts['Newton steps']} Newton steps), "
+    nested_objective = -result.fun * start.objective
+    print(f"(b) nested SLSQP: {result.message}, {result.nit} iterations, "
+          f"{nested.orbit_solves} orbit solves ({nested.newton_steps} Newton steps), "
           f"{t_nested:.2f} s, lift/weight {nested_objective:.8g}")
-
-    nested_values = problem.values_of(nested.x)
-    print("\noptimum            simultaneous        nested")
+    nested_values = problem.values_of(result.x)
+    print(f"    {'variable':42s} {'simultaneous':>14s} {'nested':>14s}")
     for v in variables:
-        print(f"  {v.name:42s} {simultaneous.values[v.name]:.6g}  {nested_values[v.name]:.6g}")
+        print(f"    {v.name:42s} {simultaneous.values[v.name]:14.6g} "
+              f"{nested_values[v.name]:14.6g}")
     difference = abs(nested_objective - simultaneous.objective) / simultaneous.objective
-    print(f"\nsame problem (only bounds active at the optimum): {bounds_only}")
-    print(f"relative difference of the optima: {difference:.2e}")
-    print(f"ratio nested / simultaneous: {t_nested / t_simultaneous:.1f}x "
-          f"(solve only), {(t_nested + solver_build) / (t_simultaneous + nlp_build + solver_build):.1f}x "  # noqa: E501
+    print(f"    relative difference of the optima: {difference:.2e}")
+    print(f"    ratio nested / simultaneous: {t_nested / t_simultaneous:.1f}x (solve only), "
+          f"{(t_nested + solver_build) / (t_simultaneous + nlp_build + solver_build):.1f}x "
           "(including each method's one-off builds)")
+
+
+def main() -> None:
+    compare(STUDIES / "max_lift_per_weight_suex.yaml")
+    compare(STUDIES / "max_lift_per_weight.yaml", start_index=1)
 
 
 if __name__ == "__main__":
