@@ -32,7 +32,7 @@ from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.study import load_study
 from problems import KINDS
-from problems.optimize import _bounds_window, _limits, design_variables
+from problems.optimize import design_variables, limits_of, start_window
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "configs" / "studies"
@@ -95,11 +95,12 @@ def compare(study_path: Path, start_index: int | None = None) -> None:
     solver = PeriodicOrbitSolver(model, mesh)
     solver_build = time.perf_counter() - clock
     clock = time.perf_counter()
-    problem = DesignProblem(model, variables, s.objective, _limits(s, device), solver=solver,
+    problem = DesignProblem(model, variables, s.objective, limits_of(s, device, variables),
+                            solver=solver,
                             ipopt={"ipopt.tol": s.tolerance})
     nlp_build = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, p0, drive)
-    window = s.start or _bounds_window(s, device, str(study_path))
+    window = start_window(s, variables)
     values = {v.name: v.initial for v in variables}
     if start_index is not None:
         rng = np.random.default_rng(s.multistart.seed)

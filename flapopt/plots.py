@@ -39,3 +39,21 @@ def finish(fig, title: str) -> None:
 
 def close(fig) -> None:
     plt.close(fig)
+
+
+def flap_and_lift(curves: dict, title: str, mark_hz: float | None = None):
+    """Flap amplitude (p-p/2) and mean lift against frequency, one line per named curve:
+    curves maps a label to (frequency_hz, flap_pp_deg, mean_lift_uN) arrays. `mark_hz`
+    draws a dotted vertical line (e.g. an optimum)."""
+    fig, axes = figure(2, height=2.6)
+    for (label, (frequency, flap_pp, lift)), color in zip(curves.items(), cycle(),
+                                                          strict=False):
+        axes[0].plot(frequency, [v / 2 for v in flap_pp], color=color, label=label)
+        axes[1].plot(frequency, lift, color=color, label=label)
+    if mark_hz is not None:
+        axes[1].axvline(mark_hz, color="0.5", ls=":", lw=0.8)
+    axes[0].set_ylabel("flap, p-p/2 (deg)")
+    axes[1].set_ylabel("mean lift (uN)")
+    axes[1].set_xlabel("frequency (Hz)")
+    finish(fig, title)
+    return fig

@@ -164,27 +164,41 @@ def check(study) -> None:
     check_drives([settings.drive], device, source)
     if device.config.model != "flap_pitch":
         raise ConfigError(f"{source}: device: optimisation needs a flap_pitch device (lift)")
-    if settings.start is not None and _bounds_window(settings, device, source) is None:
+    if settings.start is not None and start_window(
+            settings, design_variables(settings, device, source)) is None:
         raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
                           "among the design variables")
 
 
-def _bounds_window(settings: Settings, device: Device, source: str) -> FrequencyRange | None:
-    for v in design_variables(settings, device, source):
+def start_window(settings: Settings, variables: list[DesignVariable]) -> FrequencyRange | None:
+    """Frequency window of the sweep that starts the NLP: `start`, or the bounds of
+    drive.frequency; None when the frequency is fixed."""
+    for v in variables:
         if v.name == "drive.frequency":
-            return FrequencyRange(start=f"{v.lower} Hz", stop=f"{v.upper} Hz", points=41)
+            return settings.start or FrequencyRange(start=f"{v.lower} Hz",
+                                                    stop=f"{v.upper} Hz", points=41)
     return None
 
 
-def _limits(settings: Settings, device: Device) -> Limits:
+def limits_of(settings: Settings, device: Device, variables: list[DesignVariable]) -> Limits:
+    """The NLP limits of the settings. The voltage rating becomes a constraint only when
+    the bounds of the drive voltages allow |V_DC| + V_AC above it (otherwise the bounds,
+    or the fixed drive checked at load, already keep it, and a duplicate constraint would
+    share the multiplier of the bound)."""
     lim = settings.limits
     buckling = lim.buckling
+    bounds = {v.name: (v.lower, v.upper) for v in variables}
+    dc_lo, dc_hi = bounds.get("drive.dc", (settings.drive.dc, settings.drive.dc))
+    ac_hi = bounds.get("drive.ac", (settings.drive.ac, settings.drive.ac))[1]
+    rated = device.config.actuator.rated_voltage
+    if rated is not None and max(abs(dc_lo), abs(dc_hi)) + abs(ac_hi) <= rated * (1 + 1e-12):
+        rated = None
     return Limits(
         yield_safety_factor=lim.yield_safety_factor,
         buckling_safety_factor=None if buckling is None else buckling.safety_factor,
         buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
         buckling_hinges=() if buckling is None else tuple(buckling.hinges),
-        rated_voltage=device.config.actuator.rated_voltage,
+        rated_voltage=rated,
         max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch, toggle_margin=lim.toggle_margin,
         min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight)
 
@@ -216,11 +230,12 @@ def run(study, destination: Path) -> dict:
           f"{2 * model.n * mesh.size} orbit unknowns ({mesh.intervals} x degree {mesh.degree}"
           f" {mesh.scheme})", flush=True)
     solver = PeriodicOrbitSolver(model, mesh)
-    problem = DesignProblem(model, variables, s.objective, _limits(s, device), solver=solver,
+    limits = limits_of(s, device, variables)
+    problem = DesignProblem(model, variables, s.objective, limits, solver=solver,
                             ipopt={"ipopt.tol": s.tolerance})
     build_time = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, p0, base_drive)
-    window_range = s.start or _bounds_window(s, device, source)
+    window_range = start_window(s, variables)
     window = None if window_range is None else (window_range.start, window_range.stop,
                                                 window_range.points)
     initial_values = {v.name: v.initial for v in variables}
@@ -272,7 +287,7 @@ def run(study, destination: Path) -> dict:
                   "voltage_ac_V": solution.drive.ac},
         "orbit": _orbit_report(orbit) if orbit.converged else None,
         "initial": initial,
-        "limits": {**_limits(s, device).__dict__, "process": s.process},
+        "limits": {**limits.__dict__, "process": s.process},
     }
     if runs:
         objectives = [r.objective for _, r in runs if r is not None and r.success]
@@ -366,20 +381,11 @@ def _orbit_figure(study, initial: PeriodicOrbit, optimal: PeriodicOrbit):
 
 
 def _comparison_figure(study, curves: dict, solution: DesignSolution):
-    fig, axes = plots.figure(2, height=2.6)
-    for (name, rows), color in zip(curves.items(), plots.cycle(), strict=False):
-        if not rows:
-            continue
-        data = np.array(rows, dtype=float)
-        axes[0].plot(data[:, 0], data[:, 1] / 2, color=color, label=name)
-        axes[1].plot(data[:, 0], data[:, 2], color=color, label=name)
-    axes[1].axvline(solution.drive.frequency, color="0.5", ls=":", lw=0.8)
-    axes[0].set_ylabel("flap, p-p/2 (deg)")
-    axes[1].set_ylabel("mean lift (uN)")
-    axes[1].set_xlabel("frequency (Hz)")
-    plots.finish(fig, f"{study.device.config.name}: lift against frequency, initial and "
-                      "optimal design (dotted: optimum)")
-    return fig
+    lines = {name: tuple(np.array(rows, dtype=float).T) for name, rows in curves.items()
+             if rows}
+    return plots.flap_and_lift(lines, f"{study.device.config.name}: lift against frequency,"
+                               " initial and optimal design (dotted: optimum)",
+                               solution.drive.frequency)
 
 
 def headline(summary: dict) -> list[str]:

@@ -50,11 +50,18 @@ class Variant(BaseModel):
     transmission: Literal["nonlinear", "linear"] | None = None
 
 
+#: headline numbers a study may compare with quoted values (`reference:`)
+REFERENCE_KEYS = ("peak_mean_lift_uN", "peak_frequency_hz", "flap_resonance_hz",
+                  "lift_to_weight")
+
+
 class Settings(ModelOptions):
     """`continuation: arclength` follows folds (points are where the continuation
     stepped, at most one grid spacing apart in frequency); `natural` solves exactly at
     the grid frequencies, each warm-started from the last converged point. `variants`
-    name what-ifs of the device (see `Variant`)."""
+    name what-ifs of the device (see `Variant`); `reference` gives quoted values of the
+    headline numbers (e.g. from the dissertation), which the summary sets beside the
+    model's."""
 
     drives: Annotated[list[DriveSetting], Field(min_length=1)]
     frequency: FrequencyRange
@@ -64,6 +71,7 @@ class Settings(ModelOptions):
     tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
     trace_frequency: Frequency | None = None
     variants: dict[str, Variant] = {}
+    reference: dict[Literal[REFERENCE_KEYS], float] = {}  # type: ignore[valid-type]
 
     @field_validator("trace_frequency")
     @classmethod
@@ -242,6 +250,12 @@ def run(study, destination: Path) -> dict:
         "points": points, "folds": folds,
         "traces": [base.evaluator.point(o) for o in traces.values()],
     }
+    if s.reference:
+        summary["reference_comparison"] = {
+            key: {"model": summary.get(key), "reference": value,
+                  "model_over_reference": None if summary.get(key) is None
+                  else summary[key] / value}
+            for key, value in s.reference.items()}
     if variants:
         summary["variants"] = {name: {k: v for k, v in entry.items() if k != "points"}
                                for name, entry in variants.items()}
@@ -299,6 +313,10 @@ def headline(summary: dict) -> list[str]:
     for name, variant in summary.get("variants", {}).items():
         lines.append(_peak_line(f"variant {name}", variant) if "peak_mean_lift_uN" in variant
                      else f"variant {name}: no converged orbit with lift")
+    for key, entry in summary.get("reference_comparison", {}).items():
+        model = "n/a" if entry["model"] is None else f"{entry['model']:.4g}"
+        ratio = "" if entry["model"] is None else f" (x{entry['model_over_reference']:.3f})"
+        lines.append(f"{key}: model {model}, reference {entry['reference']:g}{ratio}")
     return lines
 
 
@@ -372,24 +390,16 @@ def _trace_figure(study, model, traces: dict):
 
 
 def _variants_figure(study, summary: dict, points: list[dict], variants: dict):
-    """Mean lift against frequency at the device's peak drive, the device and each
-    variant."""
+    """Flap amplitude and mean lift against frequency at the device's peak drive, for the
+    device and each variant."""
     drive = summary.get("peak_drive") or {"voltage_dc_V": points[0]["voltage_dc_V"],
                                           "voltage_ac_V": points[0]["voltage_ac_V"]}
     key = (drive["voltage_dc_V"], drive["voltage_ac_V"])
-    fig, axes = plots.figure(2, height=2.6)
-    colors = plots.cycle()
+    curves = {}
     for name, pts in (("device", points), *((n, v["points"]) for n, v in variants.items())):
         group = _drive_groups(pts).get(key, [])
-        if not group:
-            continue
-        color = next(colors)
-        f = [pt["frequency_hz"] for pt in group]
-        axes[0].plot(f, [pt["phi_pp_deg"] / 2 for pt in group], color=color, label=name)
-        axes[1].plot(f, [pt["mean_lift_uN"] for pt in group], color=color, label=name)
-    axes[0].set_ylabel("flap, p-p/2 (deg)")
-    axes[1].set_ylabel("mean lift (uN)")
-    axes[1].set_xlabel("frequency (Hz)")
-    plots.finish(fig, f"{study.device.config.name}: variants at {key[0]:g} VDC / "
-                      f"{key[1]:g} VAC")
-    return fig
+        if group:
+            curves[name] = tuple([pt[k] for pt in group]
+                                 for k in ("frequency_hz", "phi_pp_deg", "mean_lift_uN"))
+    return plots.flap_and_lift(curves, f"{study.device.config.name}: variants at "
+                                       f"{key[0]:g} VDC / {key[1]:g} VAC")

@@ -2,10 +2,10 @@
 perturbation grid at an LF1203 optimum, and studies with inconsistent bounds rejected."""
 
 import itertools
+import json
 import math
 from pathlib import Path
 
-import casadi as ca
 import numpy as np
 import pytest
 import yaml
@@ -18,36 +18,21 @@ from flapopt.cli import app
 from flapopt.config import load_device
 from flapopt.device import Device
 from flapopt.models import build_model
-from flapopt.models.common import SymbolicParameters
-from flapopt.models.lagrangian import lagrangian_model
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.nlp import DesignProblem, Limits
 from flapopt.optimize.optimizer import DesignOptimizer
 
 from .conftest import ROOT
+from .oscillator import DAMPING, GAIN, MASS, STIFFNESS, oscillator
 
-MASS, STIFFNESS, DAMPING, GAIN = 2e-9, 5e-5, 4e-9, 3e-6
 DRIVE = Drive(frequency=31.0, dc=0.0, ac=40.0)
 NO_LIMITS = Limits(buckling_safety_factor=None)
 
 
-def dissipating_oscillator():
-    """m q'' + c q' + k q = b V with 'lift' = c q'^2, the dissipated power. Its mean,
-    1/2 c omega^2 |X|^2 with X = b V_AC / (k - m omega^2 + i c omega), is largest at
-    k = m omega^2 (for fixed omega) and at omega^2 = k / m (for fixed k)."""
-    p = ca.SX.sym("p", 4)
-    params = SymbolicParameters(p, ("m", "k", "c", "b"), {}, {}, ca.SX.sym("c", 0),
-                                ca.SX(0, 1))
-    q, qd, V = ca.SX.sym("q", 1), ca.SX.sym("qd", 1), ca.SX.sym("V")
-    model = lagrangian_model(
-        "oscillator", ("phi",), (0.1,), q, qd, V, params,
-        kinetic=0.5 * p[0] * qd[0] ** 2, potential=0.5 * p[1] * q[0] ** 2,
-        generalized_force=p[3] * V - p[2] * qd,
-        outputs={"phi": q[0], "lift": p[2] * qd[0] ** 2, "input_power": p[3] * V * qd[0]})
-    return model, np.array([MASS, STIFFNESS, DAMPING, GAIN])
-
-
 def mean_dissipation(k: float, frequency: float) -> float:
+    """Mean of the oscillator's 'lift' c q'^2, 1/2 c omega^2 |X|^2 with
+    X = b V_AC / (k - m omega^2 + i c omega): largest at k = m omega^2 for a fixed omega,
+    and at omega^2 = k / m for a fixed k."""
     omega = 2 * np.pi * frequency
     amplitude = GAIN * DRIVE.ac / abs(k - MASS * omega**2 + 1j * DAMPING * omega)
     return 0.5 * DAMPING * omega**2 * amplitude**2
@@ -55,7 +40,7 @@ def mean_dissipation(k: float, frequency: float) -> float:
 
 @pytest.fixture(scope="module")
 def oscillator_solver():
-    model, p = dissipating_oscillator()
+    model, p = oscillator()
     return PeriodicOrbitSolver(model, CollocationMesh(20, 4)), p
 
 
@@ -192,3 +177,27 @@ def test_inconsistent_design_bounds_are_rejected(tmp_path, edit, field, words):
     assert result.exit_code == 2, result.output
     assert field in result.output and words in result.output
     assert not out.exists()
+
+
+def test_optimize_study_writes_a_verified_optimum(tmp_path):
+    def smaller(data):
+        data["settings"].update(mesh={"intervals": 24, "degree": 4},
+                                start={"start": "20 Hz", "stop": "120 Hz", "points": 21},
+                                multistart={"starts": 1, "seed": 3})
+    out = tmp_path / "opt"
+    result = CliRunner().invoke(app, ["run", str(_optimize_study(tmp_path, smaller)),
+                                      "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert {"summary.json", "design.csv", "orbit.csv", "orbit.png", "lift_vs_frequency.csv",
+            "lift_vs_frequency.png", "config.resolved.json"} <= {p.name for p in out.iterdir()}
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("lift_to_weight", "mean_lift_uN", "weight_uN", "frequency_hz", "design",
+                "active_constraints", "solver_status", "verified"):
+        assert key in summary
+    assert summary["verified"] and summary["solver_status"] == "Solve_Succeeded"
+    assert summary["lift_to_weight"] > summary["initial"]["lift_to_weight"]
+    assert summary["lift_to_weight"] == pytest.approx(
+        summary["mean_lift_uN"] / summary["weight_uN"], rel=1e-12)
+    assert set(summary["design"]) == {d["path"] for d in yaml.safe_load(
+        (ROOT / "configs/studies/max_lift_per_weight_suex.yaml").read_text())["settings"]["design"]}
+    assert summary["multistart"]["starts"] == 1

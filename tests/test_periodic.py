@@ -2,7 +2,6 @@
 convergence, Floquet multipliers, agreement with time integration on LF1203, and the
 amplitudes the dissertation reports (Sec. 4.3.1)."""
 
-import casadi as ca
 import numpy as np
 import pytest
 
@@ -13,24 +12,8 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import build_model
-from flapopt.models.common import SymbolicParameters
-from flapopt.models.lagrangian import lagrangian_model
 
-MASS, STIFFNESS, DAMPING, GAIN = 2e-9, 5e-5, 4e-9, 3e-6  # a flap-like oscillator, SI
-
-
-def oscillator():
-    """m q'' + c q' + k q = b V, written as energies like the device models."""
-    p = ca.SX.sym("p", 4)
-    params = SymbolicParameters(p, ("m", "k", "c", "b"), {}, {}, ca.SX.sym("c", 0),
-                                ca.SX(0, 1))
-    q, qd, V = ca.SX.sym("q", 1), ca.SX.sym("qd", 1), ca.SX.sym("V")
-    model = lagrangian_model(
-        "oscillator", ("phi",), (0.1,), q, qd, V, params,
-        kinetic=0.5 * p[0] * qd[0] ** 2, potential=0.5 * p[1] * q[0] ** 2,
-        generalized_force=p[3] * V - p[2] * qd,
-        outputs={"phi": q[0], "input_power": p[3] * V * qd[0]})
-    return model, np.array([MASS, STIFFNESS, DAMPING, GAIN])
+from .oscillator import DAMPING, GAIN, MASS, STIFFNESS, oscillator
 
 
 def analytic_states(drive: Drive, tau: np.ndarray) -> np.ndarray:

@@ -39,3 +39,8 @@ settings:
     nonlinear_transmission:
       description: full slider-rocker kinematics phi(x) instead of the linearised transmission
       transmission: nonlinear
+  reference:                  # Sec. 4.4 / Figs 4.4.2-4.4.3
+    peak_mean_lift_uN: 1250
+    peak_frequency_hz: 123
+    flap_resonance_hz: 117
+    lift_to_weight: 1.0
