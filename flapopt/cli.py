@@ -12,6 +12,7 @@ import typer
 
 from flapopt.config import ConfigError, load_device
 from flapopt.device import Device, quantity_units
+from flapopt.results import SolverError
 from flapopt.units import ureg
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -111,9 +112,14 @@ def run(
     except ConfigError as err:
         _fail(str(err))
     destination = out or Path("results") / loaded.name
-    typer.echo(f"{loaded.name}: {loaded.problem} of {loaded.device.config.name} -> {destination}")
+    subject = f" of {loaded.device.config.name}" if loaded.device is not None else ""
+    typer.echo(f"{loaded.name}: {loaded.problem}{subject} -> {destination}")
     kind = KINDS[loaded.problem]
-    summary = kind.run(loaded, destination)
+    try:
+        summary = kind.run(loaded, destination)
+    except SolverError as err:
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(1) from None
     for line in kind.headline(summary):
         typer.echo(f"  {line}")
 

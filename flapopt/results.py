@@ -21,6 +21,11 @@ import numpy as np
 import flapopt
 
 
+class SolverError(RuntimeError):
+    """A study whose solver could not produce its result; the message gives the status.
+    Nothing is written."""
+
+
 def _plain(value: Any) -> Any:
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}

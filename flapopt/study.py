@@ -30,7 +30,7 @@ class StudyFile(BaseModel):
 
     name: str
     description: str = ""
-    device: str
+    device: str | None = None
     device_overrides: dict[str, Any] = {}
     problem: str
     settings: dict[str, Any] = {}
@@ -41,9 +41,9 @@ class Study:
     name: str
     description: str
     path: Path
-    device_path: Path
-    device_file: str
-    device: Device
+    device_path: Path | None
+    device_file: str | None
+    device: Device | None
     problem: str
     settings: BaseModel
     device_overrides: dict[str, Any] = field(default_factory=dict)
@@ -58,7 +58,7 @@ class Study:
                 "device_file": self.device_file,
                 "device_overrides": self.device_overrides,
                 "settings": self.settings.model_dump(),
-                "device": self.device.config.model_dump()}
+                "device": None if self.device is None else self.device.config.model_dump()}
 
 
 def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
@@ -70,11 +70,15 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
     if spec.problem not in problem_kinds:
         raise ConfigError(f"{path}: problem: unknown problem kind {spec.problem!r}; "
                           f"expected one of {sorted(problem_kinds)}")
-    device_path = (path.parent / spec.device).resolve()
-    if not device_path.is_file():
-        raise ConfigError(f"{path}: device: device file not found: {device_path}")
-    device = _device(device_path, spec.device_overrides, f"{path}: device_overrides")
     kind = problem_kinds[spec.problem]
+    device_path = device = None
+    if spec.device is not None:
+        device_path = (path.parent / spec.device).resolve()
+        if not device_path.is_file():
+            raise ConfigError(f"{path}: device: device file not found: {device_path}")
+        device = _device(device_path, spec.device_overrides, f"{path}: device_overrides")
+    elif getattr(kind, "NEEDS_DEVICE", True):
+        raise ConfigError(f"{path}: device: required by problem kind {spec.problem!r}")
     try:
         settings = validate(kind.Settings, spec.settings, str(path))
     except ConfigError as err:

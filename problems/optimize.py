@@ -25,7 +25,7 @@ from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 from flapopt.optimize.nlp import DesignProblem, DesignSolution, Limits
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
-from flapopt.results import ResultWriter
+from flapopt.results import ResultWriter, SolverError
 from flapopt.units import UnitError, to_si
 from problems.periodic import MeshSettings, sweep_drive
 from problems.settings import DriveSetting, Frequency, FrequencyRange, ModelOptions, check_drives
@@ -241,8 +241,9 @@ def run(study, destination: Path) -> dict:
     initial_values = {v.name: v.initial for v in variables}
     start = optimizer.start(initial_values, window)
     if start is None:
-        raise RuntimeError("no periodic orbit converged at the initial design; "
-                           "cannot start the optimisation")
+        raise SolverError("no periodic orbit converged at the initial design "
+                            f"({optimizer.solver.max_iterations} Newton iterations at each "
+                            "frequency of the start sweep); cannot start the optimisation")
     initial = _design_point(problem, optimizer, start.x0, device)
     initial["violations"] = problem.violations(start.x0, p0, base_drive)
     print(f"  initial design: lift/weight {initial['lift_to_weight']:.4g} "

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from flapopt.components import aerodynamics as aero
-from flapopt.components import bimorph, flexure, wing
+from flapopt.components import bimorph, flexure, tbeam, wing
 from flapopt.components import slider_rocker as sr
 
 PLANFORM, _, _ = wing.planform_from_table(
@@ -67,6 +67,20 @@ CASES = {
     "lift_force": (aero.lift_force, (1e-3, 0.4)),
     "rotational_damping_moment": (aero.rotational_damping_moment,
                                   (-200.0, 5.0, 1.28, 5.8e-3, 20e-3, 0.6)),
+    "tbeam_neutral_axis_depth": (tbeam.neutral_axis_depth, (1e-3, 1e-3, 245e-6, 331e-6)),
+    "tbeam_effective_moment": (lambda *a: tbeam.effective_moment("web", *a),
+                               (1e-3, 1e-3, 245e-6, 331e-6, 0.15)),
+    "tbeam_moment_per_volt": (lambda *a: tbeam.moment_per_volt("web", *a),
+                              (1e-3, 1e-3, 245e-6, 331e-6, 64e9, -265e-12)),
+    "tbeam_dual_flange_moment_per_volt": (
+        lambda *a: tbeam.moment_per_volt("dual_flange", *a),
+        (1e-3, 1e-3, 245e-6, 331e-6, 64e9, -265e-12)),
+    "tbeam_blocking_force": (tbeam.blocking_force, (7e-7, 1e3, 0.02, 2.3e-3, 50.0, 1e5)),
+    "tbeam_mechanical_energy": (tbeam.mechanical_energy, (7e-7, 1e3, 0.02, 2.3e-3)),
+    "tbeam_in_plane_free_displacement": (tbeam.in_plane_free_displacement,
+                                         (1e-3, 1e-3, 245e-6, 331e-6, 0.02, -265e-12, 300.0)),
+    "tbeam_field_enhanced_d31": (tbeam.field_enhanced_d31, (-265e-12, 1e6, 0.4, 0.25e6)),
+    "tbeam_first_resonance": (tbeam.first_resonance_clamped, (2.3e-3, 3.7e-3, 0.02)),
 }
 
 
