@@ -316,7 +316,7 @@ class DeviceConfig(_Strict):
             used["wing.mass_properties.vein_material"] = self.wing.mass_properties.vein_material
         for field, name in used.items():
             if name not in known:
-                raise _FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+                raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
         gamma = self.flexure_model.characteristic_radius_factor
         t, f = self.transmission, self.flexures
         margin = slider_rocker.assembly_margin(
@@ -324,7 +324,7 @@ class DeviceConfig(_Strict):
             f.O.length, f.A.length, f.B.length, gamma,
         )
         if margin <= 0:
-            raise _FieldError(
+            raise FieldError(
                 "transmission",
                 "the slider-rocker cannot assemble: condition (4.1) "
                 "L_AB - L_OA - |r4| + L_A + (1-gamma) L_B - gamma L_O > 0 fails "
@@ -341,11 +341,11 @@ class DeviceConfig(_Strict):
                 if value is None
             ]
             if missing:
-                raise _FieldError(missing[0], "required by model 'flap_pitch'")
+                raise FieldError(missing[0], "required by model 'flap_pitch'")
         return self
 
 
-class _FieldError(ValueError):
+class FieldError(ValueError):
     """Raised inside validators to report a specific field path."""
 
     def __init__(self, field: str, message: str) -> None:
@@ -393,20 +393,34 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str) -> Any:
     """Validate `data` against a schema; raise one ConfigError naming the first bad field."""
     try:
         return model.model_validate(data)
-    except _FieldError as err:
+    except FieldError as err:
         raise ConfigError(f"{source}: {err.field}: {err}") from None
     except ValidationError as err:
         first = err.errors()[0]
         cause = first.get("ctx", {}).get("error")
-        if isinstance(cause, _FieldError):
+        if isinstance(cause, FieldError):
             raise ConfigError(f"{source}: {cause.field}: {cause}") from None
         where = _format_location(first["loc"])
         raise ConfigError(f"{source}: {where}: {_explain(first)}") from None
 
 
+def device_schema(data: dict[str, Any]) -> type[BaseModel]:
+    """The schema of a device file, by its `model` key: the LionFly schema (slider_rocker,
+    flap_pitch) or the clapping-wing schema (clapping)."""
+    if data.get("model") == "clapping":
+        from flapopt.clapping_config import ClappingDeviceConfig
+
+        return ClappingDeviceConfig
+    return DeviceConfig
+
+
+def validate_device(data: dict[str, Any], source: str) -> Any:
+    return validate(device_schema(data), data, source)
+
+
 @functools.lru_cache(maxsize=64)
-def _load_device_cached(path: str, mtime: float) -> DeviceConfig:
-    return validate(DeviceConfig, read_yaml(Path(path)), path)
+def _load_device_cached(path: str, mtime: float) -> Any:
+    return validate_device(read_yaml(Path(path)), path)
 
 
 def with_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -429,7 +443,7 @@ def load_device_with_overrides(path: str | Path, overrides: dict[str, Any],
                                source: str) -> DeviceConfig:
     """A device YAML file with values replaced by dotted path, validated; errors name
     `source` and the field."""
-    return validate(DeviceConfig, with_overrides(read_yaml(Path(path)), overrides), source)
+    return validate_device(with_overrides(read_yaml(Path(path)), overrides), source)
 
 
 def load_device(path: str | Path) -> DeviceConfig:

@@ -76,15 +76,20 @@ def _unit_tag(info: Any) -> UnitTag | None:
     return next((m for m in candidates if isinstance(m, UnitTag)), None)
 
 
-def used_materials(cfg: DeviceConfig) -> set[str]:
-    """Names of the materials a device refers to, plus those it overrides."""
-    names = {cfg.actuator.piezo_material, cfg.actuator.shim_material, *cfg.materials}
-    names |= {getattr(cfg.flexures, h).material for h in "OAB"}
-    if cfg.wing.pitch_hinge is not None:
-        names.add(cfg.wing.pitch_hinge.material)
-    mp = cfg.wing.mass_properties
-    if not isinstance(mp, GivenWingMass):
-        names |= {mp.membrane_material, mp.vein_material}
+def used_materials(cfg: BaseModel) -> set[str]:
+    """Names of the materials a device refers to (every `material` or `*_material`
+    field), plus those it overrides."""
+    names = set(getattr(cfg, "materials", {}))
+
+    def walk(node: BaseModel) -> None:
+        for name in type(node).model_fields:
+            value = getattr(node, name)
+            if isinstance(value, BaseModel):
+                walk(value)
+            elif isinstance(value, str) and (name == "material" or name.endswith("_material")):
+                names.add(value)
+
+    walk(cfg)
     return names
 
 
@@ -100,7 +105,7 @@ def _flatten(model: BaseModel, prefix: str, values: dict, units: dict) -> None:
             units[key] = (tag.si_unit, tag.display_unit) if tag else ("", "")
 
 
-def _material_parameters(cfg: DeviceConfig, values: dict, units: dict) -> None:
+def _material_parameters(cfg: BaseModel, values: dict, units: dict) -> None:
     for name in sorted(used_materials(cfg)):
         base = LIBRARY.get(name)
         override = cfg.materials.get(name)
@@ -121,12 +126,12 @@ def _material_parameters(cfg: DeviceConfig, values: dict, units: dict) -> None:
 class Device:
     """A validated device config with its flat SI parameters."""
 
-    config: DeviceConfig
+    config: BaseModel  # DeviceConfig or ClappingDeviceConfig
     parameters: dict[str, float] = field(default_factory=dict)
     parameter_units: dict[str, tuple[str, str]] = field(default_factory=dict)
 
     @classmethod
-    def from_config(cls, cfg: DeviceConfig) -> Device:
+    def from_config(cls, cfg: BaseModel) -> Device:
         values: dict[str, float] = {}
         units: dict[str, tuple[str, str]] = {}
         _flatten(cfg, "", values, units)
@@ -156,9 +161,9 @@ class Device:
         return planform_of(self.config)
 
 
-def planform_of(cfg: DeviceConfig) -> wing.Planform | None:
+def planform_of(cfg: BaseModel) -> wing.Planform | None:
     """The wing planform of a config (numeric data, not a design parameter)."""
-    spec = cfg.wing.planform
+    spec = cfg.wing.planform if isinstance(cfg, DeviceConfig) else None
     if spec is None:
         return None
     if spec.kind == "rectangle":
@@ -198,8 +203,12 @@ def _flexure_quantities(
     return out
 
 
-def derive(cfg: DeviceConfig, p: Mapping[str, Scalar]) -> dict[str, Scalar]:
+def derive(cfg: BaseModel, p: Mapping[str, Scalar]) -> dict[str, Scalar]:
     """Derived quantities of a device from its parameters (floats or CasADi symbols)."""
+    if not isinstance(cfg, DeviceConfig):
+        from flapopt.clapping_device import derive_clapping
+
+        return derive_clapping(cfg, p)
     out: dict[str, Scalar] = {}
     gamma = p["flexure_model.characteristic_radius_factor"]
     k_theta = p["flexure_model.stiffness_coefficient"]
@@ -329,5 +338,7 @@ def _wing_quantities(
 
 def quantity_units(device: Device) -> dict[str, tuple[str, str]]:
     """SI and display units of every parameter and derived quantity of a device."""
-    return {**device.parameter_units, **DERIVED_UNITS}
+    from flapopt.clapping_device import CLAPPING_DERIVED_UNITS
+
+    return {**device.parameter_units, **DERIVED_UNITS, **CLAPPING_DERIVED_UNITS}
 

@@ -41,10 +41,11 @@ def close(fig) -> None:
     plt.close(fig)
 
 
-def flap_and_lift(curves: dict, title: str, mark_hz: float | None = None):
-    """Flap amplitude (p-p/2) and mean lift against frequency, one line per named curve:
-    curves maps a label to (frequency_hz, flap_pp_deg, mean_lift_uN) arrays. `mark_hz`
-    draws a dotted vertical line (e.g. an optimum)."""
+def flap_and_lift(curves: dict, title: str, mark_hz: float | None = None,
+                  force_label: str = "mean lift (uN)"):
+    """Flap amplitude (p-p/2) and a mean force against frequency, one line per named
+    curve: curves maps a label to (frequency_hz, flap_pp_deg, mean_force) arrays (mean lift
+    in uN by default). `mark_hz` draws a dotted vertical line (e.g. an optimum)."""
     fig, axes = figure(2, height=2.6)
     for (label, (frequency, flap_pp, lift)), color in zip(curves.items(), cycle(),
                                                           strict=False):
@@ -53,7 +54,7 @@ def flap_and_lift(curves: dict, title: str, mark_hz: float | None = None):
     if mark_hz is not None:
         axes[1].axvline(mark_hz, color="0.5", ls=":", lw=0.8)
     axes[0].set_ylabel("flap, p-p/2 (deg)")
-    axes[1].set_ylabel("mean lift (uN)")
+    axes[1].set_ylabel(force_label)
     axes[1].set_xlabel("frequency (Hz)")
     finish(fig, title)
     return fig

@@ -13,14 +13,35 @@ from pydantic import BaseModel, ConfigDict
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
+from flapopt.config import quantity
 from flapopt.models import build_model
-from flapopt.results import ResultWriter
-from problems.settings import FrequencyRange, VoltageAny
+from flapopt.results import ResultWriter, SolverError
+from problems import periodic as periodic_kind
+from problems.settings import Frequency, FrequencyRange, VoltageAny, check_drives
+
+Force = quantity("N", "a force", "0.21 mN", positive=True)
+
+
+class ThrustPoint(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    frequency: Frequency
+    thrust: Force
+
+
+class Reference(BaseModel):
+    """Measured values to set beside the model's: resonances, and mean thrust at given
+    frequencies (for the `periodic` sweep)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    resonances_hz: list[Frequency] = []
+    thrust: list[ThrustPoint] = []
 
 
 class Settings(BaseModel):
     """The linear responses are per volt; `amplitude` records the drive of the experiment
-    being compared with (it matters for the nonlinear studies, not for these)."""
+    being compared with (it matters for the nonlinear studies, not for these). `periodic`
+    adds nonlinear steady states over frequency (the settings of a `periodic` study) to
+    the same study, e.g. the thrust of a clapping wing against frequency."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
     environments: list[Literal["air", "vacuum"]] = ["air", "vacuum"]
@@ -28,10 +49,20 @@ class Settings(BaseModel):
     amplitude: VoltageAny = 1.0
     dc_voltage: VoltageAny = 0.0
     transmission: Literal["nonlinear", "linear"] = "nonlinear"
+    periodic: periodic_kind.Settings | None = None
+    reference: Reference = Reference()
+
+
+def check(study) -> None:
+    if study.settings.periodic is not None:
+        check_drives(study.settings.periodic.drives, study.device, str(study.path))
 
 
 _UNITS = {"phi": ("deg/V", math.degrees(1.0)), "psi": ("deg/V", math.degrees(1.0)),
+          "psi_A": ("deg/V", math.degrees(1.0)), "psi_B": ("deg/V", math.degrees(1.0)),
           "x": ("um/V", 1e6)}
+_LABELS = {"phi": "flap Phi/V", "psi": "pitch Psi/V", "psi_A": "pitch Psi_A/V",
+           "psi_B": "pitch Psi_B/V", "x": "actuator X/V"}
 
 
 def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
@@ -44,7 +75,7 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     rest = solver.solve(0.0, p, rest_guess(model, device.parameters))
     point = solver.solve(s.dc_voltage, p, rest.q) if s.dc_voltage else rest
     if not point.converged:
-        raise RuntimeError(f"static equilibrium at {s.dc_voltage} V failed: {point.status}")
+        raise SolverError(f"static equilibrium at {s.dc_voltage} V failed: {point.status}")
     frequencies = np.linspace(s.frequency.start, s.frequency.stop, s.frequency.points)
     return Linearizer(model).at(point.q, s.dc_voltage, p), frequencies
 
@@ -59,7 +90,8 @@ def run(study, destination: Path) -> dict:
     for env in s.environments:
         system, frequencies = analyse(study, env)
         modes, shapes = system.natural_frequencies()
-        names = ["phi", "psi"] if "psi" in system.output_names else ["phi", "x"]
+        coordinates = build_model(study.device, env, s.transmission).coordinates
+        names = sorted(coordinates, key=lambda n: n != "phi")
         responses[env] = {n: system.output_response(frequencies, n) for n in names}
         entry = {
             "modes_hz": modes.tolist(),
@@ -70,7 +102,11 @@ def run(study, destination: Path) -> dict:
         if "x" in names:
             zeros = system.zeros_hz("x")
             entry["actuator_zero_hz"] = float(zeros[0]) if len(zeros) else None
+        if s.reference.resonances_hz:
+            entry["reference_resonances"] = _nearest_modes(entry["modes_hz"],
+                                                           s.reference.resonances_hz)
         summary[env] = entry
+    swept = _steady_states(study, summary) if s.periodic is not None else None
 
     with ResultWriter(destination, study.resolved()) as out:
         out.write_summary(summary)
@@ -86,7 +122,68 @@ def run(study, destination: Path) -> dict:
             fig = _bode(study, frequencies, responses, name)
             out.save_figure(f"bode_{name}.png", fig)
             plots.close(fig)
+        if swept is not None:
+            points = swept.points
+            columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                         if not isinstance(v, dict | list)))
+            out.write_csv("periodic.csv", columns, [[pt.get(k) for k in columns]
+                                                    for pt in points])
+            fig = _steady_state_figure(study, points)
+            out.save_figure("periodic.png", fig)
+            plots.close(fig)
     return summary
+
+
+def _nearest_modes(modes: list[float], references: list[float]) -> list[dict]:
+    """Each measured resonance with the nearest model mode and their ratio."""
+    return [{"reference_hz": f, "model_hz": (m := min(modes, key=lambda x: abs(x - f))),
+             "model_over_reference": m / f} for f in references]
+
+
+def _force_key(points: list[dict]) -> tuple[str, str]:
+    """The mean aerodynamic force a sweep reports: thrust (mN) or lift (uN)."""
+    return (("mean_thrust_mN", "mean thrust (mN)")
+            if any(pt.get("mean_thrust_mN") is not None for pt in points)
+            else ("mean_lift_uN", "mean lift (uN)"))
+
+
+def _steady_states(study, summary: dict) -> periodic_kind.Sweep:
+    """The nonlinear steady states of the `periodic` settings, with the largest mean
+    force per drive and the model's value at each reference frequency."""
+    settings = study.settings.periodic
+    swept = periodic_kind.sweep_device(study.device, settings, settings.transmission)
+    key, _ = _force_key(swept.points)
+    block: dict = {"drives": [d.model_dump() for d in settings.drives],
+                   "points": swept.points, "peaks": []}
+    for (dc, ac), pts in periodic_kind.drive_groups(swept.points).items():
+        best = max(pts, key=lambda pt: pt.get(key) or -math.inf)
+        block["peaks"].append({"voltage_dc_V": dc, "voltage_ac_V": ac, key: best.get(key),
+                               "frequency_hz": best["frequency_hz"]})
+    comparison = []
+    for ref in study.settings.reference.thrust:
+        for (dc, ac), pts in periodic_kind.drive_groups(swept.points).items():
+            f = np.array([pt["frequency_hz"] for pt in pts])
+            thrust = np.array([pt.get("mean_thrust_mN") or np.nan for pt in pts])
+            model = float(np.interp(ref.frequency, f, thrust)) if f.min() <= ref.frequency \
+                <= f.max() else None
+            comparison.append({"frequency_hz": ref.frequency, "voltage_dc_V": dc,
+                               "voltage_ac_V": ac, "reference_mN": ref.thrust * 1e3,
+                               "model_mN": model,
+                               "model_over_reference": None if model is None
+                               else model / (ref.thrust * 1e3)})
+    if comparison:
+        block["reference_thrust"] = comparison
+    summary["periodic"] = block
+    return swept
+
+
+def _steady_state_figure(study, points: list[dict]):
+    key, label = _force_key(points)
+    curves = {f"{dc:g} VDC / {ac:g} VAC": tuple([pt[k] for pt in pts] for k in
+                                               ("frequency_hz", "phi_pp_deg", key))
+              for (dc, ac), pts in periodic_kind.drive_groups(points).items()}
+    return plots.flap_and_lift(curves, f"{study.device.config.name}: nonlinear steady "
+                                       "state by collocation", force_label=label)
 
 
 def _damping_ratios(system: LinearSystem) -> list[float]:
@@ -98,7 +195,7 @@ def _damping_ratios(system: LinearSystem) -> list[float]:
 
 def _bode(study, frequencies, responses, name):
     unit, factor = _UNITS[name]
-    label = {"phi": "flap Phi/V", "psi": "pitch Psi/V", "x": "actuator X/V"}[name]
+    label = _LABELS[name]
     fig, (ax_mag, ax_phase) = plots.figure(2)
     for env, by_name in responses.items():
         h = by_name[name]
@@ -113,11 +210,25 @@ def _bode(study, frequencies, responses, name):
 
 
 def headline(summary: dict) -> list[str]:
-    """Lines for the terminal: modes and resonance per environment."""
+    """Lines for the terminal: modes and resonance per environment, steady-state peaks
+    and the comparison with measured values."""
     lines = []
     for env in ("air", "vacuum"):
         if env in summary:
             modes = ", ".join(f"{f:.2f}" for f in summary[env]["modes_hz"])
             lines.append(f"{env}: modes {modes} Hz, resonance "
                          f"{summary[env]['resonance_hz']:.2f} Hz")
+            for ref in summary[env].get("reference_resonances", []):
+                lines.append(f"  measured {ref['reference_hz']:g} Hz: nearest mode "
+                             f"{ref['model_hz']:.2f} Hz (x{ref['model_over_reference']:.2f})")
+    block = summary.get("periodic")
+    if block:
+        for peak in block["peaks"]:
+            key = next(k for k in peak if k.startswith("mean_"))
+            lines.append(f"{peak['voltage_dc_V']:g} VDC / {peak['voltage_ac_V']:g} VAC: "
+                         f"peak {key} {peak[key]:.4g} at {peak['frequency_hz']:.2f} Hz")
+        for ref in block.get("reference_thrust", []):
+            model = "n/a" if ref["model_mN"] is None else f"{ref['model_mN']:.3g} mN"
+            lines.append(f"thrust at {ref['frequency_hz']:g} Hz: model {model}, measured "
+                         f"{ref['reference_mN']:g} mN")
     return lines

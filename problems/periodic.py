@@ -320,7 +320,8 @@ def headline(summary: dict) -> list[str]:
     return lines
 
 
-def _drive_groups(points: list[dict]) -> dict[tuple, list[dict]]:
+def drive_groups(points: list[dict]) -> dict[tuple, list[dict]]:
+    """Converged points by drive (V_DC, V_AC)."""
     groups: dict[tuple, list[dict]] = {}
     for pt in points:
         if pt["converged"]:
@@ -334,7 +335,7 @@ def sweep_figure(study, points: list[dict], folds: list[dict],
     has_lift = any(pt.get("mean_lift_uN") is not None for pt in points)
     fig, axes = plots.figure(3 if has_lift else 2, height=2.4)
     colors = plots.cycle()
-    for (dc, ac), pts in _drive_groups(points).items():
+    for (dc, ac), pts in drive_groups(points).items():
         color = next(colors)
         f = np.array([pt["frequency_hz"] for pt in pts])
         label = f"{dc:g} VDC/{ac:g} VAC"
@@ -397,7 +398,7 @@ def _variants_figure(study, summary: dict, points: list[dict], variants: dict):
     key = (drive["voltage_dc_V"], drive["voltage_ac_V"])
     curves = {}
     for name, pts in (("device", points), *((n, v["points"]) for n, v in variants.items())):
-        group = _drive_groups(pts).get(key, [])
+        group = drive_groups(pts).get(key, [])
         if group:
             curves[name] = tuple([pt[k] for pt in group]
                                  for k in ("frequency_hz", "phi_pp_deg", "mean_lift_uN"))

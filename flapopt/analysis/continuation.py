@@ -54,8 +54,10 @@ def natural_sweep(solver: PeriodicOrbitSolver, frequencies: Sequence[float], dc:
                   ac: float, p: np.ndarray, rest: np.ndarray,
                   progress: Progress | None = None) -> Branch:
     """Orbits at the given frequencies, each predicted from the last converged ones and
-    their tangents dz/df (`hermite_predictor`). A failed point keeps its status and the
-    sweep goes on from the last converged orbits."""
+    their tangents dz/df (`hermite_predictor`); where Newton fails from the prediction
+    (a fold or a jump of the branch) the point is solved afresh from the linear steady
+    state (`solve_from_rest`). A point that fails both ways keeps its status and the sweep
+    goes on from the last converged orbits."""
     branch = Branch()
     converged: list[tuple[float, np.ndarray, np.ndarray]] = []
     for frequency in frequencies:
@@ -64,6 +66,10 @@ def natural_sweep(solver: PeriodicOrbitSolver, frequencies: Sequence[float], dc:
             orbit = solver.solve_from_rest(drive, p, rest)
         else:
             orbit = solver.solve(drive, p, hermite_predictor(converged, drive.frequency))
+            if not orbit.converged:
+                # the branch folded or jumped: start afresh from the linear steady state
+                fresh = solver.solve_from_rest(drive, p, rest)
+                orbit = fresh if fresh.converged else orbit
         if orbit.converged:
             converged = [*converged[-1:], (drive.frequency, orbit.z,
                                            solver.drive_tangent(orbit))]

@@ -28,6 +28,10 @@ from flapopt.models import Model
 OUTPUT_UNITS: dict[str, tuple[str, float]] = {
     "phi": ("deg", math.degrees(1.0)),
     "psi": ("deg", math.degrees(1.0)),
+    "psi_A": ("deg", math.degrees(1.0)),
+    "psi_B": ("deg", math.degrees(1.0)),
+    "thrust": ("mN", 1e3),
+    "tbeam_tip": ("um", 1e6),
     "x": ("um", 1e6),
     "coupler_stretch": ("um", 1e6),
     "normal_force": ("uN", 1e6),
@@ -116,6 +120,9 @@ def report(model: Model, drive: Drive, p: np.ndarray, quadrature: Samples,
     if "lift" in on_dense:
         out["mean_lift_uN"] = mean["lift"] * 1e6
         out["peak_lift_uN"] = float(np.max(on_dense["lift"]) * 1e6)
+    if "thrust" in on_dense:
+        out["mean_thrust_mN"] = mean["thrust"] * 1e3
+        out["peak_thrust_mN"] = float(np.max(on_dense["thrust"]) * 1e3)
     out["mean_input_power_uW"] = mean["input_power"] * 1e6
     out["peak_bending_ratio"] = {
         name.removesuffix("_bending_ratio"): float(np.max(np.abs(values)))

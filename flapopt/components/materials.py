@@ -27,7 +27,8 @@ class Material:
 
 _GPa, _MPa = 1e9, 1e6
 
-#: Table 3.2.1 (E, sigma_y, rho), Table 3.4.1 (PZT-5H, shim). Keys are config names.
+#: Table 3.2.1 (E, sigma_y, rho), Table 3.4.1 (PZT-5H, shim), Table 2.3.1 (Mylar). Keys
+#: are config names.
 LIBRARY: dict[str, Material] = {
     "PI-2525": Material(2.4 * _GPa, 1420.0, 128.5 * _MPa),
     "Si": Material(190.0 * _GPa, 2300.0, 7000.0 * _MPa),
@@ -42,5 +43,7 @@ LIBRARY: dict[str, Material] = {
     "Al-7075": Material(71.7 * _GPa, 2795.0, 503.0 * _MPa),
     "poly-Si": Material(169.0 * _GPa, 2329.0, 930.0 * _MPa),
     "PZT-5H": Material(63.0 * _GPa, 7500.0),
+    # PET film of the PSNAV wings: E of Table 2.3.1, density of biaxially oriented PET
+    "Mylar": Material(4.0 * _GPa, 1390.0),
     "shim": Material(2.0 * _GPa, 1600.0),
 }

@@ -12,8 +12,13 @@ _MODELS: dict[tuple, Model] = {}
 
 
 def _build(device: Device, environment: str, transmission: str, d31_model: str) -> Model:
-    from flapopt.models import flap_pitch, slider_rocker
+    from flapopt.models import clapping, flap_pitch, slider_rocker
 
+    if device.config.model == "clapping":
+        if transmission != "nonlinear" or d31_model != "linear":
+            raise ModelError("model 'clapping' has no slider-rocker transmission and takes "
+                             "its d31 law from the device (actuator.d31_increase)")
+        return clapping.build(device, environment)
     if device.config.model == "slider_rocker":
         if transmission != "nonlinear":
             raise ModelError(

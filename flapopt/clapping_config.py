@@ -1,0 +1,130 @@
+"""Config schema of a clapping-wing device driven by PZT T-beams (the PSNAV of Mateti
+Chapter 2, Table 2.3.1): `model: clapping`. Values carry units as in every device file;
+`flapopt.config.load_device` picks this schema by the `model` key."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from flapopt.components.materials import LIBRARY
+from flapopt.config import (
+    Environment,
+    FieldError,
+    Length,
+    Mass,
+    MassOrZero,
+    MaterialOverride,
+    PiezoCoefficient,
+    RotaryDamping,
+    Voltage,
+    quantity,
+)
+
+SecondMoment = quantity("m^4", "a second moment of area", "0.0371 mm^4", positive=True)
+ElectricField = quantity("V/m", "an electric field", "0.25 V/um", positive=True)
+PositiveNumber = Annotated[float, Field(gt=0.0)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class TBeamActuator(_Strict):
+    """A cantilevered PZT T-beam driven through its web (Sec. 2.2.1, Appendix A.1.3):
+    length L_act, tungsten pin L_pin at its tip, width s, height h, web b, flange t.
+    `second_moment` replaces the section's computed I (e.g. Table 2.3.1's I_T);
+    `d31_increase` is the high-field increase of |d31| (Sec. A.1.4.2, up to 0.4)."""
+
+    material: str = "PZT-5H"
+    length: Length
+    pin_length: Length = 0.0
+    width: Length
+    height: Length
+    web_thickness: Length
+    flange_thickness: Length
+    second_moment: SecondMoment | None = None
+    d31: PiezoCoefficient
+    relative_permittivity: PositiveNumber = 3400.0
+    electromechanical_coupling: bool = True
+    d31_increase: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
+    d31_saturation_field: ElectricField = 0.25e6
+    rated_voltage: Voltage | None = None
+
+
+class Lever(_Strict):
+    """The wing rod pivoting at the fulcrum O, pushed by the T-beam at L_G (Fig. 2.3.1)."""
+
+    actuator_arm: Length                 # L_G
+    rod_mass: MassOrZero = 0.0            # m_R
+    rod_length: Length                   # pivoting about its middle
+
+
+class Hinge(_Strict):
+    """The membrane flexure between the leading edge and the aerofoil frame: a plain
+    beam of length L_flex, thickness t_w and width w_flex, k = E w t^3 / (12 L)."""
+
+    length: Length
+    thickness: Length
+    width: Length
+    material: str = "Mylar"
+
+
+class Aerofoil(_Strict):
+    """One of the two aerofoils of a wing set (A and B, on either side of O): span R,
+    chord c, frame mass m_F, a membrane of the planform, the centre of mass (R_cg,x from
+    the root along the span, R_cg,y from the leading edge along the chord)."""
+
+    span: Length
+    chord: Length
+    frame_mass: Mass
+    membrane_thickness: Length
+    membrane_material: str = "Mylar"
+    center_of_mass_span: Length
+    center_of_mass_chord: Length
+    center_of_pressure_span: Length | None = None
+    hinge: Hinge
+
+
+class QuasiSteadyCoefficients(_Strict):
+    """Andersen, Pesavento & Wang (2005) coefficients of (2.11)-(2.13): circulation C_T,
+    C_R; drag C_D(0) = A - B, C_D(pi/2) = A + B with A = 1.4, B = 1.0."""
+
+    translational_circulation: PositiveNumber = 1.2
+    rotational_circulation: PositiveNumber = math.pi
+    drag_at_zero: PositiveNumber = 0.4
+    drag_at_normal: PositiveNumber = 2.4
+    speed_floor: Annotated[float, Field(gt=0.0)] = 1e-4   # m/s, smooths |v| at v = 0
+
+
+class ClappingDamping(_Strict):
+    """Viscous damping of (2.8): flap at O, pitch at each aerofoil hinge."""
+
+    flap: RotaryDamping
+    pitch: RotaryDamping
+
+
+class ClappingDeviceConfig(_Strict):
+    name: str
+    description: str = ""
+    model: Literal["clapping"]
+    environment: Environment = Environment()
+    materials: dict[str, MaterialOverride] = {}
+    actuator: TBeamActuator
+    lever: Lever
+    aerofoil: Aerofoil
+    aerodynamics: QuasiSteadyCoefficients = QuasiSteadyCoefficients()
+    damping: ClappingDamping
+    payload_mass: MassOrZero = 0.0
+
+    @model_validator(mode="after")
+    def _known_materials(self) -> ClappingDeviceConfig:
+        known = set(LIBRARY) | set(self.materials)
+        for field, name in (("actuator.material", self.actuator.material),
+                            ("aerofoil.membrane_material", self.aerofoil.membrane_material),
+                            ("aerofoil.hinge.material", self.aerofoil.hinge.material)):
+            if name not in known:
+                raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+        return self

@@ -1,0 +1,83 @@
+"""PSNAV: one clapping wing set, coordinates (psi_A, phi, psi_B) (Mateti Sec. 2.3).
+
+T (2.1-2.2) = 1/2 q'^T J q',  J = [[J_psi, J_pp, 0], [J_pp, J_phi, -J_pp], [0, -J_pp, J_psi]]
+U (2.1, 2.3-2.5) = 1/2 (k_psi psi_A^2 + k_phi phi^2 + k_psi psi_B^2)
+dW (2.15-2.17) = F_T L_G dphi - c q' . dq + sum_i (F_i . dr_i - tau^nu_i dpsi_i)
+with the small-angle inertia and stiffness of the dissertation (linear in q). The
+aerofoils A and B hang from the wing rod on either side of the fulcrum O (see
+`clapping_device`), so J_phi_psi,B = -J_phi_psi,A. The aerodynamic loads of each
+aerofoil (`plate_aerodynamics`, 2.10-2.14) act at its quarter chord, at the span
+r_cp from O: in the cross-section plane (y along the flap motion, z up, the chord hanging
+down at psi = 0) that point is at
+    y = sigma_i r_cp phi + (c/4) sin(psi_i),   z = -(c/4) cos(psi_i),   sigma_A,B = +1, -1,
+and its generalised force is (d r / d q)^T F, which gives (2.16) including the moment
+F_y' c/4 about the hinge. Thrust is the z component of the summed aerodynamic force
+(positive towards the leading edges). The T-beam force F_T = G V, with |d31| rising with
+the field (`tbeam.field_enhanced_d31`) when the device asks for it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from flapopt.components import plate_aerodynamics, tbeam
+from flapopt.device import Device
+from flapopt.models.common import Environment, symbolic_parameters
+from flapopt.models.lagrangian import Model, lagrangian_model
+
+
+def build(device: Device, environment: Environment) -> Model:
+    params = symbolic_parameters(device)
+    P, D = params.P, params.D
+    q, qd, V = ca.SX.sym("q", 3), ca.SX.sym("qd", 3), ca.SX.sym("V")
+    psi_a, phi, psi_b = q[0], q[1], q[2]
+
+    j_psi, j_pp = D["aerofoil.pitch_inertia"], D["aerofoil.product_of_inertia"]
+    inertia = ca.vertcat(ca.horzcat(j_psi, j_pp, 0),
+                         ca.horzcat(j_pp, D["flap.inertia"], -j_pp),
+                         ca.horzcat(0, -j_pp, j_psi))
+    kinetic = 0.5 * ca.mtimes(ca.mtimes(qd.T, inertia), qd)
+    k_psi = D["aerofoil.pitch_stiffness"]
+    potential = 0.5 * (k_psi * psi_a**2 + D["flap.stiffness"] * phi**2 + k_psi * psi_b**2)
+
+    field = V / P["actuator.height"]
+    increase = tbeam.field_enhanced_d31(1.0, field, P["actuator.d31_increase"],
+                                        P["actuator.d31_saturation_field"])
+    actuator_force = D["actuator.force_gain"] * V * increase
+    arm = P["lever.actuator_arm"]
+    c_flap, c_pitch = P["damping.flap"], P["damping.pitch"]
+    Q = ca.vertcat(-c_pitch * qd[0], actuator_force * arm - c_flap * qd[1], -c_pitch * qd[2])
+
+    thrust = ca.SX(0)
+    if environment == "air":
+        chord, span = P["aerofoil.chord"], P["aerofoil.span"]
+        r_cp = D["aerofoil.center_of_pressure_span"]
+        for index, side in ((0, 1.0), (2, -1.0)):
+            psi = q[index]
+            point = ca.vertcat(side * r_cp * phi + chord / 4 * ca.sin(psi),
+                               -chord / 4 * ca.cos(psi))
+            jacobian = ca.jacobian(point, q)
+            velocity = ca.mtimes(jacobian, qd)
+            along = ca.vertcat(ca.sin(psi), -ca.cos(psi))     # leading to trailing edge
+            normal = ca.vertcat(ca.cos(psi), ca.sin(psi))
+            fx, fy, torque = plate_aerodynamics.plate_loads(
+                ca.dot(velocity, along), ca.dot(velocity, normal), qd[index], span, chord,
+                P["environment.air_density"], P["aerodynamics.translational_circulation"],
+                P["aerodynamics.rotational_circulation"], P["aerodynamics.drag_at_zero"],
+                P["aerodynamics.drag_at_normal"], P["aerodynamics.speed_floor"])
+            force = fx * along + fy * normal
+            Q = Q + ca.mtimes(jacobian.T, force)
+            Q[index] = Q[index] - torque
+            thrust = thrust + force[1]
+
+    outputs = {"phi": phi, "psi_A": psi_a, "psi_B": psi_b, "thrust": thrust,
+               "actuator_force": actuator_force, "tbeam_tip": arm * phi,
+               "input_power": actuator_force * arm * qd[1]}
+    return lagrangian_model(
+        name=f"{device.config.name} clapping wing set ({environment})",
+        coordinates=("psi_A", "phi", "psi_B"),
+        coordinate_scales=(math.radians(10.0), math.radians(5.0), math.radians(10.0)),
+        q=q, qd=qd, voltage=V, parameters=params,
+        kinetic=kinetic, potential=potential, generalized_force=Q, outputs=outputs)
