@@ -9,14 +9,11 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from flapopt.components.materials import LIBRARY
 from flapopt.config import (
-    Environment,
-    FieldError,
+    DeviceBase,
     Length,
     Mass,
     MassOrZero,
-    MaterialOverride,
     PiezoCoefficient,
     RotaryDamping,
     Voltage,
@@ -106,25 +103,19 @@ class ClappingDamping(_Strict):
     pitch: RotaryDamping
 
 
-class ClappingDeviceConfig(_Strict):
-    name: str
-    description: str = ""
+class ClappingDeviceConfig(DeviceBase):
+    """A clapping-wing device: T-beam, lever, two aerofoils on membrane hinges."""
+
     model: Literal["clapping"]
-    environment: Environment = Environment()
-    materials: dict[str, MaterialOverride] = {}
     actuator: TBeamActuator
     lever: Lever
     aerofoil: Aerofoil
     aerodynamics: QuasiSteadyCoefficients = QuasiSteadyCoefficients()
     damping: ClappingDamping
-    payload_mass: MassOrZero = 0.0
 
     @model_validator(mode="after")
     def _known_materials(self) -> ClappingDeviceConfig:
-        known = set(LIBRARY) | set(self.materials)
-        for field, name in (("actuator.material", self.actuator.material),
-                            ("aerofoil.membrane_material", self.aerofoil.membrane_material),
-                            ("aerofoil.hinge.material", self.aerofoil.hinge.material)):
-            if name not in known:
-                raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+        self.check_materials({"actuator.material": self.actuator.material,
+                              "aerofoil.membrane_material": self.aerofoil.membrane_material,
+                              "aerofoil.hinge.material": self.aerofoil.hinge.material})
         return self

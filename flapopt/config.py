@@ -282,14 +282,29 @@ class Environment(_Strict):
     gravity: Acceleration = 9.81
 
 
-class DeviceConfig(_Strict):
-    """A whole device."""
+class DeviceBase(_Strict):
+    """What every device file has besides its parts: name, environment, material
+    overrides, payload."""
 
     name: str
     description: str = ""
-    model: Literal["slider_rocker", "flap_pitch"]
     environment: Environment = Environment()
     materials: dict[str, MaterialOverride] = {}
+    payload_mass: MassOrZero = 0.0
+
+    def check_materials(self, used: dict[str, str]) -> None:
+        """Every material a field names (field path -> name) is in the library or
+        overridden in `materials:`."""
+        known = set(LIBRARY) | set(self.materials)
+        for field, name in used.items():
+            if name not in known:
+                raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+
+
+class DeviceConfig(DeviceBase):
+    """A LionFly-type device: bimorph, slider-rocker, wing on a pitch hinge."""
+
+    model: Literal["slider_rocker", "flap_pitch"]
     flexure_model: FlexureModel = FlexureModel()
     actuator: Actuator
     transmission: Transmission
@@ -297,11 +312,9 @@ class DeviceConfig(_Strict):
     wing: Wing
     aerodynamics: Aerodynamics = Aerodynamics()
     damping: Damping
-    payload_mass: MassOrZero = 0.0
 
     @model_validator(mode="after")
     def _device_checks(self) -> DeviceConfig:
-        known = set(LIBRARY) | set(self.materials)
         used = {
             "actuator.piezo_material": self.actuator.piezo_material,
             "actuator.shim_material": self.actuator.shim_material,
@@ -314,9 +327,7 @@ class DeviceConfig(_Strict):
                 self.wing.mass_properties.membrane_material
             )
             used["wing.mass_properties.vein_material"] = self.wing.mass_properties.vein_material
-        for field, name in used.items():
-            if name not in known:
-                raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+        self.check_materials(used)
         gamma = self.flexure_model.characteristic_radius_factor
         t, f = self.transmission, self.flexures
         margin = slider_rocker.assembly_margin(

@@ -108,3 +108,38 @@ def test_simulate_study_reaches_the_collocation_steady_state(tmp_path):
     at_37 = next(t for t in orbit if t["voltage_ac_V"] == 75.0)
     assert points[0]["mean_lift_uN"] == pytest.approx(at_37["mean_lift_uN"], rel=1e-3)
     assert points[0]["phi_pp_deg"] == pytest.approx(at_37["phi_pp_deg"], rel=1e-3)
+
+
+def test_tbeam_energy_study_writes_per_beam_optima(tmp_path):
+    out = tmp_path / "tbeam"
+    study = ROOT / "configs" / "studies" / "tbeam_energy.yaml"
+    result = runner.invoke(app, ["run", str(study), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    for beam in ("outer", "centre"):
+        entry = summary["beams"][beam]
+        for key in ("optimal_web_thickness_um", "optimal_flange_thickness_um",
+                    "max_energy_uJ"):
+            assert entry[key] > 0
+    assert {"energy_curve.csv", "energy_curve.png"} <= {p.name for p in out.iterdir()}
+
+
+def test_psnav_study_reports_modes_thrust_and_the_measured_values(tmp_path):
+    data = yaml.safe_load((ROOT / "configs/studies/psnav_freqresp.yaml").read_text())
+    data["device"] = str(ROOT / "configs" / "devices" / "psnav.yaml")
+    data["settings"]["frequency"]["points"] = 40
+    data["settings"]["periodic"]["frequency"] = {"start": "8 Hz", "stop": "27 Hz",
+                                                 "points": 20}
+    path = tmp_path / "psnav.yaml"
+    path.write_text(yaml.safe_dump(data))
+    out = tmp_path / "psnav"
+    result = runner.invoke(app, ["run", str(path), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert len(summary["air"]["modes_hz"]) == 3
+    assert [r["reference_hz"] for r in summary["air"]["reference_resonances"]] == [9.5, 25.5]
+    block = summary["periodic"]
+    assert all(pt["converged"] for pt in block["points"])
+    assert [r["reference_mN"] for r in block["reference_thrust"]] == pytest.approx([0.21, 1.34])
+    assert all(r["model_mN"] is not None for r in block["reference_thrust"])
+    assert {"periodic.csv", "periodic.png", "bode_psi_A.png"} <= {p.name for p in out.iterdir()}
