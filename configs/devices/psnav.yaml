@@ -50,7 +50,8 @@ aerodynamics:                        # Andersen, Pesavento & Wang (2005), Sec. 2
   drag_at_normal: 2.4                # C_D(pi/2) = A + B
 
 # (2.8) gives no values. Assumed: 5 % of critical damping of the uncoupled flap and pitch
-# modes (joint friction at O and hinge losses), the aerodynamic loads coming on top.
+# modes (joint friction at O and hinge losses), c = 0.1 sqrt(k J), the aerodynamic loads
+# coming on top; the resonant amplitudes and thrusts scale with this choice.
 damping:
-  flap: 1.6 mN*um*s
-  pitch: 0.11 mN*um*s
+  flap: 1.63 uN*m*s
+  pitch: 0.110 uN*m*s
