@@ -115,3 +115,13 @@ def test_casadi_symbols_flow_through_the_derived_quantities(psnav):
     assert isinstance(mass, ca.SX)
     dm_dt = float(ca.Function("g", [symbol], [ca.jacobian(mass, symbol)])(12.5e-6))
     assert dm_dt == pytest.approx(0.0375 * 0.017 * 1390.0, rel=1e-9)
+
+
+def test_assumed_damping_is_five_percent_of_critical(psnav):
+    """psnav.yaml states its damping as 5 % of critical for the uncoupled modes."""
+    d, par = psnav.derived(), psnav.parameters
+    flap = par["damping.flap"] / (2 * np.sqrt(d["flap.stiffness"] * d["flap.inertia"]))
+    pitch = par["damping.pitch"] / (2 * np.sqrt(d["aerofoil.pitch_stiffness"]
+                                                * d["aerofoil.pitch_inertia"]))
+    assert flap == pytest.approx(0.05, rel=0.02)
+    assert pitch == pytest.approx(0.05, rel=0.02)
