@@ -2,6 +2,7 @@
 
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -44,6 +45,38 @@ def test_lf07_resonance_near_50_hz(lf07):
 def test_lf07_actuator_zero_near_53_hz(lf07):
     air, _, _ = _linear(lf07, "air")
     assert air.zeros_hz("x")[0] == pytest.approx(53, rel=0.05)
+
+
+def test_lf07_linearised_transmission_is_the_taylor_quadratic_about_the_flat_state(lf07):
+    """transmission 'linear': U replaced by its second-order expansion about the
+    as-fabricated flat state (phi = 0, x = 0), prestress included: equal value, gradient
+    and Hessian there, a constant Hessian everywhere."""
+    full, _, _ = _linear(lf07, "vacuum")
+    nonlinear = build_model(lf07, "vacuum", "nonlinear")
+    linear = build_model(lf07, "vacuum", "linear")
+    p = nonlinear.parameter_vector(lf07.parameters)
+    flat = np.zeros(2)
+    assert float(linear.potential(flat, p)) == pytest.approx(
+        float(nonlinear.potential(flat, p)), rel=1e-12)
+    np.testing.assert_allclose(np.asarray(linear.potential_gradient(flat, p)).ravel(),
+                               np.asarray(nonlinear.potential_gradient(flat, p)).ravel(),
+                               rtol=1e-10)
+    hessian = ca.Function("H", [linear.symbols["q"], linear.symbols["p"]],
+                          [ca.jacobian(linear.potential_gradient(linear.symbols["q"],
+                                                                 linear.symbols["p"]),
+                                       linear.symbols["q"])])
+    exact = ca.Function("H", [nonlinear.symbols["q"], nonlinear.symbols["p"]],
+                        [ca.jacobian(nonlinear.potential_gradient(nonlinear.symbols["q"],
+                                                                  nonlinear.symbols["p"]),
+                                     nonlinear.symbols["q"])])
+    np.testing.assert_allclose(np.asarray(hessian(flat, p)), np.asarray(exact(flat, p)),
+                               rtol=1e-9)
+    np.testing.assert_allclose(np.asarray(hessian([0.05, 2e-5], p)),
+                               np.asarray(hessian(flat, p)), rtol=1e-12)
+    # the linearised model is stiffer than the full one at its equilibrium (3.2 deg):
+    # the preloaded linkage softens as it leaves the flat state
+    linearised, _, _ = _linear(lf07, "vacuum", "linear")
+    assert linearised.natural_frequencies()[0][0] > full.natural_frequencies()[0][0]
 
 
 def test_lf07_state_space_equals_closed_forms_3_23_to_3_25(lf07):

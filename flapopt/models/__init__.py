@@ -20,12 +20,7 @@ def _build(device: Device, environment: str, transmission: str, d31_model: str) 
                              "its d31 law from the device (actuator.d31_increase)")
         return clapping.build(device, environment)
     if device.config.model == "slider_rocker":
-        if transmission != "nonlinear":
-            raise ModelError(
-                "model 'slider_rocker' (compliant coupler) supports transmission 'nonlinear'; "
-                "its linear model is the linearisation at the static equilibrium (3.22)"
-            )
-        return slider_rocker.build(device, environment, d31_model)
+        return slider_rocker.build(device, environment, transmission, d31_model)
     return flap_pitch.build(device, environment, transmission, d31_model)
 
 

@@ -2,6 +2,10 @@
 
 U (3.11) = 1/2 k_O (phi - phi_ref)^2 + 1/2 sum_{A,B} k_i (theta_i - theta_i,ref)^2
            + 1/2 k_L (r3(phi, x) - r3,ref)^2 + 1/2 k_act (x - x_ref)^2
+  With transmission 'linear', U is replaced by its second-order Taylor expansion about
+  the initial configuration q_0 (the flat, as-fabricated state phi = 0, x = 0 for
+  reference 'flat'; (phi_0, x_eq) for 'operating'), prestress (the gradient at q_0)
+  included: the compliant-coupler counterpart of the linearised transmission of (4.16).
 T (3.12) = 1/2 (J_w + J_am) phi'^2 + 1/2 m_eq x'^2      (J_am only in air)
 dW (3.15) = -c_O phi' dphi + (G_act V - c_act x') dx
 """
@@ -18,6 +22,7 @@ from flapopt.models.common import (
     D31Model,
     Environment,
     ModelError,
+    Transmission,
     actuator_force,
     bending_ratios,
     damping,
@@ -26,7 +31,8 @@ from flapopt.models.common import (
 from flapopt.models.lagrangian import Model, lagrangian_model
 
 
-def build(device: Device, environment: Environment, d31_model: D31Model) -> Model:
+def build(device: Device, environment: Environment, transmission: Transmission,
+          d31_model: D31Model) -> Model:
     cfg = device.config
     if cfg.transmission.coupler_stiffness is None:
         raise ModelError("model 'slider_rocker' needs transmission.coupler_stiffness (k_L)")
@@ -47,6 +53,8 @@ def build(device: Device, environment: Environment, d31_model: D31Model) -> Mode
         phi_ref = P["transmission.initial_flap_angle"]
         x_ref = D["transmission.x_eq"]
         theta_A_ref, theta_B_ref = sr.hinge_angles(phi_ref, x_ref, r1_0, r2, r4)
+    initial = ca.vertcat(0.0, 0.0) if cfg.transmission.reference == "flat" else ca.vertcat(
+        phi_ref, x_ref)
     coupler, _ = sr.coupler_extent(phi, x, r1_0, r2, r4)
     theta_A, theta_B = sr.hinge_angles(phi, x, r1_0, r2, r4)
 
@@ -58,6 +66,8 @@ def build(device: Device, environment: Environment, d31_model: D31Model) -> Mode
         + P["transmission.coupler_stiffness"] * (coupler - r3) ** 2
         + D["actuator.stiffness"] * (x - x_ref) ** 2
     )
+    if transmission == "linear":
+        potential = _taylor_quadratic(potential, q, initial)
     inertia = D["wing.inertia_yy"] + (D["wing.added_inertia_yy"] if environment == "air" else 0)
     kinetic = 0.5 * inertia * qd[0] ** 2 + 0.5 * D["actuator.equivalent_mass"] * qd[1] ** 2
     drive = actuator_force(cfg, P, D, V, d31_model)
@@ -79,9 +89,18 @@ def build(device: Device, environment: Environment, d31_model: D31Model) -> Mode
         "input_power": drive * qd[1],
     }
     return lagrangian_model(
-        name=f"{cfg.name} slider-rocker ({environment})",
+        name=f"{cfg.name} slider-rocker ({environment}, {transmission} transmission)",
         coordinates=("phi", "x"),
         coordinate_scales=(math.radians(10.0), 1e-4),
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=force, outputs=outputs,
     )
+
+
+def _taylor_quadratic(expression: ca.SX, q: ca.SX, q0: ca.SX) -> ca.SX:
+    """Second-order Taylor expansion of a scalar expression of q about q0."""
+    gradient, hessian = ca.gradient(expression, q), ca.hessian(expression, q)[0]
+    value, gradient, hessian = (ca.substitute(e, q, q0) for e in (expression, gradient,
+                                                                    hessian))
+    dq = q - q0
+    return value + ca.dot(gradient, dq) + 0.5 * ca.mtimes(ca.mtimes(dq.T, hessian), dq)
