@@ -1,4 +1,5 @@
-"""Static response over a DC voltage range (Fig. 3.4.3 style), linear and quadratic d31."""
+"""Static response over a DC voltage range (Fig. 3.4.3 style): flap angle and actuator
+displacement, with the linear and (for bimorph devices) the quadratic d31 of (3.26)."""
 
 from __future__ import annotations
 
@@ -29,7 +30,9 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
     curves = {}
     summary: dict = {"device": device.config.name, "problem": "static",
                      "voltage_range_V": [float(voltages[0]), float(voltages[-1])]}
-    for d31_model in ("linear", "quadratic"):
+    # a clapping device's T-beam carries its own d31 law; bimorph devices compare two
+    d31_models = ("linear",) if device.config.model == "clapping" else ("linear", "quadratic")
+    for d31_model in d31_models:
         model = build_model(device, "vacuum", "nonlinear", d31_model)
         solver = StaticSolver(model)
         p = model.parameter_vector(device.parameters)
@@ -38,18 +41,19 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
         outputs = np.array([np.asarray(model.outputs(pt.q, np.zeros(model.n), pt.voltage, p))
                             .ravel() for pt in points])
         names = model.output_names
+        actuator = "x" if "x" in names else "tbeam_tip"
         phi = outputs[:, names.index("phi")]
-        x = outputs[:, names.index("x")]
+        x = outputs[:, names.index(actuator)]
         curves[d31_model] = (phi, x, [pt.converged for pt in points])
         if d31_model == "linear":
             gains = low_voltage_gains(solver, p, q_rest)
             i_phi = model.coordinates.index("phi")
             rest_out = np.asarray(model.outputs(q_rest, np.zeros(model.n), 0.0, p)).ravel()
             output_jacobian = Linearizer(model).at(q_rest, 0.0, p).output_jacobian
-            jac_x = float(output_jacobian[names.index("x")] @ gains)
+            jac_x = float(output_jacobian[names.index(actuator)] @ gains)
             summary.update({
                 "rest_flap_angle_deg": math.degrees(rest_out[names.index("phi")]),
-                "rest_actuator_position_um": rest_out[names.index("x")] * 1e6,
+                "rest_actuator_position_um": rest_out[names.index(actuator)] * 1e6,
                 "flap_gain_deg_per_kV": math.degrees(gains[i_phi]) * 1e3,
                 "actuator_gain_um_per_kV": jac_x * 1e9,
                 "static_amplification_deg_per_um": math.degrees(gains[i_phi]) / (jac_x * 1e6),
@@ -58,15 +62,13 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
 
     with ResultWriter(destination, resolved_config) as out:
         out.write_summary(summary)
-        out.write_csv(
-            "static.csv",
-            ["voltage_V", "phi_linear_deg", "x_linear_um", "converged_linear",
-             "phi_quadratic_deg", "x_quadratic_um", "converged_quadratic"],
-            [(v, math.degrees(curves["linear"][0][i]), curves["linear"][1][i] * 1e6,
-              curves["linear"][2][i], math.degrees(curves["quadratic"][0][i]),
-              curves["quadratic"][1][i] * 1e6, curves["quadratic"][2][i])
-             for i, v in enumerate(voltages)],
-        )
+        header = ["voltage_V"]
+        for name in curves:
+            header += [f"phi_{name}_deg", f"x_{name}_um", f"converged_{name}"]
+        out.write_csv("static.csv", header, [
+            [v, *(value for phi, x, ok in curves.values()
+                  for value in (math.degrees(phi[i]), x[i] * 1e6, ok[i]))]
+            for i, v in enumerate(voltages)])
         fig, (ax_phi, ax_x) = plots.figure(2)
         for name, (phi, x, _) in curves.items():
             style = {"color": plots.COLORS[name], "ls": plots.LINESTYLES[name],

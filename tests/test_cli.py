@@ -1,5 +1,7 @@
 import json
+import math
 
+import pytest
 from typer.testing import CliRunner
 
 from flapopt.cli import app
@@ -42,3 +44,16 @@ def test_static_writes_summary_csv_and_figure(tmp_path):
     lines = (out / "static.csv").read_text().splitlines()
     assert lines[0].startswith("voltage_V,phi_linear_deg,x_linear_um")
     assert len(lines) == 1 + 13
+
+
+def test_static_of_a_clapping_device_reports_the_tbeam_tip(tmp_path):
+    out = tmp_path / "psnav_static"
+    result = runner.invoke(app, ["static", str(DEVICES / "psnav.yaml"), "--voltage",
+                                 "-100:100:50", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert "failed_points_quadratic_d31" not in summary
+    # the flap angle is the T-beam tip over the lever arm L_G (small angles)
+    gain = summary["actuator_gain_um_per_kV"] * 1e-9 / 1.68e-3
+    assert summary["flap_gain_deg_per_kV"] == pytest.approx(math.degrees(gain) * 1e3,
+                                                            rel=1e-9)
