@@ -79,6 +79,19 @@ def test_lf07_linearised_transmission_is_the_taylor_quadratic_about_the_flat_sta
     assert linearised.natural_frequencies()[0][0] > full.natural_frequencies()[0][0]
 
 
+def test_lf07_zero_near_53_hz_with_the_mechanism_linearised_about_the_flat_state(lf07):
+    air, _, _ = _linear(lf07, "air", "linear")
+    assert air.zeros_hz("x")[0] == pytest.approx(53, rel=0.05)      # 54.3 Hz
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: linearised about the flat state the LF07 "
+                                       "resonance is 53.1 Hz, 6 % above 50 Hz")
+def test_lf07_resonance_near_50_hz_with_the_mechanism_linearised_about_the_flat_state(lf07):
+    air, _, _ = _linear(lf07, "air", "linear")
+    f = np.linspace(10, 200, 1901)
+    assert f[np.argmax(np.abs(air.frequency_response(f)[:, 0]))] == pytest.approx(50, rel=0.05)
+
+
 def test_lf07_state_space_equals_closed_forms_3_23_to_3_25(lf07):
     system, _, _ = _linear(lf07, "air")
     J, m = system.M[0, 0], system.M[1, 1]
