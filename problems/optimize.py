@@ -274,6 +274,8 @@ def run(study, destination: Path) -> dict:
         "study": study.name, "device": device.config.name, "problem": "optimize",
         "model": model.name, "objective": s.objective, "process": s.process,
         "lift_to_weight": solution.mean_lift / solution.weight,
+        "reaches_hover": solution.mean_lift >= solution.weight,
+        "improvement_over_initial": solution.objective / initial["objective"],
         "mean_lift_uN": solution.mean_lift * 1e6, "weight_uN": solution.weight * 1e6,
         "frequency_hz": solution.drive.frequency,
         "design": solution.values,
@@ -398,7 +400,9 @@ def headline(summary: dict) -> list[str]:
         f"lift/weight {summary['lift_to_weight']:.4g}, mean lift "
         f"{summary['mean_lift_uN']:.4g} uN, weight {summary['weight_uN']:.4g} uN at "
         f"{summary['frequency_hz']:.2f} Hz",
-        f"initial: lift/weight {summary['initial']['lift_to_weight']:.4g}",
+        f"initial: lift/weight {summary['initial']['lift_to_weight']:.4g} (objective x"
+        f"{summary['improvement_over_initial']:.2f}); hover "
+        f"{'reached' if summary['reaches_hover'] else 'not reached'}",
         f"design: {design}",
         f"active constraints: {active}",
     ]
