@@ -17,7 +17,6 @@ from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
-from flapopt.analysis.statics import rest_guess
 from flapopt.config import ConfigError, quantity
 from flapopt.device import Device
 from flapopt.models import build_model
@@ -160,12 +159,11 @@ def design_variables(settings: Settings, device: Device, source: str) -> list[De
 
 def check(study) -> None:
     settings, device, source = study.settings, study.device, str(study.path)
-    design_variables(settings, device, source)
+    variables = design_variables(settings, device, source)
     check_drives([settings.drive], device, source)
     if device.config.model != "flap_pitch":
         raise ConfigError(f"{source}: device: optimisation needs a flap_pitch device (lift)")
-    if settings.start is not None and start_window(
-            settings, design_variables(settings, device, source)) is None:
+    if settings.start is not None and start_window(settings, variables) is None:
         raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
                           "among the design variables")
 
@@ -303,7 +301,7 @@ def run(study, destination: Path) -> dict:
                       "design": None if r is None else r.values} for values, r in runs]}
 
     compare_range = s.compare or window_range
-    comparison = _compare(solver, compare_range, optimizer, start.values,
+    comparison = _compare(compare_range, optimizer, start.values,
                           solution) if compare_range else {}
     with ResultWriter(destination, study.resolved()) as out:
         out.write_summary(summary)
@@ -348,16 +346,14 @@ def _design_rows(device: Device, variables: list[DesignVariable],
     return rows
 
 
-def _compare(solver: PeriodicOrbitSolver, window: FrequencyRange,
-             optimizer: DesignOptimizer, initial_values: dict,
+def _compare(window: FrequencyRange, optimizer: DesignOptimizer, initial_values: dict,
              solution: DesignSolution) -> dict[str, list[list[float]]]:
     """Mean lift against frequency of the initial and the optimal design."""
     curves = {}
     for name, values in (("initial", initial_values), ("optimal", solution.values)):
         p, drive = optimizer.parameters_of(values), optimizer.drive_of(values)
-        rest = rest_guess(optimizer.model, dict(zip(optimizer.model.parameter_names, p,
-                                                    strict=True)))
-        branch = sweep_drive(solver, window, "arclength", drive.dc, drive.ac, p, rest)
+        branch = sweep_drive(optimizer.solver, window, "arclength", drive.dc, drive.ac, p,
+                             optimizer.rest_of(p))
         curves[name] = [[o.drive.frequency, r["phi_pp_deg"], r["mean_lift_uN"]]
                         for o in branch.orbits if o.converged
                         for r in (_orbit_report(o),)]

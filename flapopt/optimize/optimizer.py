@@ -58,7 +58,8 @@ class DesignOptimizer:
         return Drive(values.get("drive.frequency", self.drive.frequency),
                      values.get("drive.dc", self.drive.dc), values.get("drive.ac", self.drive.ac))
 
-    def _rest(self, p: np.ndarray) -> np.ndarray:
+    def rest_of(self, p: np.ndarray) -> np.ndarray:
+        """A starting point for the static equilibrium of the model at parameters p."""
         return rest_guess(self.model, dict(zip(self.model.parameter_names, p, strict=True)))
 
     # -- start ------------------------------------------------------------------------
@@ -69,7 +70,7 @@ class DesignOptimizer:
         arclength sweep over `window` (start, stop, points); otherwise the orbit at the
         design's frequency. None if no orbit converges."""
         p, drive = self.parameters_of(values), self.drive_of(values)
-        rest = self._rest(p)
+        rest = self.rest_of(p)
         values = dict(values)
         if "drive.frequency" in values and window is not None:
             branch = frequency_branch(self.solver, window[0], window[1], window[2], drive.dc,
