@@ -26,8 +26,6 @@ from collections.abc import Mapping
 from flapopt.components import tbeam
 from flapopt.mathops import Scalar, fabs
 
-VACUUM_PERMITTIVITY = 8.8541878128e-12
-
 CLAPPING_DERIVED_UNITS: dict[str, tuple[str, str]] = {
     "actuator.section_moment": ("m^4", "mm^4"),
     "actuator.bending_stiffness": ("N*m^2", "N*m^2"),
@@ -58,7 +56,7 @@ def derive_clapping(cfg, p: Mapping[str, Scalar]) -> dict[str, Scalar]:
     b, t = p["actuator.web_thickness"], p["actuator.flange_thickness"]
     d31 = p["actuator.d31"]
     coupling = tbeam.coupling_factor(E, d31, p["actuator.relative_permittivity"]
-                                     * VACUUM_PERMITTIVITY)
+                                     * tbeam.VACUUM_PERMITTIVITY)
     section = (p["actuator.second_moment"] if act.second_moment is not None else
                tbeam.effective_moment("web", s, h, b, t,
                                       coupling if act.electromechanical_coupling else 0.0))

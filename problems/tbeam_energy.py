@@ -14,17 +14,13 @@ from pydantic import BaseModel, ConfigDict, Field
 from tqdm import tqdm
 
 from flapopt import plots
+from flapopt.clapping_config import ElectricField
 from flapopt.components import tbeam
-from flapopt.config import quantity
+from flapopt.config import Length, Modulus, PiezoCoefficient
 from flapopt.results import ResultWriter, SolverError
 
 NEEDS_DEVICE = False
-VACUUM_PERMITTIVITY = 8.8541878128e-12
 
-Length = quantity("m", "a length", "1 mm", positive=True)
-Field_ = quantity("V/m", "an electric field", "1 V/um", positive=True)
-Modulus = quantity("Pa", "a Young's modulus", "64 GPa", positive=True)
-PiezoCoefficient = quantity("m/V", "a piezoelectric coefficient", "-265 pm/V")
 
 
 class _Strict(BaseModel):
@@ -51,7 +47,7 @@ class Settings(_Strict):
 
     length: Length
     height: Length
-    field: Field_
+    field: ElectricField
     actuation: Literal["web", "dual_flange", "single_flange"] = "web"
     electromechanical_coupling: bool = True
     material: Material = Material()
@@ -68,7 +64,7 @@ class EnergyProblem:
         width = ca.MX.sym("s")
         m = s.material
         coupling = tbeam.coupling_factor(m.youngs_modulus, m.d31,
-                                         m.relative_permittivity * VACUUM_PERMITTIVITY)
+                                         m.relative_permittivity * tbeam.VACUUM_PERMITTIVITY)
         b, t = b_um * 1e-6, t_um * 1e-6
         stiffness = m.youngs_modulus * tbeam.effective_moment(
             s.actuation, width, s.height, b, t,

@@ -35,6 +35,9 @@ from flapopt.mathops import Scalar, exp, fabs
 
 Actuation = Literal["web", "dual_flange", "single_flange"]
 
+#: electric constant eps_0 [F/m], for permittivities given relative to it
+VACUUM_PERMITTIVITY = 8.8541878128e-12
+
 #: first root of 1 + cos(x) cosh(x) = 0: a clamped-free beam's first mode, beta_1 L
 CLAMPED_FREE_ROOT = 1.8751040687119611
 
