@@ -13,13 +13,10 @@ from pydantic import BaseModel, ConfigDict
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.config import quantity
 from flapopt.models import build_model
 from flapopt.results import ResultWriter, SolverError
 from problems import periodic as periodic_kind
-from problems.settings import Frequency, FrequencyRange, VoltageAny, check_drives
-
-Force = quantity("N", "a force", "0.21 mN", positive=True)
+from problems.settings import Force, Frequency, FrequencyRange, VoltageAny, check_drives
 
 
 class ThrustPoint(BaseModel):

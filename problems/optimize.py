@@ -17,7 +17,7 @@ from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
-from flapopt.config import ConfigError, quantity
+from flapopt.config import ConfigError
 from flapopt.device import Device
 from flapopt.models import build_model
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
@@ -27,10 +27,16 @@ from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.results import ResultWriter, SolverError
 from flapopt.units import UnitError, to_si
 from problems.periodic import MeshSettings, sweep_drive
-from problems.settings import DriveSetting, Frequency, FrequencyRange, ModelOptions, check_drives
+from problems.settings import (
+    DriveSetting,
+    Force,
+    Frequency,
+    FrequencyRange,
+    ModelOptions,
+    PositiveAngle,
+    check_drives,
+)
 
-Angle = quantity("rad", "an angle", "60 deg", positive=True)
-Force = quantity("N", "a force", "100 uN", positive=True)
 Value = str | float
 
 _DRIVE_UNITS = {"drive.frequency": ("Hz", "Hz"), "drive.dc": ("V", "V"),
@@ -65,9 +71,9 @@ class BucklingSetting(_Strict):
 class LimitSettings(_Strict):
     yield_safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
     buckling: BucklingSetting | None = BucklingSetting()
-    max_flap_pp: Angle | None = None
-    max_pitch: Angle | None = None
-    toggle_margin: Angle | None = None
+    max_flap_pp: PositiveAngle | None = None
+    max_pitch: PositiveAngle | None = None
+    toggle_margin: PositiveAngle | None = None
     min_mean_lift: Force | None = None
     min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
 

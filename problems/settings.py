@@ -11,6 +11,8 @@ from flapopt.device import Device
 
 Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
 VoltageAny = quantity("V", "a voltage", "0 V")
+Force = quantity("N", "a force", "100 uN", positive=True)
+PositiveAngle = quantity("rad", "an angle", "60 deg", positive=True)
 
 
 class _Strict(BaseModel):
