@@ -136,6 +136,8 @@ class DesignProblem:
             if not v.is_drive and v.name not in names:
                 raise ValueError(f"{v.name}: not a parameter of the model")
         n, size = model.n, mesh.size
+        #: the flap coordinate, whose extremes the flap_pp and toggle limits bound
+        self.flap_index = model.coordinates.index("phi") if "phi" in model.coordinates else 0
         n_design, n_orbit = len(self.variables), self.solver.size
         u = ca.MX.sym("u", n_design)
         w = ca.MX.sym("w", n_orbit)
@@ -197,7 +199,7 @@ class DesignProblem:
             groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / limits.rated_voltage,
                            -np.inf, 1.0))
         if limits.max_flap_pp is not None:
-            phi = q[0, :].T
+            phi = q[self.flap_index, :].T
             groups.append(("flap_pp", ca.vertcat(phi - phi_hi, phi_lo - phi,
                                                  (phi_hi - phi_lo) / limits.max_flap_pp),
                            np.r_[np.full(2 * size, -np.inf), -np.inf],
@@ -207,7 +209,7 @@ class DesignProblem:
             groups.append(("pitch", psi / limits.max_pitch, -1.0, 1.0))
         toggle = self._derived(derived, "transmission.toggle_flap_angle")
         if limits.toggle_margin is not None and toggle is not None:
-            groups.append(("toggle", (q[0, :].T - toggle) / limits.toggle_margin, 1.0,
+            groups.append(("toggle", (q[self.flap_index, :].T - toggle) / limits.toggle_margin, 1.0,
                            np.inf))
         if limits.min_mean_lift is not None:
             groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
@@ -252,7 +254,8 @@ class DesignProblem:
     def initial_x(self, values: dict[str, float], z: np.ndarray) -> np.ndarray:
         """Decision vector from design values (SI) and an orbit's scaled unknowns."""
         u = [v.to_nlp(values[v.name]) for v in self.variables]
-        phi = self.model.coordinate_scales[0] * z.reshape(-1, 2 * self.model.n)[:, 0]
+        i = self.flap_index
+        phi = self.model.coordinate_scales[i] * z.reshape(-1, 2 * self.model.n)[:, i]
         return np.concatenate([u, z, [phi.max(), phi.min()]])
 
     def parameters(self, p_base: np.ndarray, drive: Drive, objective_scale: float = 1.0
