@@ -260,13 +260,16 @@ class DesignProblem:
 
     def parameters(self, p_base: np.ndarray, drive: Drive, objective_scale: float = 1.0
                    ) -> np.ndarray:
+        """The NLP's parameter vector: base design, fixed drive settings, objective scale."""
         return np.concatenate([p_base, [drive.frequency, drive.dc, drive.ac],
                                [objective_scale]])
 
     def values_of(self, x: np.ndarray) -> dict[str, float]:
+        """SI values of the design variables in a decision vector (or its first entries)."""
         return {v.name: float(v.from_nlp(float(x[k]))) for k, v in enumerate(self.variables)}
 
     def objective_at(self, x: np.ndarray, p_base: np.ndarray, drive: Drive) -> float:
+        """The (unscaled) objective at a decision vector."""
         return float(self.evaluate(x, self.parameters(p_base, drive))[0])
 
     def violations(self, x: np.ndarray, p_base: np.ndarray, drive: Drive,
