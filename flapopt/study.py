@@ -79,6 +79,8 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
         device = _device(device_path, spec.device_overrides, f"{path}: device_overrides")
     elif getattr(kind, "NEEDS_DEVICE", True):
         raise ConfigError(f"{path}: device: required by problem kind {spec.problem!r}")
+    elif spec.device_overrides:
+        raise ConfigError(f"{path}: device_overrides: given without a device")
     try:
         settings = validate(kind.Settings, spec.settings, str(path))
     except ConfigError as err:
