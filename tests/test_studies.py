@@ -60,6 +60,14 @@ def test_freqresp_study_writes_summary_data_and_figures(tmp_path):
     (lambda d: d["settings"].update(trace_frequency="50 Hz"), "settings.trace_frequency"),
     (lambda d: d["settings"]["mesh"].update(degree=12), "settings.mesh.degree"),
     (lambda d: d["settings"].update(continuation="guess"), "settings.continuation"),
+    (lambda d: d["settings"].update(variants={"wide": {"device": {
+        "wing.pitch_hinge.width": "2 s"}}}), "settings.variants.wide.device"),
+    (lambda d: d["settings"].update(variants={"wide": {"device": {
+        "wing.pitch_hinge.width": "2 s"}}}), "wing.pitch_hinge.width"),
+    (lambda d: d.update(device_overrides={"wing.pitch_hinge.thickness": "-3 um"}),
+     "device_overrides"),
+    (lambda d: d.update(device_overrides={"wing.pitch_hinge.thickness": "-3 um"}),
+     "wing.pitch_hinge.thickness"),
 ])
 def test_bad_periodic_study_exits_2_and_names_field(tmp_path, edit, field):
     out = tmp_path / "out"
