@@ -152,13 +152,14 @@ def _steady_states(study, summary: dict) -> periodic_kind.Sweep:
     key, _ = _force_key(swept.points)
     block: dict = {"drives": [d.model_dump() for d in settings.drives],
                    "points": swept.points, "peaks": []}
-    for (dc, ac), pts in periodic_kind.drive_groups(swept.points).items():
+    groups = periodic_kind.drive_groups(swept.points)
+    for (dc, ac), pts in groups.items():
         best = max(pts, key=lambda pt: pt.get(key) or -math.inf)
         block["peaks"].append({"voltage_dc_V": dc, "voltage_ac_V": ac, key: best.get(key),
                                "frequency_hz": best["frequency_hz"]})
     comparison = []
     for ref in study.settings.reference.thrust:
-        for (dc, ac), pts in periodic_kind.drive_groups(swept.points).items():
+        for (dc, ac), pts in groups.items():
             f = np.array([pt["frequency_hz"] for pt in pts])
             thrust = np.array([pt.get("mean_thrust_mN") or np.nan for pt in pts])
             model = float(np.interp(ref.frequency, f, thrust)) if f.min() <= ref.frequency \
