@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from flapopt.config import (
     DeviceBase,
@@ -16,6 +16,7 @@ from flapopt.config import (
     MassOrZero,
     PiezoCoefficient,
     RotaryDamping,
+    StrictModel,
     Voltage,
     quantity,
 )
@@ -25,11 +26,8 @@ ElectricField = quantity("V/m", "an electric field", "0.25 V/um", positive=True)
 PositiveNumber = Annotated[float, Field(gt=0.0)]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
-
-class TBeamActuator(_Strict):
+class TBeamActuator(StrictModel):
     """A cantilevered PZT T-beam driven through its web (Sec. 2.2.1, Appendix A.1.3):
     length L_act, tungsten pin L_pin at its tip, width s, height h, web b, flange t.
     `second_moment` replaces the section's computed I (e.g. Table 2.3.1's I_T);
@@ -51,7 +49,7 @@ class TBeamActuator(_Strict):
     rated_voltage: Voltage | None = None
 
 
-class Lever(_Strict):
+class Lever(StrictModel):
     """The wing rod pivoting at the fulcrum O, pushed by the T-beam at L_G (Fig. 2.3.1)."""
 
     actuator_arm: Length                 # L_G
@@ -59,7 +57,7 @@ class Lever(_Strict):
     rod_length: Length                   # pivoting about its middle
 
 
-class Hinge(_Strict):
+class Hinge(StrictModel):
     """The membrane flexure between the leading edge and the aerofoil frame: a plain
     beam of length L_flex, thickness t_w and width w_flex, k = E w t^3 / (12 L)."""
 
@@ -69,7 +67,7 @@ class Hinge(_Strict):
     material: str = "Mylar"
 
 
-class Aerofoil(_Strict):
+class Aerofoil(StrictModel):
     """One of the two aerofoils of a wing set (A and B, on either side of O): span R,
     chord c, frame mass m_F, a membrane of the planform, the centre of mass (R_cg,x from
     the root along the span, R_cg,y from the leading edge along the chord)."""
@@ -85,7 +83,7 @@ class Aerofoil(_Strict):
     hinge: Hinge
 
 
-class QuasiSteadyCoefficients(_Strict):
+class QuasiSteadyCoefficients(StrictModel):
     """Andersen, Pesavento & Wang (2005) coefficients of (2.11)-(2.13): circulation C_T,
     C_R; drag C_D(0) = A - B, C_D(pi/2) = A + B with A = 1.4, B = 1.0."""
 
@@ -96,7 +94,7 @@ class QuasiSteadyCoefficients(_Strict):
     speed_floor: Annotated[float, Field(gt=0.0)] = 1e-4   # m/s, smooths |v| at v = 0
 
 
-class ClappingDamping(_Strict):
+class ClappingDamping(StrictModel):
     """Viscous damping of (2.8): flap at O, pitch at each aerofoil hinge."""
 
     flap: RotaryDamping

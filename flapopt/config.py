@@ -78,17 +78,20 @@ PiezoCoefficient = quantity("m/V", "a piezoelectric coefficient", "-274 pm/V")
 FieldCoefficient = quantity("m^3/V^3", "a field coefficient of d31", "4.5e-22 m^3/V^3")
 LinearStiffness = quantity("N/m", "a linear stiffness", "17.5 N/mm", positive=True)
 LinearDamping = quantity("N*s/m", "a linear damping", "0 N*s/m")
-RotaryDamping = quantity("N*m*s", "a rotational damping", "10.02 mN*um*s")
+RotaryDamping = quantity("N*m*s/rad", "a rotational damping", "10.02 mN*um*s")
 Voltage = quantity("V", "a voltage", "150 V", positive=True)
 Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 PositiveNumber = Annotated[float, Field(gt=0.0)]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class StrictModel(BaseModel):
+    """Base of every schema: unknown keys are errors, values are frozen, and a float is
+    finite (NaN and infinity are refused)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-class MaterialOverride(_Strict):
+class MaterialOverride(StrictModel):
     """Replaces the library values of one material (Table 3.2.1 / 3.4.1)."""
 
     youngs_modulus: Modulus | None = None
@@ -96,14 +99,14 @@ class MaterialOverride(_Strict):
     yield_strength: Strength | None = None
 
 
-class FlexureModel(_Strict):
+class FlexureModel(StrictModel):
     """Pseudo-rigid-body constants (Tables 3.4.2, 4.3.1)."""
 
     characteristic_radius_factor: Fraction = 0.8517
     stiffness_coefficient: PositiveNumber = 2.6762
 
 
-class Flexure(_Strict):
+class Flexure(StrictModel):
     """A flexure hinge: length L_f (bending direction), thickness t_f, width w_f."""
 
     length: Length
@@ -112,7 +115,7 @@ class Flexure(_Strict):
     material: str = "SUEX"
 
 
-class Flexures(_Strict):
+class Flexures(StrictModel):
     """The three hinges of the slider-rocker: O (wing), A (rocker-coupler), B (slider)."""
 
     O: Flexure  # noqa: E741 - the hinge is called O in the dissertation
@@ -120,7 +123,7 @@ class Flexures(_Strict):
     B: Flexure
 
 
-class Actuator(_Strict):
+class Actuator(StrictModel):
     """PZT bimorph with centre shim (Table 3.4.1), clamped at its base."""
 
     piezo_material: str = "PZT-5H"
@@ -136,7 +139,7 @@ class Actuator(_Strict):
     rated_voltage: Voltage | None = None
 
 
-class Transmission(_Strict):
+class Transmission(StrictModel):
     """Offset slider-rocker (Fig. 3.3.1 / 4.2.1).
 
     reference 'operating': the actuator and all flexures are unstrained at the initial flap
@@ -173,7 +176,7 @@ class Transmission(_Strict):
         return self
 
 
-class TablePlanform(_Strict):
+class TablePlanform(StrictModel):
     """Chord c(r) and leading-edge offset y_LE(r) at stations r from the wing root O'."""
 
     kind: Literal["table"]
@@ -192,7 +195,7 @@ class TablePlanform(_Strict):
         return self
 
 
-class RectangularPlanform(_Strict):
+class RectangularPlanform(StrictModel):
     """Rectangle of span R and mean chord c_bar (Sec. 5.1.2)."""
 
     kind: Literal["rectangle"]
@@ -200,7 +203,7 @@ class RectangularPlanform(_Strict):
     mean_chord: Length
 
 
-class GivenWingMass(_Strict):
+class GivenWingMass(StrictModel):
     """Mass and inertias of the wing as measured or from CAD (Table 4.3.4)."""
 
     kind: Literal["given"]
@@ -210,7 +213,7 @@ class GivenWingMass(_Strict):
     inertia_xx: Inertia | None = None
 
 
-class LayeredWingMass(_Strict):
+class LayeredWingMass(StrictModel):
     """Wing mass from a membrane and veins of given thickness over the planform."""
 
     kind: Literal["layers"]
@@ -221,7 +224,7 @@ class LayeredWingMass(_Strict):
     vein_material: str = "SUEX"
 
 
-class GivenAddedInertia(_Strict):
+class GivenAddedInertia(StrictModel):
     """Added (apparent-mass) inertias as tabulated (Table 3.4.2 / 4.3.4)."""
 
     inertia_yy: Inertia
@@ -229,7 +232,7 @@ class GivenAddedInertia(_Strict):
     inertia_xx: Inertia | None = None
 
 
-class Spar(_Strict):
+class Spar(StrictModel):
     """The wing spar: mass, inertia about the flap axis and its added inertia."""
 
     mass: MassOrZero = 0.0
@@ -237,7 +240,7 @@ class Spar(_Strict):
     added_inertia_yy: Inertia | None = None
 
 
-class Wing(_Strict):
+class Wing(StrictModel):
     """Wing, its spar and its pitch hinge (Fig. 4.2.2)."""
 
     planform: TablePlanform | RectangularPlanform | None = Field(None, discriminator="kind")
@@ -257,7 +260,7 @@ class Wing(_Strict):
         return self
 
 
-class Aerodynamics(_Strict):
+class Aerodynamics(StrictModel):
     """Quasi-steady coefficients (Table 4.3.1)."""
 
     normal_force_model: Literal["sine", "full"] = "sine"
@@ -265,24 +268,24 @@ class Aerodynamics(_Strict):
     rotational_damping_coefficient: PositiveNumber = 5.0
 
 
-class EnvironmentDamping(_Strict):
+class EnvironmentDamping(StrictModel):
     """Linear viscous damping in vacuum and in air (air includes the structural part)."""
 
     vacuum: RotaryDamping
     air: RotaryDamping
 
 
-class Damping(_Strict):
+class Damping(StrictModel):
     flap: EnvironmentDamping
     pitch: EnvironmentDamping | None = None
 
 
-class Environment(_Strict):
+class Environment(StrictModel):
     air_density: Density = 1.28
     gravity: Acceleration = 9.81
 
 
-class DeviceBase(_Strict):
+class DeviceBase(StrictModel):
     """What every device file has besides its parts: name, environment, material
     overrides, payload."""
 

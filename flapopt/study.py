@@ -13,10 +13,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel
 
 from flapopt.config import (
     ConfigError,
+    StrictModel,
     load_device,
     load_device_with_overrides,
     read_yaml,
@@ -25,8 +26,7 @@ from flapopt.config import (
 from flapopt.device import Device
 
 
-class StudyFile(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class StudyFile(StrictModel):
 
     name: str
     description: str = ""

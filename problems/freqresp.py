@@ -8,39 +8,36 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
+from flapopt.config import StrictModel
 from flapopt.models import build_model
 from flapopt.results import ResultWriter, SolverError
 from problems import periodic as periodic_kind
 from problems.settings import Force, Frequency, FrequencyRange, VoltageAny, check_drives
 
 
-class ThrustPoint(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class ThrustPoint(StrictModel):
     frequency: Frequency
     thrust: Force
 
 
-class Reference(BaseModel):
+class Reference(StrictModel):
     """Measured values to set beside the model's: resonances, and mean thrust at given
     frequencies (for the `periodic` sweep)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
     resonances_hz: list[Frequency] = []
     thrust: list[ThrustPoint] = []
 
 
-class Settings(BaseModel):
+class Settings(StrictModel):
     """The linear responses are per volt; `amplitude` records the drive of the experiment
     being compared with (it matters for the nonlinear studies, not for these). `periodic`
     adds nonlinear steady states over frequency (the settings of a `periodic` study) to
     the same study, e.g. the thrust of a clapping wing against frequency."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
     environments: list[Literal["air", "vacuum"]] = ["air", "vacuum"]
     frequency: FrequencyRange
     amplitude: VoltageAny = 1.0

@@ -10,14 +10,14 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 from tqdm import tqdm
 
 from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
-from flapopt.config import ConfigError
+from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
 from flapopt.models import build_model
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
@@ -43,11 +43,8 @@ _DRIVE_UNITS = {"drive.frequency": ("Hz", "Hz"), "drive.dc": ("V", "V"),
                 "drive.ac": ("V", "V")}
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
-
-class DesignSetting(_Strict):
+class DesignSetting(StrictModel):
     """One design variable: a device parameter by config path, or drive.frequency /
     drive.dc / drive.ac; values carry the parameter's unit. `initial` defaults to the
     device's (or drive's) value, `scale` to the initial value's magnitude."""
@@ -60,7 +57,7 @@ class DesignSetting(_Strict):
     transform: Literal["linear", "log"] = "linear"
 
 
-class BucklingSetting(_Strict):
+class BucklingSetting(StrictModel):
     """Buckling of the coupler hinges (3.2) under the compressive actuator force."""
 
     safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
@@ -68,7 +65,7 @@ class BucklingSetting(_Strict):
     hinges: list[Literal["O", "A", "B"]] = ["A", "B"]
 
 
-class LimitSettings(_Strict):
+class LimitSettings(StrictModel):
     yield_safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
     buckling: BucklingSetting | None = BucklingSetting()
     max_flap_pp: PositiveAngle | None = None
@@ -78,7 +75,7 @@ class LimitSettings(_Strict):
     min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
 
 
-class MultistartSetting(_Strict):
+class MultistartSetting(StrictModel):
     starts: Annotated[int, Field(ge=0, le=1000)] = 0
     seed: int = 0
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 from tqdm import tqdm
 
 from flapopt import plots
@@ -19,6 +19,7 @@ from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
+from flapopt.config import StrictModel
 from flapopt.device import Device
 from flapopt.models import Model, build_model
 from flapopt.results import ResultWriter
@@ -31,20 +32,18 @@ from problems.settings import (
 )
 
 
-class MeshSettings(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class MeshSettings(StrictModel):
     intervals: Annotated[int, Field(ge=1, le=2000)] = 40
     degree: Annotated[int, Field(ge=1, le=9)] = 4
     scheme: Literal["legendre", "radau"] = "legendre"
 
 
-class Variant(BaseModel):
+class Variant(StrictModel):
     """A what-if of the study's device: config values replaced by dotted path (with units,
     as in the device file; a value may be a whole mapping) and, optionally, another
     transmission model. The study sweeps it with the same drives and reports its lift
     peak next to the device's own."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
     description: str = ""
     device: dict[str, Any] = {}
     transmission: Literal["nonlinear", "linear"] | None = None

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
-from flapopt.config import ConfigError, quantity
+from flapopt.config import ConfigError, StrictModel, quantity
 from flapopt.device import Device
 
 Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
@@ -15,11 +15,8 @@ Force = quantity("N", "a force", "100 uN", positive=True)
 PositiveAngle = quantity("rad", "an angle", "60 deg", positive=True)
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
-
-class FrequencyRange(_Strict):
+class FrequencyRange(StrictModel):
     start: Frequency
     stop: Frequency
     points: Annotated[int, Field(ge=2, le=100000)] = 400
@@ -31,7 +28,7 @@ class FrequencyRange(_Strict):
         return self
 
 
-class ModelOptions(_Strict):
+class ModelOptions(StrictModel):
     """Which model of the device: environment, transmission stiffness, d31 law."""
 
     environment: Literal["air", "vacuum"] = "air"
@@ -39,7 +36,7 @@ class ModelOptions(_Strict):
     d31_model: Literal["linear", "quadratic"] = "linear"
 
 
-class DriveSetting(_Strict):
+class DriveSetting(StrictModel):
     """V(t) = dc + ac sin(2 pi f t)."""
 
     dc: VoltageAny = 0.0

@@ -10,24 +10,21 @@ from typing import Annotated, Literal
 
 import casadi as ca
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 from tqdm import tqdm
 
 from flapopt import plots
 from flapopt.clapping_config import ElectricField
 from flapopt.components import tbeam
-from flapopt.config import Length, Modulus, PiezoCoefficient
+from flapopt.config import Length, Modulus, PiezoCoefficient, StrictModel
 from flapopt.results import ResultWriter, SolverError
 
 NEEDS_DEVICE = False
 
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
-
-class Material(_Strict):
+class Material(StrictModel):
     """Piezoceramic of the beam; defaults: PZT-5H of Table A.1.2."""
 
     youngs_modulus: Modulus = 64e9
@@ -35,13 +32,13 @@ class Material(_Strict):
     relative_permittivity: Annotated[float, Field(gt=0)] = 3400.0
 
 
-class Beam(_Strict):
+class Beam(StrictModel):
     width: Length
     reference_web_thickness: Length | None = None
     reference_flange_thickness: Length | None = None
 
 
-class Settings(_Strict):
+class Settings(StrictModel):
     """`field` is the drive across the active region; `electromechanical_coupling` adds
     the k31^2 stiffening of Table A.1.1's I_3,eff."""
 
