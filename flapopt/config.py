@@ -14,7 +14,6 @@ import functools
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import yaml
 from pydantic import (
     AfterValidator,
     BaseModel,
@@ -28,6 +27,7 @@ from pydantic import (
 from flapopt.components import slider_rocker
 from flapopt.components.materials import LIBRARY
 from flapopt.units import UnitError, to_si
+from flapopt.yaml_input import YamlInputError, read_yaml_mapping
 
 
 class ConfigError(ValueError):
@@ -384,23 +384,11 @@ def _explain(error: dict[str, Any]) -> str:
 
 
 def read_yaml(path: Path) -> dict[str, Any]:
-    """Read a YAML mapping safely (no object construction from tags)."""
+    """Read a YAML mapping safely (see `yaml_input`); errors name the file."""
     try:
-        text = Path(path).read_text()
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: file not found") from None
-    except OSError as err:
-        raise ConfigError(f"{path}: cannot read: {err}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(err, "problem", None) or str(err)
-        raise ConfigError(f"{path}: YAML syntax error{where}: {problem}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of keys to values at the top level")
-    return data
+        return read_yaml_mapping(Path(path))
+    except YamlInputError as err:
+        raise ConfigError(f"{path}: {err}") from None
 
 
 def validate(model: type[BaseModel], data: dict[str, Any], source: str) -> Any:
