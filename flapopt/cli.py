@@ -1,22 +1,34 @@
-"""Command line: parses arguments and calls problems; no physics here."""
+"""Command line: parses arguments and calls problems; no physics here.
+
+Exit codes: 0 done (a sweep may record failed points), 1 the solver could not produce
+the result (nothing replaced; diagnostics in `<destination>.failed/`), 2 invalid input or
+destination (nothing computed, nothing written), 130 / 143 interrupted (SIGINT / SIGTERM;
+nothing replaced)."""
 
 from __future__ import annotations
 
-import json
+import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import numpy as np
 import typer
 
+import flapopt
+from flapopt import interrupts
 from flapopt.config import ConfigError, load_device
 from flapopt.device import Device, quantity_units
-from flapopt.results import SolverError
-from flapopt.units import ureg
+from flapopt.publish import Destination, OutputError, destination
+from flapopt.results import SolverError, to_json, write_failure
+from flapopt.units import excerpt, ureg
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="flapopt: design of piezo-driven flapping-wing robots.")
+
+#: most voltages of one `static --voltage` range
+MAX_VOLTAGE_STEPS = 10_001
 
 
 def _fail(message: str) -> None:
@@ -24,10 +36,31 @@ def _fail(message: str) -> None:
     raise typer.Exit(code=2)
 
 
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"flapopt {flapopt.__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main_options(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="print the version and exit")] = False,
+) -> None:
+    """flapopt: design of piezo-driven flapping-wing robots."""
+
+
 def _device(path: Path) -> Device:
     try:
         return Device.from_config(load_device(path))
     except ConfigError as err:
+        _fail(str(err))
+
+
+def _destination(path: Path) -> Destination:
+    try:
+        return destination(path)
+    except OutputError as err:
         _fail(str(err))
 
 
@@ -38,10 +71,15 @@ def parse_range(text: str, field: str) -> np.ndarray:
         start, stop, step = (float(v) for v in parts)
     except ValueError:
         raise ConfigError(f"{field}: expected START:STOP:STEP such as -150:150:5, "
-                          f"got {text!r}") from None
+                          f"got {excerpt(text)}") from None
+    if not all(math.isfinite(v) for v in (start, stop, step)):
+        raise ConfigError(f"{field}: expected finite numbers, got {excerpt(text)}")
     if step <= 0 or stop < start:
-        raise ConfigError(f"{field}: expected STOP >= START and STEP > 0, got {text!r}")
-    count = int(np.floor((stop - start) / step + 1e-9)) + 1
+        raise ConfigError(f"{field}: expected STOP >= START and STEP > 0, got {excerpt(text)}")
+    count = math.floor((stop - start) / step + 1e-9) + 1
+    if count > MAX_VOLTAGE_STEPS:
+        raise ConfigError(f"{field}: {count} values; at most {MAX_VOLTAGE_STEPS} (use a "
+                          "larger STEP)")
     return start + step * np.arange(count)
 
 
@@ -50,6 +88,29 @@ def _display(value: float, si_unit: str, display_unit: str) -> str:
         return f"{value:.6g}"
     converted = ureg.Quantity(value, si_unit).to(display_unit).magnitude
     return f"{converted:.6g} {display_unit}"
+
+
+def _execute(target: Destination, resolved: dict[str, Any],
+             work: Callable[[], dict]) -> dict:
+    """Run `work` with signals recorded; map its failures to exit codes."""
+    try:
+        with interrupts.handling():
+            summary = work()
+            interrupts.check()
+            return summary
+    except SolverError as err:
+        failed = write_failure(target, resolved, err)
+        message = str(err) if err.diagnostics is not None else f"{err}; diagnostics in {failed}"
+        typer.echo(f"error: {message}", err=True)
+        raise typer.Exit(1) from None
+    except interrupts.Interrupted as err:
+        typer.echo(f"interrupted ({err}): nothing was replaced in {target.path}", err=True)
+        raise typer.Exit(err.exit_code) from None
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: nothing was replaced in {target.path}", err=True)
+        raise typer.Exit(130) from None
+    except OutputError as err:   # the destination changed during the run
+        _fail(str(err))
 
 
 @app.command()
@@ -61,7 +122,7 @@ def show(
     device = _device(config)
     derived = device.derived()
     if as_json:
-        typer.echo(json.dumps({**device.parameters, **derived}, indent=2))
+        typer.echo(to_json({**device.parameters, **derived}).rstrip())
         return
     units = quantity_units(device)
     typer.echo(f"{device.config.name}: {device.config.description}")
@@ -81,18 +142,21 @@ def static(
     out: Annotated[Path | None, typer.Option(help="output folder")] = None,
 ) -> None:
     """Nonlinear static equilibrium over a voltage range (eqs. 3.21 / 4.9)."""
+    from problems.settings import check_rated_voltage
     from problems.static import run_static
 
     device = _device(config)
     try:
         voltages = parse_range(voltage, "--voltage")
+        check_rated_voltage(float(np.max(np.abs(voltages))), device, "--voltage")
     except ConfigError as err:
         _fail(str(err))
-    destination = out or Path("results") / f"{device.config.name.lower()}_static"
+    target = _destination(out or Path("results") / f"{device.config.name.lower()}_static")
     typer.echo(f"static equilibria of {device.config.name} at {len(voltages)} voltages "
-               f"-> {destination}")
+               f"-> {target.path}")
     resolved = {"device": device.config.model_dump(), "voltage_V": voltages.tolist()}
-    summary = run_static(device, voltages, destination, resolved)
+    summary = _execute(target, resolved,
+                       lambda: run_static(device, voltages, target, resolved))
     for key, value in summary.items():
         if isinstance(value, float):
             typer.echo(f"  {key}: {value:.4g}")
@@ -111,15 +175,11 @@ def run(
         loaded = load_study(study, KINDS)
     except ConfigError as err:
         _fail(str(err))
-    destination = out or Path("results") / loaded.name
+    target = _destination(out or Path("results") / loaded.name)
     subject = f" of {loaded.device.config.name}" if loaded.device is not None else ""
-    typer.echo(f"{loaded.name}: {loaded.problem}{subject} -> {destination}")
+    typer.echo(f"{loaded.name}: {loaded.problem}{subject} -> {target.path}")
     kind = KINDS[loaded.problem]
-    try:
-        summary = kind.run(loaded, destination)
-    except SolverError as err:
-        typer.echo(f"error: {err}", err=True)
-        raise typer.Exit(1) from None
+    summary = _execute(target, loaded.resolved(), lambda: kind.run(loaded, target))
     for line in kind.headline(summary):
         typer.echo(f"  {line}")
 

@@ -1,29 +1,36 @@
-"""Writing results: everything is staged in a temporary folder next to the destination
-and moved into place only when complete, with the resolved config, its hash and the
-versions that produced it."""
+"""Writing results: everything is staged in the destination's staging folder and moved
+into place only when complete, with the resolved config, its hash, the versions that
+produced it and the manifest that marks the folder as flapopt's (`flapopt.publish`)."""
 
 from __future__ import annotations
 
 import csv
 import hashlib
 import json
-import os
 import platform
 import shutil
-import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import casadi
+import filelock
 import numpy as np
 
 import flapopt
+from flapopt import interrupts, publish
 
 
 class SolverError(RuntimeError):
     """A study whose solver could not produce its result; the message gives the status.
-    Nothing is written."""
+    The result folder is left untouched; `diagnostics` is the folder of the failure's
+    diagnostics once written, `details` what they should say."""
+
+    def __init__(self, message: str, details: dict[str, Any] | None = None,
+                 diagnostics: Path | None = None) -> None:
+        super().__init__(message)
+        self.details = details or {}
+        self.diagnostics = diagnostics
 
 
 def _plain(value: Any) -> Any:
@@ -63,37 +70,74 @@ def provenance(resolved: dict[str, Any]) -> dict[str, str]:
 
 
 class ResultWriter:
-    """Collects the files of one result folder and publishes them atomically.
+    """Collects the files of one result folder and publishes them atomically (see
+    `flapopt.publish` for the rules).
 
     Use as a context manager: on success the staged folder replaces `destination`; on an
-    exception nothing under `destination` changes."""
+    exception nothing under `destination` changes. `fail` publishes what was written as
+    diagnostics into `<destination>.failed/` instead and raises SolverError."""
 
-    def __init__(self, destination: Path, resolved_config: dict[str, Any]):
-        self.destination = Path(destination)
+    def __init__(self, destination: Path | publish.Destination,
+                 resolved_config: dict[str, Any]):
+        self.target = destination if isinstance(destination, publish.Destination) \
+            else publish.destination(destination)
+        self.destination = self.target.path
         self.resolved_config = resolved_config
         self._stage: Path | None = None
+        self._lock: filelock.BaseFileLock | None = None
 
     def __enter__(self) -> ResultWriter:
-        self.destination.parent.mkdir(parents=True, exist_ok=True)
-        self._stage = Path(tempfile.mkdtemp(prefix=f".{self.destination.name}.",
-                                            dir=self.destination.parent))
+        self._lock = self.target.lock()
+        try:
+            self._lock.acquire(timeout=1.0)
+        except filelock.Timeout:
+            publish.note(f"waiting for another flapopt run writing {self.destination}")
+            self._lock.acquire()
+        try:
+            publish.recover(self.target)
+            self._stage = publish.new_staging(self.target)
+        except BaseException:
+            self._lock.release()
+            raise
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
+        assert self._lock is not None
+        try:
+            if exc_type is None and self._stage is not None:
+                interrupts.check()
+                self._seal("complete")
+                self.target.check()   # the folder may have changed during the run
+                publish.swap_in(self._stage, self.destination, self.target.retired)
+                self._stage = None
+        finally:
+            if self._stage is not None:
+                shutil.rmtree(self._stage, ignore_errors=True)
+            self._lock.release()
+
+    def _seal(self, status: str) -> None:
         assert self._stage is not None
-        if exc_type is not None:
-            shutil.rmtree(self._stage, ignore_errors=True)
-            return
         self.write_text("config.resolved.json", to_json({
             "config": self.resolved_config, "provenance": provenance(self.resolved_config)}))
-        old = None
-        if self.destination.exists():
-            old = self.destination.with_name(f".{self.destination.name}.old")
-            shutil.rmtree(old, ignore_errors=True)
-            os.replace(self.destination, old)
-        os.replace(self._stage, self.destination)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+        publish.seal(self._stage, {"status": status,
+                                   "study": self.resolved_config.get("study"),
+                                   **provenance(self.resolved_config)})
+
+    def publish_failure(self) -> Path:
+        """Publish what was written as the diagnostics of a failed run into
+        `<destination>.failed/` (the result itself is left untouched); its path."""
+        interrupts.check()
+        self._seal("failed")
+        self.target.check()
+        failed = self.target.failed
+        publish.swap_in(self._stage, failed, failed.with_name(f".{failed.name}.old"))
+        self._stage = None
+        return failed
+
+    def fail(self, message: str) -> NoReturn:
+        """`publish_failure`, then raise SolverError(message) naming the folder."""
+        failed = self.publish_failure()
+        raise SolverError(f"{message}; diagnostics in {failed}", diagnostics=failed)
 
     def path(self, name: str) -> Path:
         assert self._stage is not None, "use ResultWriter as a context manager"
@@ -125,3 +169,14 @@ def _csv_cell(value: Any) -> Any:
     if isinstance(value, float | np.floating):
         return f"{float(value):.10g}"
     return value
+
+
+def write_failure(destination: publish.Destination, resolved_config: dict[str, Any],
+                  error: SolverError) -> Path:
+    """The diagnostics folder of a failed run: the one it wrote, or one with
+    `failure.json` (message and details) and the resolved config."""
+    if error.diagnostics is not None:
+        return error.diagnostics
+    with ResultWriter(destination, resolved_config) as out:
+        out.write_json("failure.json", {"error": str(error), **error.details})
+        return out.publish_failure()

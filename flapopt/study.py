@@ -9,11 +9,12 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel
+from pydantic import AfterValidator, BaseModel
 
 from flapopt.config import (
     ConfigError,
@@ -24,11 +25,25 @@ from flapopt.config import (
     validate,
 )
 from flapopt.device import Device
+from flapopt.units import excerpt
+
+
+def plain_name(name: str) -> str:
+    """A study name is the name of its result folder under results/: letters, digits,
+    '_', '-' and '.', starting with a letter or digit, at most 100 characters (no path
+    separators, not empty, not '.' or '..')."""
+    if not _PLAIN_NAME.fullmatch(name):
+        raise ValueError("expected a plain name of letters, digits, '_', '-' and '.', "
+                         f"starting with a letter or digit (at most 100), got {excerpt(name)}")
+    return name
+
+
+_PLAIN_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,99}")
 
 
 class StudyFile(StrictModel):
 
-    name: str
+    name: Annotated[str, AfterValidator(plain_name)]
     description: str = ""
     device: str | None = None
     device_overrides: dict[str, Any] = {}

@@ -16,7 +16,14 @@ from flapopt.config import StrictModel
 from flapopt.models import build_model
 from flapopt.results import ResultWriter, SolverError
 from problems import periodic as periodic_kind
-from problems.settings import Force, Frequency, FrequencyRange, VoltageAny, check_drives
+from problems.settings import (
+    Force,
+    Frequency,
+    FrequencyRange,
+    VoltageAny,
+    check_drives,
+    check_rated_voltage,
+)
 
 
 class ThrustPoint(StrictModel):
@@ -48,6 +55,9 @@ class Settings(StrictModel):
 
 
 def check(study) -> None:
+    s = study.settings
+    check_rated_voltage(abs(s.dc_voltage) + abs(s.amplitude), study.device,
+                        f"{study.path}: settings.dc_voltage + amplitude")
     if study.settings.periodic is not None:
         check_drives(study.settings.periodic.drives, study.device, str(study.path))
 

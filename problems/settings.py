@@ -43,11 +43,17 @@ class DriveSetting(StrictModel):
     ac: VoltageAny
 
 
-def check_drives(drives: list[DriveSetting], device: Device, source: str) -> None:
-    """Every drive within the actuator's rated voltage, if the device states one."""
+def check_rated_voltage(peak: float, device: Device, field: str) -> None:
+    """A peak |voltage| within the actuator's rated voltage, if the device states one;
+    ConfigError naming `field` otherwise."""
     rated = device.config.actuator.rated_voltage
+    if rated is not None and peak > rated * (1 + 1e-12):
+        raise ConfigError(f"{field}: {peak:g} V exceeds the actuator's rated voltage "
+                          f"{rated:g} V")
+
+
+def check_drives(drives: list[DriveSetting], device: Device, source: str) -> None:
+    """Every drive within the actuator's rated voltage (|dc| + |ac|)."""
     for i, drive in enumerate(drives):
-        if rated is not None and abs(drive.dc) + abs(drive.ac) > rated * (1 + 1e-12):
-            raise ConfigError(
-                f"{source}: settings.drives.{i}: |dc| + |ac| = {abs(drive.dc) + abs(drive.ac):g}"
-                f" V exceeds the actuator's rated voltage {rated:g} V")
+        check_rated_voltage(abs(drive.dc) + abs(drive.ac), device,
+                            f"{source}: settings.drives.{i}: |dc| + |ac|")

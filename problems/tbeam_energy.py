@@ -13,7 +13,7 @@ import numpy as np
 from pydantic import Field
 from tqdm import tqdm
 
-from flapopt import plots
+from flapopt import interrupts, plots
 from flapopt.clapping_config import ElectricField
 from flapopt.components import tbeam
 from flapopt.config import Length, Modulus, PiezoCoefficient, StrictModel
@@ -84,6 +84,7 @@ class EnergyProblem:
         ub = [web_um if web_um is not None else 0.999 * s_um, 0.999 * self.height_um]
         x0 = [web_um if web_um is not None else 0.3 * s_um, 0.3 * self.height_um]
         result = self.solver(x0=x0, lbx=lb, ubx=ub, p=width)
+        interrupts.check()
         status = self.solver.stats()["return_status"]
         if not self.solver.stats()["success"]:
             raise SolverError(f"T-beam energy optimisation failed: {status}")

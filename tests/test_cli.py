@@ -37,7 +37,7 @@ def test_static_writes_summary_csv_and_figure(tmp_path):
                                  "-150:150:25", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert {p.name for p in out.iterdir()} == {"summary.json", "static.csv", "static.png",
-                                               "config.resolved.json"}
+                                               "config.resolved.json", "manifest.json"}
     summary = json.loads((out / "summary.json").read_text())
     assert summary["failed_points_linear_d31"] == 0
     assert abs(summary["rest_flap_angle_deg"] - 2.5) < 1e-9

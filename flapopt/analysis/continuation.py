@@ -29,11 +29,24 @@ Progress = Callable[[PeriodicOrbit], None]
 
 @dataclass
 class Branch:
-    """Orbits along a sweep in continuation order (each with its Newton steps), and the
-    folds passed: frequencies at which df/ds changed sign."""
+    """Orbits along a sweep in continuation order (each with its Newton steps), the
+    folds passed (frequencies at which df/ds changed sign), whether the sweep reached the
+    end of its range (`complete`) and why not (`stop_reason`)."""
 
     orbits: list[PeriodicOrbit] = field(default_factory=list)
     folds_hz: list[float] = field(default_factory=list)
+    complete: bool = True
+    stop_reason: str = ""
+
+    @property
+    def reached_hz(self) -> float | None:
+        """The last frequency of a converged orbit, in continuation order."""
+        converged = [o.drive.frequency for o in self.orbits if o.converged]
+        return converged[-1] if converged else None
+
+
+#: default cap on the orbits of one arclength branch, per grid point of its range
+ORBITS_PER_GRID_POINT = 10
 
 
 def hermite_predictor(points: list[tuple[float, np.ndarray, np.ndarray]],
@@ -148,8 +161,9 @@ class ArclengthContinuation:
         """Follow the branch from a converged orbit until the frequency passes
         `stop_frequency` (either direction). Steps are in W-norm arclength; a failed
         step is halved, down to `min_step`, after which the sweep ends with that failure
-        recorded."""
-        branch = Branch(orbits=[start])
+        recorded. A branch that ends before `stop_frequency` (a failure, or `max_points`
+        orbits) is marked incomplete."""
+        branch = Branch(orbits=[start], complete=False)
         direction = np.sign(stop_frequency - start.drive.frequency) or 1.0
         t = direction * self.tangent(start, None)
         current = start
@@ -161,6 +175,8 @@ class ArclengthContinuation:
                     step /= 2
                     continue
                 branch.orbits.append(orbit)
+                branch.stop_reason = (f"no converged step at {current.drive.frequency:.6g} "
+                                      f"Hz ({orbit.status})")
                 break
             t_new = self.tangent(orbit, t)
             if np.sign(t_new[-1]) != np.sign(t[-1]):
@@ -181,23 +197,32 @@ class ArclengthContinuation:
                                          orbit.p, guess)
                 if last.converged:
                     branch.orbits[-1] = last
+                branch.complete = True
                 break
+        else:
+            branch.stop_reason = (f"stopped after max_points = {max_points} orbits at "
+                                  f"{current.drive.frequency:.6g} Hz")
         return branch
 
 
 def frequency_branch(solver: PeriodicOrbitSolver, start: float, stop: float, points: int,
                      dc: float, ac: float, p: np.ndarray, rest: np.ndarray,
-                     method: str = "arclength", progress: Progress | None = None) -> Branch:
+                     method: str = "arclength", progress: Progress | None = None,
+                     max_points: int | None = None) -> Branch:
     """Orbits from `start` to `stop` Hz for one drive: natural continuation at `points`
     equally spaced frequencies, or pseudo-arclength continuation from the orbit at `start`
-    with steps of at most one grid spacing."""
+    with steps of at most one grid spacing and at most `max_points` orbits (default
+    ORBITS_PER_GRID_POINT per grid point)."""
     if method == "natural":
         return natural_sweep(solver, np.linspace(start, stop, points), dc, ac, p, rest,
                              progress)
     first = solver.solve_from_rest(Drive(start, dc, ac), p, rest)
     if not first.converged:
-        return Branch(orbits=[first])
+        return Branch(orbits=[first], complete=False,
+                      stop_reason=f"no orbit at the start frequency {start:g} Hz "
+                                  f"({first.status})")
     continuation = ArclengthContinuation(solver, reference_frequency=(stop - start)
                                          / (points - 1))
     return continuation.sweep(first, stop, step=0.5, max_step=1.0, min_step=1e-3,
+                              max_points=max_points or ORBITS_PER_GRID_POINT * points,
                               progress=progress)

@@ -29,6 +29,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
+from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
@@ -195,6 +196,7 @@ class PeriodicOrbitSolver:
         """Newton's method from `guess` (scaled unknowns, e.g. `linear_guess` or a
         neighbouring orbit's z)."""
         z = np.asarray(self._rootfinder(guess, drive.theta(p))).ravel()
+        interrupts.check()
         return self.orbit(drive, p, z, self._rootfinder.stats())
 
     def orbit(self, drive: Drive, p: np.ndarray, z: np.ndarray, stats: dict) -> PeriodicOrbit:
@@ -211,6 +213,8 @@ class PeriodicOrbitSolver:
             converged = norm <= STEP_STOP_RESIDUAL
         if not np.isfinite(norm):
             status, converged = "non-finite residual", False
+        elif not converged and status in ("success", "step below tolerance"):
+            status = f"{status}, but residual {norm:.2g} above tolerance"
         # CasADi's iter_count includes the evaluation that finds the residual small
         steps = int(stats["steps"]) if "steps" in stats else max(int(stats["iter_count"]) - 1,
                                                                   0)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from flapopt import interrupts
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, scaled_dynamics
 from flapopt.models import Model
 
@@ -61,17 +62,21 @@ class PeriodIntegrator:
     def run(self, z0: np.ndarray, drive: Drive, p: np.ndarray) -> np.ndarray:
         """Scaled states (2n, samples + 1) at self.tau, starting from z0."""
         out = self._integrator(x0=z0, p=drive.theta(p))["xf"]
+        interrupts.check()
         return np.column_stack([np.asarray(z0, dtype=float), np.asarray(out)])
 
     def monodromy(self, z0: np.ndarray, drive: Drive, p: np.ndarray) -> np.ndarray:
         """d z(1) / d z(0) by variational (forward-sensitivity) integration."""
-        return np.asarray(self._monodromy(z0, drive.theta(p)))
+        monodromy = np.asarray(self._monodromy(z0, drive.theta(p)))
+        interrupts.check()
+        return monodromy
 
     def closure_error(self, orbit: PeriodicOrbit) -> float:
         """|z(T) - z(0)|_inf of the orbit's initial state integrated over one period,
         relative to the largest peak-to-peak swing of a scaled state."""
         z = orbit.z.reshape(-1, 2 * self.model.n).T
         end = np.asarray(self._final(x0=z[:, 0], p=orbit.drive.theta(orbit.p))["xf"]).ravel()
+        interrupts.check()
         swing = np.max(np.ptp(z, axis=1))
         return float(np.max(np.abs(end - z[:, 0])) / swing)
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from flapopt import interrupts
 from flapopt.models import Model
 
 
@@ -50,6 +51,7 @@ class StaticSolver:
         scale = self.model.coordinate_scales
         z0 = np.asarray(guess, dtype=float) / scale
         z = np.asarray(self._rootfinder(z0, np.concatenate([[voltage], p]))).ravel()
+        interrupts.check()
         stats = self._rootfinder.stats()
         converged = bool(stats.get("success", False)) and bool(np.all(np.isfinite(z)))
         return StaticPoint(

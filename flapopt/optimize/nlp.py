@@ -39,6 +39,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, state_scale
 from flapopt.components.flexure import BUCKLING_END_CONDITIONS
@@ -300,6 +301,7 @@ class DesignProblem:
             lbx[k], ubx[k] = v.nlp_bounds
         start = time.perf_counter()
         result = self.nlp(x0=x0, p=parameters, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
         wall = time.perf_counter() - start
         stats = self.nlp.stats()
         x = np.asarray(result["x"]).ravel()
