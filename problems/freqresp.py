@@ -60,6 +60,8 @@ def check(study) -> None:
                         f"{study.path}: settings.dc_voltage + amplitude")
     if study.settings.periodic is not None:
         check_drives(study.settings.periodic.drives, study.device, str(study.path))
+        periodic_kind.check_mesh(study.settings.periodic.mesh, study.device,
+                                 f"{study.path}: settings.periodic.mesh")
 
 
 _UNITS = {"phi": ("deg/V", math.degrees(1.0)), "psi": ("deg/V", math.degrees(1.0)),
@@ -158,6 +160,7 @@ def _steady_states(study, summary: dict) -> periodic_kind.Sweep:
     swept = periodic_kind.sweep_device(study.device, settings, settings.transmission)
     key, _ = _force_key(swept.points)
     block: dict = {"drives": [d.model_dump() for d in settings.drives],
+                   "complete": swept.complete, "branches": swept.branches,
                    "points": swept.points, "peaks": []}
     groups = periodic_kind.drive_groups(swept.points)
     for (dc, ac), pts in groups.items():

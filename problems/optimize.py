@@ -26,7 +26,7 @@ from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.results import ResultWriter, SolverError
 from flapopt.units import UnitError, to_si
-from problems.periodic import MeshSettings, sweep_drive
+from problems.periodic import MeshSettings, check_mesh, sweep_drive
 from problems.settings import (
     DriveSetting,
     Force,
@@ -166,6 +166,7 @@ def check(study) -> None:
     check_drives([settings.drive], device, source)
     if device.config.model != "flap_pitch":
         raise ConfigError(f"{source}: device: optimisation needs a flap_pitch device (lift)")
+    check_mesh(settings.mesh, device, f"{source}: settings.mesh")
     if settings.start is not None and start_window(settings, variables) is None:
         raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
                           "among the design variables")
@@ -323,6 +324,10 @@ def run(study, destination: Path) -> dict:
             fig = _comparison_figure(study, comparison, solution)
             out.save_figure("lift_vs_frequency.png", fig)
             plots.close(fig)
+        if not (solution.success and verification["verified"]):
+            out.fail(f"the optimisation did not produce a verified optimum (IPOPT: "
+                     f"{solution.status}; verification "
+                     f"{'passed' if verification['verified'] else 'failed'})")
     return summary
 
 

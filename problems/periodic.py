@@ -12,15 +12,21 @@ import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 from tqdm import tqdm
 
-from flapopt import plots
+from flapopt import plots, publish
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.continuation import Branch, frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
-from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
+from flapopt.analysis.periodic import (
+    CLOSURE_TOLERANCE,
+    Drive,
+    PeriodicOrbit,
+    PeriodicOrbitSolver,
+)
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
-from flapopt.config import StrictModel
+from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
+from flapopt.limits import LimitError, check_memory
 from flapopt.models import Model, build_model
 from flapopt.results import ResultWriter
 from problems.settings import (
@@ -36,6 +42,18 @@ class MeshSettings(StrictModel):
     intervals: Annotated[int, Field(ge=1, le=2000)] = 40
     degree: Annotated[int, Field(ge=1, le=9)] = 4
     scheme: Literal["legendre", "radau"] = "legendre"
+
+    def mesh(self) -> CollocationMesh:
+        return CollocationMesh(self.intervals, self.degree, self.scheme)
+
+
+def check_mesh(mesh: MeshSettings, device: Device, field: str) -> None:
+    """Refuse a mesh whose collocation equations would not fit in the memory available
+    (estimated before building them)."""
+    try:
+        check_memory(mesh.mesh().estimated_memory(build_model(device).n), field)
+    except LimitError as err:
+        raise ConfigError(str(err)) from None
 
 
 class Variant(StrictModel):
@@ -56,18 +74,23 @@ REFERENCE_KEYS = ("peak_mean_lift_uN", "peak_frequency_hz", "flap_resonance_hz",
 
 class Settings(ModelOptions):
     """`continuation: arclength` follows folds (points are where the continuation
-    stepped, at most one grid spacing apart in frequency); `natural` solves exactly at
-    the grid frequencies, each warm-started from the last converged point. `variants`
+    stepped, at most one grid spacing apart in frequency, at most `max_points` orbits per
+    drive: by default ORBITS_PER_GRID_POINT per grid point); `natural` solves exactly at
+    the grid frequencies, each warm-started from the last converged point. Every orbit is
+    re-integrated in time over one period; one whose closure error (|z(T) - z(0)| over the
+    largest swing of a scaled state) exceeds `closure_tolerance` is not converged. `variants`
     name what-ifs of the device (see `Variant`); `reference` gives quoted values of the
     headline numbers (e.g. from the dissertation), which the summary sets beside the
     model's."""
 
-    drives: Annotated[list[DriveSetting], Field(min_length=1)]
+    drives: Annotated[list[DriveSetting], Field(min_length=1, max_length=100)]
     frequency: FrequencyRange
     continuation: Literal["arclength", "natural"] = "arclength"
+    max_points: Annotated[int, Field(ge=2, le=100_000)] | None = None
     mesh: MeshSettings = MeshSettings()
     floquet: Literal["collocation", "variational"] = "collocation"
     tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
+    closure_tolerance: Annotated[float, Field(gt=0, lt=1.0)] = CLOSURE_TOLERANCE
     trace_frequency: Frequency | None = None
     variants: dict[str, Variant] = {}
     reference: dict[Literal[REFERENCE_KEYS], float] = {}  # type: ignore[valid-type]
@@ -84,6 +107,7 @@ class Settings(ModelOptions):
 def check(study) -> None:
     source = str(study.path)
     check_drives(study.settings.drives, study.device, source)
+    check_mesh(study.settings.mesh, study.device, f"{source}: settings.mesh")
     for name, variant_device in variant_devices(study).items():
         check_drives(study.settings.drives, variant_device, f"{source}: settings.variants.{name}")
 
@@ -97,12 +121,16 @@ def variant_devices(study) -> dict[str, Device]:
 
 class OrbitEvaluator:
     """Everything a sweep point reports, from an orbit: report, Floquet multipliers,
-    closure error of the re-integrated orbit, solver status."""
+    closure error of the re-integrated orbit, solver status. A point is `verified` when
+    its re-integration closes within `closure_tolerance`, and `converged` only if Newton
+    converged and the point is verified."""
 
-    def __init__(self, solver: PeriodicOrbitSolver, floquet: str):
+    def __init__(self, solver: PeriodicOrbitSolver, floquet: str,
+                 closure_tolerance: float = CLOSURE_TOLERANCE):
         self.solver = solver
         self.integrator = PeriodIntegrator(solver.model)
         self.floquet = floquet
+        self.closure_tolerance = closure_tolerance
 
     def multipliers(self, orbit: PeriodicOrbit) -> np.ndarray:
         if self.floquet == "variational":
@@ -114,21 +142,31 @@ class OrbitEvaluator:
         d = orbit.drive
         base = {"voltage_dc_V": d.dc, "voltage_ac_V": d.ac, "frequency_hz": d.frequency}
         status = {"solver_status": orbit.status, "converged": orbit.converged,
-                  "iterations": orbit.iterations, "residual": orbit.residual_norm}
+                  "verified": False, "iterations": orbit.iterations,
+                  "residual": orbit.residual_norm}
+        failed = {**base, "phi_pp_deg": None, "psi_pp_deg": None, "phase_deg": None,
+                  "mean_lift_uN": None, "peak_lift_uN": None, "floquet_max_abs": None,
+                  "stable": None, "closure_error": None}
         if not orbit.converged:
-            return {**base, "phi_pp_deg": None, "psi_pp_deg": None, "phase_deg": None,
-                    "mean_lift_uN": None, "peak_lift_uN": None, "floquet_max_abs": None,
-                    "stable": None, "closure_error": None, **status}
+            return {**failed, **status}
+        closure = self.integrator.closure_error(orbit)
+        if not closure <= self.closure_tolerance:   # NaN too
+            status.update(converged=False, solver_status=(
+                f"{orbit.status}, but closure error {closure:.3g} exceeds "
+                f"{self.closure_tolerance:g}"))
+            return {**failed, **status, "closure_error": closure}
+        status["verified"] = True
         multipliers = self.multipliers(orbit)
         largest = float(np.max(np.abs(multipliers)))
         return {**report(orbit.model, d, orbit.p, *orbit_samples(orbit)),
                 "floquet_max_abs": largest, "stable": largest < 1.0,
                 "floquet_multipliers": [[float(m.real), float(m.imag)] for m in multipliers],
-                "closure_error": self.integrator.closure_error(orbit), **status}
+                "closure_error": closure, **status}
 
 
 def sweep_drive(solver: PeriodicOrbitSolver, fr: FrequencyRange, continuation: str,
-                dc: float, ac: float, p: np.ndarray, rest: np.ndarray) -> Branch:
+                dc: float, ac: float, p: np.ndarray, rest: np.ndarray,
+                max_points: int | None = None) -> Branch:
     """One drive's branch of orbits over a frequency range, with a progress bar."""
     label = f"{dc:g} VDC / {ac:g} VAC"
     with tqdm(total=round(fr.stop - fr.start, 6), unit="Hz", desc=label, leave=False,
@@ -140,7 +178,7 @@ def sweep_drive(solver: PeriodicOrbitSolver, fr: FrequencyRange, continuation: s
             bar.update(reached[-1] - reached[-2])
 
         return frequency_branch(solver, fr.start, fr.stop, fr.points, dc, ac, p, rest,
-                                continuation, progress)
+                                continuation, progress, max_points)
 
 
 def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> PeriodicOrbit:
@@ -163,6 +201,11 @@ class Sweep:
     points: list[dict]
     folds: list[dict]
     traces: dict[tuple[float, float], PeriodicOrbit]
+    branches: list[dict]
+
+    @property
+    def complete(self) -> bool:
+        return all(b["complete"] for b in self.branches)
 
 
 def sweep_device(device: Device, s: Settings, transmission: str) -> Sweep:
@@ -171,25 +214,34 @@ def sweep_device(device: Device, s: Settings, transmission: str) -> Sweep:
     model = build_model(device, s.environment, transmission, s.d31_model)
     p = model.parameter_vector(device.parameters)
     rest = rest_guess(model, device.parameters)
-    mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
+    mesh = s.mesh.mesh()
     print(f"  building collocation equations ({mesh.intervals} x degree {mesh.degree} "
           f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)", flush=True)
     solver = PeriodicOrbitSolver(model, mesh, tolerance=s.tolerance)
-    evaluator = OrbitEvaluator(solver, s.floquet)
-    points, folds, traces = [], [], {}
+    evaluator = OrbitEvaluator(solver, s.floquet, s.closure_tolerance)
+    points, folds, traces, branches = [], [], {}, []
     for drive in s.drives:
-        branch = sweep_drive(solver, s.frequency, s.continuation, drive.dc, drive.ac, p, rest)
-        points += [evaluator.point(o) for o in branch.orbits]
+        branch = sweep_drive(solver, s.frequency, s.continuation, drive.dc, drive.ac, p, rest,
+                             s.max_points)
+        drive_points = [evaluator.point(o) for o in branch.orbits]
+        points += drive_points
         folds += [{"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac, "frequency_hz": f}
                   for f in branch.folds_hz]
-        failed = sum(not o.converged for o in branch.orbits)
+        failed = sum(not pt["converged"] for pt in drive_points)
+        branches.append({"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac,
+                         "complete": branch.complete, "reached_hz": branch.reached_hz,
+                         "stop_reason": branch.stop_reason, "orbits": len(drive_points),
+                         "failed": failed})
+        if not branch.complete:
+            publish.note(f"{drive.dc:g} VDC / {drive.ac:g} VAC: the sweep stopped before "
+                         f"{s.frequency.stop:g} Hz: {branch.stop_reason}")
         print(f"  {drive.dc:g} VDC / {drive.ac:g} VAC: {len(branch.orbits)} orbits"
               f"{f', {failed} failed' if failed else ''}"
               f"{', folds at ' + ', '.join(f'{f:.2f}' for f in branch.folds_hz) + ' Hz' if branch.folds_hz else ''}",  # noqa: E501
               flush=True)
         if s.trace_frequency is not None and any(o.converged for o in branch.orbits):
             traces[(drive.dc, drive.ac)] = orbit_at(solver, branch, s.trace_frequency)
-    return Sweep(model, solver, evaluator, points, folds, traces)
+    return Sweep(model, solver, evaluator, points, folds, traces, branches)
 
 
 def lift_peak(points: list[dict], weight: float) -> dict:
@@ -236,6 +288,7 @@ def run(study, destination: Path) -> dict:
         swept = sweep_device(device_variant, s, transmission)
         variants[name] = {"description": variant.description, "device": variant.device,
                           "transmission": transmission, "points": swept.points,
+                          "complete": swept.complete, "branches": swept.branches,
                           **lift_peak(swept.points, device_variant.derived()["weight"])}
 
     summary = {
@@ -243,6 +296,11 @@ def run(study, destination: Path) -> dict:
         "model": model.name, "continuation": s.continuation,
         "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
                  "scheme": s.mesh.scheme},
+        "closure_tolerance": s.closure_tolerance,
+        "complete": base.complete and all(v["complete"] for v in variants.values()),
+        "branches": base.branches,
+        "converged_points": sum(pt["converged"] for pt in points),
+        "failed_points": sum(not pt["converged"] for pt in points),
         "phase_convention": "angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign); "
                             "positive when pitch lags flap",
         **lift_peak(points, device.derived()["weight"]),
@@ -263,6 +321,9 @@ def run(study, destination: Path) -> dict:
         columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
                                      if not isinstance(v, dict | list)))
         out.write_csv("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
+        if not summary["converged_points"]:
+            out.fail(f"no periodic orbit converged ({len(points)} tried; see "
+                     "summary.json for each point's status)")
         fig = sweep_figure(study, points, folds)
         out.save_figure("sweep.png", fig)
         plots.close(fig)
@@ -291,7 +352,14 @@ def run(study, destination: Path) -> dict:
 
 def headline(summary: dict) -> list[str]:
     """Lines for the terminal: the peak mean lift of each drive, and of each variant."""
-    lines = []
+    lines = [] if summary.get("complete", True) else [
+        "INCOMPLETE: a sweep stopped before the end of its range (" + "; ".join(
+            f"{b['voltage_dc_V']:g} VDC / {b['voltage_ac_V']:g} VAC reached "
+            f"{b['reached_hz'] or float('nan'):.4g} Hz" for b in summary.get("branches", [])
+            if not b["complete"]) + "); peaks and resonances are over what was reached"]
+    if summary.get("failed_points"):
+        lines.append(f"{summary['failed_points']} of {len(summary['points'])} points failed "
+                     "(see their solver_status)")
     by_drive: dict[tuple, list[dict]] = {}
     for pt in summary["points"]:
         by_drive.setdefault((pt["voltage_dc_V"], pt["voltage_ac_V"]), []).append(pt)

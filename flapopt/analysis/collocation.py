@@ -36,6 +36,14 @@ class CollocationMesh:
         if self.intervals < 1 or not 1 <= self.degree <= 9:
             raise ValueError("collocation mesh: expected intervals >= 1 and 1 <= degree <= 9")
 
+    def estimated_memory(self, coordinates: int) -> float:
+        """Bytes that building and solving the collocation equations of a model with
+        `coordinates` degrees of freedom takes, from measurements on LF1203 (about 25 kB
+        per unknown at degree 4, 30 kB at degree 9, linear in the unknowns), with a
+        factor 2 of margin."""
+        unknowns = 2 * coordinates * self.size
+        return 2.0 * unknowns * 25e3 * max(1.0, self.degree / 4) ** 0.5
+
     @property
     def width(self) -> float:
         return 1.0 / self.intervals

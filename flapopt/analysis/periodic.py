@@ -121,6 +121,12 @@ def scaled_dynamics(model: Model) -> ca.Function:
 STEP_STOP_RESIDUAL = 1e-6
 """Largest scaled residual accepted when Newton stops because its step became negligible."""
 
+CLOSURE_TOLERANCE = 1e-4
+"""Default largest closure error of an orbit re-integrated in time over one period
+(|z(T) - z(0)| over the largest peak-to-peak swing of a scaled state) for it to count as
+converged: 40 x degree-4 meshes of the reference studies close to 3e-6 (LF1203) and
+2.5e-5 (PSNAV); a mesh too coarse for its orbit does not."""
+
 
 class PeriodicOrbitSolver:
     """Collocation equations of one model on one mesh, built once; solve for any drive
