@@ -10,6 +10,7 @@ an unknown key, a YAML syntax error, a mechanism that cannot assemble) raises on
 from __future__ import annotations
 
 import copy
+import difflib
 import functools
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -297,11 +298,19 @@ class DeviceBase(StrictModel):
 
     def check_materials(self, used: dict[str, str]) -> None:
         """Every material a field names (field path -> name) is in the library or
-        overridden in `materials:`."""
+        overridden in `materials:`, and every override names a material in use (a
+        misspelt override would otherwise change nothing)."""
         known = set(LIBRARY) | set(self.materials)
         for field, name in used.items():
             if name not in known:
                 raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+        for name in self.materials:
+            if name not in used.values():
+                close = difflib.get_close_matches(name, sorted(set(used.values())), n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise FieldError(f"materials.{name}", "overrides a material that no part of "
+                                 f"this device uses (it uses {sorted(set(used.values()))})"
+                                 f"{hint}")
 
 
 class DeviceConfig(DeviceBase):
@@ -452,5 +461,6 @@ def load_device(path: str | Path) -> DeviceConfig:
     """Load and validate a device YAML file."""
     p = Path(path)
     if not p.is_file():
-        raise ConfigError(f"{path}: file not found")
+        raise ConfigError(f"{path}: " + ("is a folder, expected a YAML file" if p.is_dir()
+                                         else "file not found"))
     return _load_device_cached(str(p), p.stat().st_mtime)

@@ -80,7 +80,8 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
     """Load and validate a study and its device; errors name the field."""
     path = Path(path)
     if not path.is_file():
-        raise ConfigError(f"{path}: file not found")
+        raise ConfigError(f"{path}: " + ("is a folder, expected a YAML file" if path.is_dir()
+                                         else "file not found"))
     spec = validate(StudyFile, read_yaml(path), str(path))
     if spec.problem not in problem_kinds:
         raise ConfigError(f"{path}: problem: unknown problem kind {spec.problem!r}; "

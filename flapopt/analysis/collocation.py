@@ -38,11 +38,11 @@ class CollocationMesh:
 
     def estimated_memory(self, coordinates: int) -> float:
         """Bytes that building and solving the collocation equations of a model with
-        `coordinates` degrees of freedom takes, from measurements on LF1203 (about 25 kB
-        per unknown at degree 4, 30 kB at degree 9, linear in the unknowns), with a
-        factor 2 of margin."""
+        `coordinates` degrees of freedom takes: a fit a U + b U^2 to the peak memory
+        measured on LF1203 (U unknowns; 160 x 9: 6400 unknowns, 190 MB; 640 x 9:
+        25600, 2.55 GB; degree 4 below it), with a margin of 1.5."""
         unknowns = 2 * coordinates * self.size
-        return 2.0 * unknowns * 25e3 * max(1.0, self.degree / 4) ** 0.5
+        return 1.5 * (6.4e3 * unknowns + 3.6 * unknowns**2)
 
     @property
     def width(self) -> float:
