@@ -270,10 +270,28 @@ class Aerodynamics(StrictModel):
 
 
 class EnvironmentDamping(StrictModel):
-    """Linear viscous damping in vacuum and in air (air includes the structural part)."""
+    """Linear viscous damping of one coordinate, for its two uses (models.common.AirModel):
+
+    - `vacuum`: the damping measured in vacuum (structural). It is the damping of every
+      analysis in vacuum and of every analysis in air with the quasi-steady aerodynamic
+      forces, which supply the aerodynamic damping themselves (Sec. 4.3.1, (B.6));
+    - `tuned_air`: the damping tuned to the measured air frequency response of the
+      linear model (Table 4.3.4's 'air' column; c_O,f + c_O,air of (3.4)). It contains a
+      linearised aerodynamic damping, so it is used only with the aerodynamic forces off
+      (air_model: tuned_damping), never added to them.
+    """
 
     vacuum: RotaryDamping
-    air: RotaryDamping
+    tuned_air: RotaryDamping | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed_air(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "air" in data:
+            raise ValueError("'air' is now 'tuned_air': the damping tuned for the linear air "
+                             "model, used only without the aerodynamic forces (the "
+                             "quasi-steady model in air takes the vacuum damping)")
+        return data
 
 
 class Damping(StrictModel):

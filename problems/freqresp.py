@@ -12,8 +12,9 @@ import numpy as np
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.config import StrictModel
-from flapopt.models import build_model
+from flapopt.config import ConfigError, StrictModel
+from flapopt.models import ModelError, build_model
+from flapopt.models.common import AirModel, air_model_record
 from flapopt.results import ResultWriter, SolverError
 from problems import periodic as periodic_kind
 from problems.settings import (
@@ -50,12 +51,18 @@ class Settings(StrictModel):
     amplitude: VoltageAny = 1.0
     dc_voltage: VoltageAny = 0.0
     transmission: Literal["nonlinear", "linear"] = "nonlinear"
+    air_model: AirModel = "tuned_damping"
     periodic: periodic_kind.Settings | None = None
     reference: Reference = Reference()
 
 
 def check(study) -> None:
     s = study.settings
+    for env in s.environments:
+        try:
+            build_model(study.device, env, s.transmission, air_model=s.air_model)
+        except ModelError as err:
+            raise ConfigError(f"{study.path}: settings: {err}") from None
     check_rated_voltage(abs(s.dc_voltage) + abs(s.amplitude), study.device,
                         f"{study.path}: settings.dc_voltage + amplitude")
     if study.settings.periodic is not None:
@@ -75,7 +82,7 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     """Linear system at the static equilibrium for one environment, and frequencies."""
     s = study.settings
     device = study.device
-    model = build_model(device, environment, s.transmission)
+    model = build_model(device, environment, s.transmission, air_model=s.air_model)
     p = model.parameter_vector(device.parameters)
     solver = StaticSolver(model)
     rest = solver.solve(0.0, p, rest_guess(model, device.parameters))
@@ -96,10 +103,12 @@ def run(study, destination: Path) -> dict:
     for env in s.environments:
         system, frequencies = analyse(study, env)
         modes, shapes = system.natural_frequencies()
-        coordinates = build_model(study.device, env, s.transmission).coordinates
+        coordinates = build_model(study.device, env, s.transmission,
+                                  air_model=s.air_model).coordinates
         names = sorted(coordinates, key=lambda n: n != "phi")
         responses[env] = {n: system.output_response(frequencies, n) for n in names}
         entry = {
+            **air_model_record(env, s.air_model),
             "modes_hz": modes.tolist(),
             "mode_shapes": shapes.T.tolist(),
             "resonance_hz": float(frequencies[np.argmax(np.abs(responses[env]["phi"]))]),

@@ -20,6 +20,7 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
 from flapopt.models import build_model
+from flapopt.models.common import air_model_record
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 from flapopt.optimize.nlp import DesignProblem, DesignSolution, Limits
 from flapopt.optimize.optimizer import DesignOptimizer
@@ -35,6 +36,7 @@ from problems.settings import (
     ModelOptions,
     PositiveAngle,
     check_drives,
+    check_model_options,
 )
 
 Value = str | float
@@ -166,6 +168,7 @@ def check(study) -> None:
     check_drives([settings.drive], device, source)
     if device.config.model != "flap_pitch":
         raise ConfigError(f"{source}: device: optimisation needs a flap_pitch device (lift)")
+    check_model_options(settings, device, source)
     check_mesh(settings.mesh, device, f"{source}: settings.mesh")
     if settings.start is not None and start_window(settings, variables) is None:
         raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
@@ -223,7 +226,7 @@ def run(study, destination: Path) -> dict:
     device = study.device
     source = str(study.path)
     variables = design_variables(s, device, source)
-    model = build_model(device, s.environment, s.transmission, s.d31_model)
+    model = build_model(device, s.environment, s.transmission, s.d31_model, s.air_model)
     p0 = model.parameter_vector(device.parameters)
     base_drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
@@ -274,7 +277,8 @@ def run(study, destination: Path) -> dict:
     optimum = _design_point(problem, optimizer, solution.x, device)
     summary = {
         "study": study.name, "device": device.config.name, "problem": "optimize",
-        "model": model.name, "objective": s.objective, "process": s.process,
+        "model": model.name, **air_model_record(s.environment, s.air_model),
+        "objective": s.objective, "process": s.process,
         "lift_to_weight": solution.mean_lift / solution.weight,
         "reaches_hover": solution.mean_lift >= solution.weight,
         "improvement_over_initial": solution.objective / initial["objective"],

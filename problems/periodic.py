@@ -28,6 +28,7 @@ from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import Model, build_model
+from flapopt.models.common import air_model_record
 from flapopt.results import ResultWriter
 from problems.settings import (
     DriveSetting,
@@ -35,6 +36,7 @@ from problems.settings import (
     FrequencyRange,
     ModelOptions,
     check_drives,
+    check_model_options,
 )
 
 
@@ -107,6 +109,7 @@ class Settings(ModelOptions):
 def check(study) -> None:
     source = str(study.path)
     check_drives(study.settings.drives, study.device, source)
+    check_model_options(study.settings, study.device, source)
     check_mesh(study.settings.mesh, study.device, f"{source}: settings.mesh")
     for name, variant_device in variant_devices(study).items():
         check_drives(study.settings.drives, variant_device, f"{source}: settings.variants.{name}")
@@ -211,7 +214,7 @@ class Sweep:
 def sweep_device(device: Device, s: Settings, transmission: str) -> Sweep:
     """Sweep every drive of the settings over frequency for one device, printing a line
     per drive; orbits at the trace frequency are kept."""
-    model = build_model(device, s.environment, transmission, s.d31_model)
+    model = build_model(device, s.environment, transmission, s.d31_model, s.air_model)
     p = model.parameter_vector(device.parameters)
     rest = rest_guess(model, device.parameters)
     mesh = s.mesh.mesh()
@@ -293,7 +296,8 @@ def run(study, destination: Path) -> dict:
 
     summary = {
         "study": study.name, "device": device.config.name, "problem": "periodic",
-        "model": model.name, "continuation": s.continuation,
+        "model": model.name, **air_model_record(s.environment, s.air_model),
+        "continuation": s.continuation,
         "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
                  "scheme": s.mesh.scheme},
         "closure_tolerance": s.closure_tolerance,

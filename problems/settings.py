@@ -8,6 +8,7 @@ from pydantic import Field, model_validator
 
 from flapopt.config import ConfigError, StrictModel, quantity
 from flapopt.device import Device
+from flapopt.models.common import AirModel
 
 Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
 VoltageAny = quantity("V", "a voltage", "0 V")
@@ -29,11 +30,15 @@ class FrequencyRange(StrictModel):
 
 
 class ModelOptions(StrictModel):
-    """Which model of the device: environment, transmission stiffness, d31 law."""
+    """Which model of the device: environment, transmission stiffness, d31 law, and how
+    the air is modelled in air (`air_model`, see `flapopt.models.common.AirModel`): the
+    nonlinear analyses take the quasi-steady aerodynamic forces with the vacuum damping
+    by default."""
 
     environment: Literal["air", "vacuum"] = "air"
     transmission: Literal["nonlinear", "linear"] = "nonlinear"
     d31_model: Literal["linear", "quadratic"] = "linear"
+    air_model: AirModel = "quasi_steady"
 
 
 class DriveSetting(StrictModel):
@@ -41,6 +46,18 @@ class DriveSetting(StrictModel):
 
     dc: VoltageAny = 0.0
     ac: VoltageAny
+
+
+def check_model_options(options: ModelOptions, device: Device, source: str) -> None:
+    """The model the options ask for can be built for the device; ConfigError naming the
+    study's settings and what is missing otherwise."""
+    from flapopt.models import ModelError, build_model
+
+    try:
+        build_model(device, options.environment, options.transmission, options.d31_model,
+                    options.air_model)
+    except ModelError as err:
+        raise ConfigError(f"{source}: settings: {err}") from None
 
 
 def check_rated_voltage(peak: float, device: Device, field: str) -> None:

@@ -21,9 +21,16 @@ from flapopt.analysis.periodic import Drive, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import build_model
+from flapopt.models.common import air_model_record
 from flapopt.results import ResultWriter
 from problems import periodic
-from problems.settings import DriveSetting, FrequencyRange, ModelOptions, check_drives
+from problems.settings import (
+    DriveSetting,
+    FrequencyRange,
+    ModelOptions,
+    check_drives,
+    check_model_options,
+)
 
 
 class Settings(ModelOptions):
@@ -37,12 +44,13 @@ class Settings(ModelOptions):
 
 def check(study) -> None:
     check_drives(study.settings.drives, study.device, str(study.path))
+    check_model_options(study.settings, study.device, str(study.path))
 
 
 def run(study, destination: Path) -> dict:
     s = study.settings
     device = study.device
-    model = build_model(device, s.environment, s.transmission, s.d31_model)
+    model = build_model(device, s.environment, s.transmission, s.d31_model, s.air_model)
     p = model.parameter_vector(device.parameters)
     integrator = PeriodIntegrator(model, s.samples_per_period, s.integrator_tolerance)
     statics = StaticSolver(model)
@@ -60,7 +68,8 @@ def run(study, destination: Path) -> dict:
                        "period_change": cycle.change, "solver_status": cycle.status,
                        "converged": cycle.steady, "stable": True})
     summary = {"study": study.name, "device": device.config.name, "problem": "simulate",
-               "model": model.name, "start": "static equilibrium at V_DC, at rest",
+               "model": model.name, **air_model_record(s.environment, s.air_model),
+               "start": "static equilibrium at V_DC, at rest",
                "phase_convention": "as in periodic studies", "points": points}
     with ResultWriter(destination, study.resolved()) as out:
         out.write_summary(summary)

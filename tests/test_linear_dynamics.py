@@ -12,8 +12,10 @@ from flapopt.components import slider_rocker as sr
 from flapopt.models import build_model
 
 
-def _linear(device, environment, transmission="nonlinear"):
-    model = build_model(device, environment, transmission)
+def _linear(device, environment, transmission="nonlinear", air_model="tuned_damping"):
+    """The dissertation's linear model: in air, the tuned air damping and no aerodynamic
+    forces (Sec. 4.3.1)."""
+    model = build_model(device, environment, transmission, air_model=air_model)
     p = model.parameter_vector(device.parameters)
     rest = StaticSolver(model).solve(0.0, p, rest_guess(model, device.parameters))
     assert rest.converged

@@ -160,6 +160,8 @@ def test_a_truncated_sweep_says_it_is_incomplete(tmp_path):
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is False
+    assert (summary["air_model"], summary["aerodynamic_forces"],
+            summary["viscous_damping"]) == ("quasi_steady", "quasi-steady", "vacuum")
     branch = summary["branches"][0]
     assert branch["complete"] is False and branch["orbits"] == 6
     assert branch["reached_hz"] < 45.0

@@ -5,7 +5,13 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+from flapopt.analysis.orbit_report import orbit_samples, report
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+from flapopt.analysis.statics import rest_guess
 from flapopt.cli import app
+from flapopt.config import load_device
+from flapopt.device import Device
+from flapopt.models import build_model
 
 from .conftest import ROOT
 
@@ -112,8 +118,14 @@ def test_simulate_study_reaches_the_collocation_steady_state(tmp_path):
     assert result.exit_code == 0, result.output
     points = json.loads((tmp_path / "sim" / "summary.json").read_text())["points"]
     assert [pt["steady"] for pt in points] == [True, True]
-    orbit = json.loads((ROOT / "results/lf1203_periodic/summary.json").read_text())["traces"]
-    at_37 = next(t for t in orbit if t["voltage_ac_V"] == 75.0)
+    # the same steady state by collocation, computed here (not read from results/)
+    device = Device.from_config(load_device(ROOT / "configs" / "devices" / "lf1203.yaml"))
+    model = build_model(device, "air", "linear", air_model="quasi_steady")
+    p = model.parameter_vector(device.parameters)
+    drive = Drive(37.0, 75.0, 75.0)
+    orbit = PeriodicOrbitSolver(model).solve_from_rest(drive, p,
+                                                       rest_guess(model, device.parameters))
+    at_37 = report(model, drive, p, *orbit_samples(orbit))
     assert points[0]["mean_lift_uN"] == pytest.approx(at_37["mean_lift_uN"], rel=1e-3)
     assert points[0]["phi_pp_deg"] == pytest.approx(at_37["phi_pp_deg"], rel=1e-3)
 

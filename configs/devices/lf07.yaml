@@ -51,5 +51,7 @@ wing:                                # Table 3.4.2; inertias from CAD, g mm^2 as
   added_inertia:
     inertia_yy: 0.12 g*mm^2          # J_am
 
-damping:                             # c_O = c_O,f + c_O,air (3.4); 8.80 + 7.00 mN um s
-  flap: {vacuum: 8.80 mN*um*s, air: 15.80 mN*um*s}
+# c_O = c_O,f + c_O,air (3.4), 8.80 + 7.00 mN um s: the linear model in air has no
+# aerodynamic forces, so its air damping is `tuned_air` (air_model: tuned_damping).
+damping:
+  flap: {vacuum: 8.80 mN*um*s, tuned_air: 15.80 mN*um*s}

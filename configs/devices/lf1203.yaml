@@ -88,6 +88,10 @@ aerodynamics:                        # Table 4.3.1
   normal_force_coefficient: 3.4
   rotational_damping_coefficient: 5.0
 
-damping:                             # Table 4.3.4 (mN um s = 1e-9 N m s)
-  flap: {vacuum: 10.02 mN*um*s, air: 19.60 mN*um*s}
-  pitch: {vacuum: 4.46 mN*um*s, air: 5.70 mN*um*s}
+# Table 4.3.4 (mN um s = 1e-9 N m s). The 'air' column was tuned for the linear model,
+# in which the aerodynamic forces are absent: it is `tuned_air`, used only by the linear
+# air model (air_model: tuned_damping, Fig. 4.3.4). Every analysis with the quasi-steady
+# aerodynamics takes the vacuum damping, in air too (Sec. 4.3.1, (B.6)).
+damping:
+  flap: {vacuum: 10.02 mN*um*s, tuned_air: 19.60 mN*um*s}
+  pitch: {vacuum: 4.46 mN*um*s, tuned_air: 5.70 mN*um*s}

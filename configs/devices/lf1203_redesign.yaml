@@ -100,6 +100,8 @@ aerodynamics:                        # Table 4.3.1
   normal_force_coefficient: 3.4
   rotational_damping_coefficient: 5.0
 
-damping:                             # Table 4.3.4 (mN um s = 1e-9 N m s)
-  flap: {vacuum: 10.02 mN*um*s, air: 19.60 mN*um*s}
-  pitch: {vacuum: 4.46 mN*um*s, air: 5.70 mN*um*s}
+# LF1203's Table 4.3.4 (mN um s = 1e-9 N m s): `tuned_air` only for the linear air model
+# without aerodynamic forces; with the quasi-steady aerodynamics, the vacuum damping.
+damping:
+  flap: {vacuum: 10.02 mN*um*s, tuned_air: 19.60 mN*um*s}
+  pitch: {vacuum: 4.46 mN*um*s, tuned_air: 5.70 mN*um*s}

@@ -9,6 +9,9 @@ device: ../devices/psnav.yaml
 problem: freqresp
 settings:
   environments: [air, vacuum]
+  # the PSNAV has no tuned air damping: in air, the plate loads with its structural
+  # damping (linearised at rest they add no damping: air and vacuum responses coincide)
+  air_model: quasi_steady
   frequency: {start: 1 Hz, stop: 40 Hz, points: 391}
   amplitude: 700 V
   dc_voltage: 100 V

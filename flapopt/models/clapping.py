@@ -24,11 +24,14 @@ import casadi as ca
 
 from flapopt.components import plate_aerodynamics, tbeam
 from flapopt.device import Device
-from flapopt.models.common import Environment, symbolic_parameters
+from flapopt.models.common import AirModel, Environment, ModelError, symbolic_parameters
 from flapopt.models.lagrangian import Model, lagrangian_model
 
 
-def build(device: Device, environment: Environment) -> Model:
+def build(device: Device, environment: Environment, air_model: AirModel | None) -> Model:
+    if air_model == "tuned_damping":
+        raise ModelError("model 'clapping' has no tuned air damping; in air use air_model: "
+                         "quasi_steady (Andersen's plate loads with the structural damping)")
     params = symbolic_parameters(device)
     P, D = params.P, params.D
     q, qd, V = ca.SX.sym("q", 3), ca.SX.sym("qd", 3), ca.SX.sym("V")
@@ -51,7 +54,7 @@ def build(device: Device, environment: Environment) -> Model:
     Q = ca.vertcat(-c_pitch * qd[0], actuator_force * arm - c_flap * qd[1], -c_pitch * qd[2])
 
     thrust = ca.SX(0)
-    if environment == "air":
+    if air_model == "quasi_steady":
         chord, span = P["aerofoil.chord"], P["aerofoil.span"]
         r_cp = D["aerofoil.center_of_pressure_span"]
         for index, side in ((0, 1.0), (2, -1.0)):

@@ -7,16 +7,30 @@ from typing import Literal
 
 import casadi as ca
 
-from flapopt.config import DeviceConfig
+from flapopt.config import ConfigError, DeviceConfig
 from flapopt.device import Device, derive
 
 Environment = Literal["air", "vacuum"]
 Transmission = Literal["nonlinear", "linear"]
 D31Model = Literal["linear", "quadratic"]
+AirModel = Literal["quasi_steady", "tuned_damping"]
+"""How a model in air accounts for the air (Sec. 4.3.1, (3.4), (B.6)):
+
+- `quasi_steady`: the quasi-steady aerodynamic forces of the device (blade element
+  (4.27)-(4.33) for the flap-pitch devices, Andersen's plate for the clapping device)
+  with the **vacuum** viscous damping `damping.<coordinate>.vacuum` — the forces are the
+  aerodynamic damping, so the tuned air damping must not be added to them;
+- `tuned_damping`: no aerodynamic forces, and the viscous damping tuned to the measured
+  air frequency response of the linear model, `damping.<coordinate>.tuned_air`, which
+  contains a linearised aerodynamic damping (c_O = c_O,f + c_O,air of (3.4)). This is the
+  dissertation's linear air model (4.21)-(4.23), F_N = M_psi = 0 (Fig. 4.3.4).
+
+Both include the added (apparent-mass) inertias in air. In vacuum neither applies: the
+vacuum damping, no aerodynamic forces, no added inertia."""
 
 
-class ModelError(ValueError):
-    """A device that the requested model cannot represent."""
+class ModelError(ConfigError):
+    """A device that the requested model cannot represent (invalid input: exit 2)."""
 
 
 @dataclass(frozen=True)
@@ -57,9 +71,29 @@ def actuator_force(
     return force
 
 
-def damping(P: dict, coordinate: str, environment: Environment) -> ca.SX:
-    """Linear viscous damping of a coordinate ('flap' or 'pitch') in an environment."""
-    return P[f"damping.{coordinate}.{environment}"]
+def air_model_in(environment: Environment, air_model: AirModel) -> AirModel | None:
+    """The air model that applies: None in vacuum."""
+    return air_model if environment == "air" else None
+
+
+def viscous_damping(P: dict, coordinate: str, air_model: AirModel | None) -> ca.SX:
+    """Linear viscous damping of a coordinate ('flap' or 'pitch'): the tuned air value
+    for the `tuned_damping` air model, the vacuum value otherwise (see AirModel)."""
+    key = "tuned_air" if air_model == "tuned_damping" else "vacuum"
+    name = f"damping.{coordinate}.{key}"
+    if name not in P:
+        raise ModelError(f"{name}: required by air_model 'tuned_damping' (the linear air "
+                         "model's tuned damping)")
+    return P[name]
+
+
+def air_model_record(environment: Environment, air_model: AirModel) -> dict[str, str]:
+    """What a result records of how the air was modelled."""
+    applied = air_model_in(environment, air_model)
+    return {"environment": environment,
+            "air_model": applied or "none",
+            "aerodynamic_forces": "quasi-steady" if applied == "quasi_steady" else "none",
+            "viscous_damping": "tuned_air" if applied == "tuned_damping" else "vacuum"}
 
 
 def bending_ratios(D: dict, deflections: dict[str, ca.SX]) -> dict[str, ca.SX]:

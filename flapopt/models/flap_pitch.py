@@ -16,7 +16,11 @@ T (4.14-4.15) = 1/2 q'^T J q' + 1/2 m_eq (dx/dphi phi')^2, J with the added iner
 dW (4.13) = (G_act V dx/dphi - F_N r_cp,x cos(psi) cos(phi) - c_phi phi') dphi
           + (-F_N r_cp,y + M_psi - c_psi psi') dpsi
   with M_psi of (4.33), which is already dissipative (see
-  `components.aerodynamics.rotational_damping_moment`); aerodynamic loads only in air.
+  `components.aerodynamics.rotational_damping_moment`). The aerodynamic loads act only
+  in air with air_model 'quasi_steady', and then c_phi, c_psi are the vacuum values
+  (B.6: "c_phi is the linear viscous damping in vacuum"); with 'tuned_damping' F_N =
+  M_psi = 0 and c_phi, c_psi are Table 4.3.4's tuned air values (the linear model,
+  Sec. 4.3.1). See `models.common.AirModel`.
 
 Phase: in these sign-consistent equations pure inertial coupling (J_xy < 0) puts psi in
 anti-phase with phi; the dissertation calls that "zero degree relative phase".
@@ -33,14 +37,15 @@ from flapopt.components import slider_rocker as sr
 from flapopt.components import wing as wing_geometry
 from flapopt.device import Device
 from flapopt.models.common import (
+    AirModel,
     D31Model,
     Environment,
     ModelError,
     Transmission,
     actuator_force,
     bending_ratios,
-    damping,
     symbolic_parameters,
+    viscous_damping,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
 
@@ -82,7 +87,8 @@ def linearised_transmission(D: dict, P: dict) -> tuple[ca.SX, ca.SX]:
 
 
 def build(
-    device: Device, environment: Environment, transmission: Transmission, d31_model: D31Model
+    device: Device, environment: Environment, transmission: Transmission, d31_model: D31Model,
+    air_model: AirModel | None,
 ) -> Model:
     cfg = device.config
     if cfg.transmission.reference != "operating":
@@ -120,11 +126,10 @@ def build(
 
     piezo_force = actuator_force(cfg, P, D, V, d31_model)
     drive_torque = piezo_force * dx_dphi
-    Q_phi = drive_torque
-    Q_phi = Q_phi - damping(P, "flap", environment) * phid
-    Q_psi = -damping(P, "pitch", environment) * psid
+    Q_phi = drive_torque - viscous_damping(P, "flap", air_model) * phid
+    Q_psi = -viscous_damping(P, "pitch", air_model) * psid
     normal = lift = ca.SX(0)
-    if in_air:
+    if air_model == "quasi_steady":
         normal, moment_psi, cp_y = _aerodynamic_loads(device, P, D, phid, psi, psid)
         Q_phi = Q_phi - normal * D["wing.center_of_pressure_x"] * ca.cos(psi) * ca.cos(phi)
         Q_psi = Q_psi - normal * cp_y + moment_psi
@@ -145,13 +150,19 @@ def build(
         - D["actuator.stiffness"] * (x_of_phi - D["transmission.x_eq"]),
     }
     return lagrangian_model(
-        name=f"{cfg.name} flap-pitch ({environment}, {transmission} transmission)",
+        name=f"{cfg.name} flap-pitch ({environment}{_air_label(air_model)}, {transmission} "
+             "transmission)",
         coordinates=("phi", "psi"),
         coordinate_scales=(math.radians(10.0), math.radians(10.0)),
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=ca.vertcat(Q_phi, Q_psi),
         outputs=outputs,
     )
+
+
+def _air_label(air_model: AirModel | None) -> str:
+    return {None: "", "quasi_steady": ": quasi-steady aerodynamics, vacuum damping",
+            "tuned_damping": ": tuned air damping, no aerodynamic forces"}[air_model]
 
 
 def _aerodynamic_loads(device: Device, P: dict, D: dict, phid, psi, psid):

@@ -19,21 +19,25 @@ import casadi as ca
 from flapopt.components import slider_rocker as sr
 from flapopt.device import Device
 from flapopt.models.common import (
+    AirModel,
     D31Model,
     Environment,
     ModelError,
     Transmission,
     actuator_force,
     bending_ratios,
-    damping,
     symbolic_parameters,
+    viscous_damping,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
 
 
 def build(device: Device, environment: Environment, transmission: Transmission,
-          d31_model: D31Model) -> Model:
+          d31_model: D31Model, air_model: AirModel | None) -> Model:
     cfg = device.config
+    if air_model == "quasi_steady":
+        raise ModelError("model 'slider_rocker' has no quasi-steady aerodynamic forces; in "
+                         "air use air_model: tuned_damping (the tuned air damping of (3.4))")
     if cfg.transmission.coupler_stiffness is None:
         raise ModelError("model 'slider_rocker' needs transmission.coupler_stiffness (k_L)")
     params = symbolic_parameters(device)
@@ -72,7 +76,7 @@ def build(device: Device, environment: Environment, transmission: Transmission,
     kinetic = 0.5 * inertia * qd[0] ** 2 + 0.5 * D["actuator.equivalent_mass"] * qd[1] ** 2
     drive = actuator_force(cfg, P, D, V, d31_model)
     force = ca.vertcat(
-        -damping(P, "flap", environment) * qd[0],
+        -viscous_damping(P, "flap", air_model) * qd[0],
         drive - P["actuator.damping"] * qd[1],
     )
     deflections = {
@@ -89,7 +93,8 @@ def build(device: Device, environment: Environment, transmission: Transmission,
         "input_power": drive * qd[1],
     }
     return lagrangian_model(
-        name=f"{cfg.name} slider-rocker ({environment}, {transmission} transmission)",
+        name=f"{cfg.name} slider-rocker ({environment}"
+             f"{', tuned air damping' if air_model else ''}, {transmission} transmission)",
         coordinates=("phi", "x"),
         coordinate_scales=(math.radians(10.0), 1e-4),
         q=q, qd=qd, voltage=V, parameters=params,
