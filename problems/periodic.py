@@ -22,7 +22,7 @@ from flapopt.analysis.periodic import (
     PeriodicOrbit,
     PeriodicOrbitSolver,
 )
-from flapopt.analysis.simulation import PeriodIntegrator
+from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
 from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
@@ -152,7 +152,11 @@ class OrbitEvaluator:
                   "stable": None, "closure_error": None}
         if not orbit.converged:
             return {**failed, **status}
-        closure = self.integrator.closure_error(orbit)
+        try:
+            closure = self.integrator.closure_error(orbit)
+        except IntegrationError as err:
+            status.update(converged=False, solver_status=f"{orbit.status}, but {err}")
+            return {**failed, **status}
         if not closure <= self.closure_tolerance:   # NaN too
             status.update(converged=False, solver_status=(
                 f"{orbit.status}, but closure error {closure:.3g} exceeds "

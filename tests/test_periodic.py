@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.continuation import natural_sweep
+from flapopt.analysis.continuation import frequency_branch, natural_sweep
 from flapopt.analysis.orbit_report import cycle_samples, orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
@@ -161,3 +161,22 @@ def test_stiff_lf07_orbit_converges_at_its_rounding_floor(lf07):
     orbit = solver.solve_from_rest(drive, p, rest_guess(model, lf07.parameters))
     assert orbit.converged, orbit.status
     assert PeriodIntegrator(model).closure_error(orbit) < 1e-5
+
+
+def test_a_branch_that_turns_back_out_of_the_range_is_followed_from_the_other_end(lf1203):
+    """LF1203 with the exact kinematics at 75 VDC / 25 VAC: the softening resonance folds
+    near 35 Hz and its upper branch runs back towards 0 Hz (the dead point softens it
+    ever more). The sweep stops that branch once it leaves the range by half its width
+    and follows a second branch from 45 Hz back, so the whole range is covered, with no
+    orbit at a frequency the range does not ask for."""
+    model = build_model(lf1203, "air", "nonlinear")
+    p = model.parameter_vector(lf1203.parameters)
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    branch = frequency_branch(solver, 30.0, 45.0, 61, 75.0, 25.0, p,
+                              rest_guess(model, lf1203.parameters))
+    frequencies = [o.drive.frequency for o in branch.orbits if o.converged]
+    assert branch.complete, branch.stop_reason
+    assert 30.0 - 7.5 - 0.5 <= min(frequencies) < 30.0 - 7.5     # left the range, stopped
+    assert max(frequencies) <= 45.0 + 1e-9
+    assert any(abs(f - 45.0) < 1e-9 for f in frequencies)      # reached from the far end
+    assert len(branch.folds_hz) >= 2

@@ -37,6 +37,7 @@ class Branch:
     folds_hz: list[float] = field(default_factory=list)
     complete: bool = True
     stop_reason: str = ""
+    left_window: bool = False
 
     @property
     def reached_hz(self) -> float | None:
@@ -157,12 +158,14 @@ class ArclengthContinuation:
 
     def sweep(self, start: PeriodicOrbit, stop_frequency: float, step: float = 0.02,
               max_step: float = 0.05, min_step: float = 1e-4, max_points: int = 500,
-              progress: Progress | None = None) -> Branch:
+              progress: Progress | None = None,
+              window: tuple[float, float] | None = None) -> Branch:
         """Follow the branch from a converged orbit until the frequency passes
         `stop_frequency` (either direction). Steps are in W-norm arclength; a failed
         step is halved, down to `min_step`, after which the sweep ends with that failure
-        recorded. A branch that ends before `stop_frequency` (a failure, or `max_points`
-        orbits) is marked incomplete."""
+        recorded. A branch that turns back at a fold and leaves the frequency `window`
+        stops there (`left_window`). A branch that ends before `stop_frequency` (a
+        failure, the window, or `max_points` orbits) is marked incomplete."""
         branch = Branch(orbits=[start], complete=False)
         direction = np.sign(stop_frequency - start.drive.frequency) or 1.0
         t = direction * self.tangent(start, None)
@@ -184,6 +187,11 @@ class ArclengthContinuation:
             branch.orbits.append(orbit)
             if progress:
                 progress(orbit)
+            if window is not None and not window[0] <= orbit.drive.frequency <= window[1]:
+                branch.left_window = True
+                branch.stop_reason = (f"the branch turned back and left the range at "
+                                      f"{orbit.drive.frequency:.6g} Hz")
+                break
             current, t = orbit, t_new
             if orbit.iterations <= 3:
                 step = min(1.5 * step, max_step)
@@ -212,7 +220,9 @@ def frequency_branch(solver: PeriodicOrbitSolver, start: float, stop: float, poi
     """Orbits from `start` to `stop` Hz for one drive: natural continuation at `points`
     equally spaced frequencies, or pseudo-arclength continuation from the orbit at `start`
     with steps of at most one grid spacing and at most `max_points` orbits (default
-    ORBITS_PER_GRID_POINT per grid point)."""
+    ORBITS_PER_GRID_POINT per grid point). Where the branch from `start` turns back at a
+    fold and leaves the range (by more than half its width, or towards 0 Hz), a second
+    branch is followed from `stop` towards `start`, and the range counts as covered."""
     if method == "natural":
         return natural_sweep(solver, np.linspace(start, stop, points), dc, ac, p, rest,
                              progress)
@@ -223,6 +233,20 @@ def frequency_branch(solver: PeriodicOrbitSolver, start: float, stop: float, poi
                                   f"({first.status})")
     continuation = ArclengthContinuation(solver, reference_frequency=(stop - start)
                                          / (points - 1))
-    return continuation.sweep(first, stop, step=0.5, max_step=1.0, min_step=1e-3,
-                              max_points=max_points or ORBITS_PER_GRID_POINT * points,
-                              progress=progress)
+    span = abs(stop - start)
+    window = (max(min(start, stop) - 0.5 * span, 1e-3 * span), max(start, stop) + 0.5 * span)
+    options = {"step": 0.5, "max_step": 1.0, "min_step": 1e-3, "progress": progress,
+               "max_points": max_points or ORBITS_PER_GRID_POINT * points, "window": window}
+    branch = continuation.sweep(first, stop, **options)
+    if not branch.left_window:
+        return branch
+    last = solver.solve_from_rest(Drive(stop, dc, ac), p, rest)
+    if not last.converged:
+        branch.orbits.append(last)
+        branch.stop_reason += f"; no orbit at the stop frequency {stop:g} Hz ({last.status})"
+        return branch
+    back = continuation.sweep(last, start, **options)
+    covered = back.complete or back.left_window
+    return Branch(orbits=branch.orbits + back.orbits, folds_hz=branch.folds_hz + back.folds_hz,
+                  complete=covered, stop_reason="" if covered else
+                  f"{branch.stop_reason}; from {stop:g} Hz: {back.stop_reason}")

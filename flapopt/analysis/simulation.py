@@ -19,6 +19,16 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbit, scaled_dynamics
 from flapopt.models import Model
 
 
+class IntegrationError(RuntimeError):
+    """CVODES could not integrate over the period; the message gives its status."""
+
+
+def _cvodes_status(err: RuntimeError) -> str:
+    text = str(err)
+    start = text.rfind('returned "')
+    return text[start + 10:text.index('"', start + 10)] if start >= 0 else text[-80:]
+
+
 @dataclass(frozen=True)
 class SimulatedCycle:
     """The last period of a simulation: scaled states at tau = k / samples, k = 0..samples
@@ -54,7 +64,8 @@ class PeriodIntegrator:
         rate = scaled_dynamics(model)(z, tau, theta, model.derived_parameters(theta[3:]))
         self.tau = np.linspace(0.0, 1.0, samples + 1)
         dae = {"x": z, "t": tau, "p": theta, "ode": rate}
-        options = {"abstol": 1e-2 * tolerance, "reltol": tolerance, "max_num_steps": 100000}
+        options = {"abstol": 1e-2 * tolerance, "reltol": tolerance, "max_num_steps": 100000,
+                   "disable_internal_warnings": True}   # failures are reported by status
         self._integrator = ca.integrator("period", "cvodes", dae, 0.0, self.tau[1:], options)
         self._final = ca.integrator("period_end", "cvodes", dae, 0.0, 1.0, options)
         self._monodromy = self._final.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
@@ -73,9 +84,16 @@ class PeriodIntegrator:
 
     def closure_error(self, orbit: PeriodicOrbit) -> float:
         """|z(T) - z(0)|_inf of the orbit's initial state integrated over one period,
-        relative to the largest peak-to-peak swing of a scaled state."""
+        relative to the largest peak-to-peak swing of a scaled state; IntegrationError
+        if CVODES cannot integrate it."""
         z = orbit.z.reshape(-1, 2 * self.model.n).T
-        end = np.asarray(self._final(x0=z[:, 0], p=orbit.drive.theta(orbit.p))["xf"]).ravel()
+        try:
+            end = np.asarray(self._final(x0=z[:, 0],
+                                         p=orbit.drive.theta(orbit.p))["xf"]).ravel()
+        except RuntimeError as err:
+            interrupts.check()
+            raise IntegrationError(f"re-integration failed (CVODES {_cvodes_status(err)})"
+                                   ) from None
         interrupts.check()
         swing = np.max(np.ptp(z, axis=1))
         return float(np.max(np.abs(end - z[:, 0])) / swing)

@@ -12,7 +12,7 @@ import numpy as np
 from flapopt.analysis.continuation import frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbit
-from flapopt.analysis.simulation import PeriodIntegrator
+from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
 from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
@@ -130,7 +130,10 @@ class DesignOptimizer:
         result = report(self.model, orbit.drive, orbit.p, *orbit_samples(orbit))
         lift = result.get("mean_lift_uN", 0.0) * 1e-6
         change = abs(lift - solution.mean_lift) / max(abs(solution.mean_lift), 1e-300)
-        closure = self.integrator.closure_error(orbit)
+        try:
+            closure = self.integrator.closure_error(orbit)
+        except IntegrationError as err:
+            return {**checks, "reintegration": str(err), "verified": False}, orbit
         largest = float(np.max(np.abs(np.linalg.eigvals(self.solver.monodromy(orbit)))))
         verified = (solution.success and change <= VERIFY_LIFT_CHANGE
                     and closure <= VERIFY_CLOSURE and largest < 1.0)
