@@ -125,3 +125,56 @@ def test_assumed_damping_is_five_percent_of_critical(psnav):
                                                 * d["aerofoil.pitch_inertia"]))
     assert flap == pytest.approx(0.05, rel=0.02)
     assert pitch == pytest.approx(0.05, rel=0.02)
+
+
+def _plate_kinetic_energy(psnav, q, qd, nodes=24):
+    """1/2 int |v|^2 dm of the rod and two uniform plates (span R centred at R_cg,x from
+    O, chord c below the rod), by Gauss quadrature of the velocities of their points,
+    the rod turned by phi about the vertical axis and each plate pitched by psi about its
+    leading edge: an independent route to the model's T."""
+    d, par = psnav.derived(), psnav.parameters
+    span, chord = par["aerofoil.span"], par["aerofoil.chord"]
+    x_cg, mass = par["aerofoil.center_of_mass_span"], d["aerofoil.mass"]
+    x, w = np.polynomial.legendre.leggauss(nodes)
+
+    def position(r, s, phi, psi):
+        radial = np.array([np.cos(phi), np.sin(phi), 0.0])
+        across = np.array([-np.sin(phi), np.cos(phi), 0.0])
+        return r * radial + s * np.sin(psi) * across - s * np.cos(psi) * np.array([0, 0, 1])
+
+    energy = 0.5 * par["lever.rod_mass"] * par["lever.rod_length"] ** 2 / 12 * qd[1] ** 2
+    h = 1e-6
+    for index, side in ((0, 1.0), (2, -1.0)):
+        for xr, wr in zip(x, w, strict=True):
+            r = side * (x_cg + xr * span / 2)
+            for xs, ws in zip(x, w, strict=True):
+                s = (xs + 1) * chord / 2
+                dm = mass * wr * ws / 4
+                ahead = position(r, s, q[1] + h * qd[1], q[index] + h * qd[index])
+                behind = position(r, s, q[1] - h * qd[1], q[index] - h * qd[index])
+                velocity = (ahead - behind) / (2 * h)
+                energy += 0.5 * dm * velocity @ velocity
+    return energy
+
+
+@pytest.mark.parametrize("q", [(0.0, 0.0, 0.0), (0.4, 0.1, -0.3), (0.8, -0.2, 0.6)])
+def test_kinetic_energy_is_that_of_the_aerofoils_point_velocities(psnav, q):
+    """T of the model against quadrature of the plates' point velocities, at zero and
+    at large pitch angles (the PSNAV pitches to about 45 deg peak to peak)."""
+    model = build_model(psnav, "vacuum")
+    p = model.parameter_vector(psnav.parameters)
+    mass = np.asarray(model.mass_matrix(np.array(q), p))
+    for qd in ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.3, -0.7, 0.5]):
+        qd = np.array(qd)
+        expected = _plate_kinetic_energy(psnav, np.array(q), qd)
+        assert 0.5 * qd @ mass @ qd == pytest.approx(expected, rel=1e-7)
+
+
+def test_small_angle_inertia_is_the_limit_of_the_exact_one(psnav):
+    """M(q) -> the constant J of (2.2) as psi -> 0, the difference second order in psi."""
+    model = build_model(psnav, "vacuum")
+    p = model.parameter_vector(psnav.parameters)
+    J = np.asarray(model.mass_matrix(np.zeros(3), p))
+    gaps = [np.abs(np.asarray(model.mass_matrix(np.array([a, 0.2, -a]), p)) - J).max()
+            for a in (1e-1, 1e-2)]
+    assert gaps[1] == pytest.approx(gaps[0] / 100, rel=0.05)

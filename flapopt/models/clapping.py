@@ -1,9 +1,22 @@
 """PSNAV: one clapping wing set, coordinates (psi_A, phi, psi_B) (Mateti Sec. 2.3).
 
-T (2.1-2.2) = 1/2 q'^T J q',  J = [[J_psi, J_pp, 0], [J_pp, J_phi, -J_pp], [0, -J_pp, J_psi]]
+T = 1/2 J_rod phi'^2 + sum_i 1/2 int |v|^2 dm over aerofoil i, from the point velocities:
+  the rod turns by phi about the vertical axis at O (the stroke is in the xy plane, Sec.
+  2.3); a point of aerofoil i at span r (sigma_i r from O, sigma_A,B = +1, -1) and at s
+  behind its leading edge hangs at s sin(psi_i) across and s cos(psi_i) below the rod, so
+  |v|^2 = r^2 phi'^2 + 2 sigma_i r s cos(psi_i) phi' psi_i' + s^2 psi_i'^2
+          + s^2 sin^2(psi_i) phi'^2
+  (the last term: the chordwise offset swung round by the flap). With the moments of the
+  aerofoil's mass, int r^2 dm = J_phi,a, int r s dm = J_pp, int s^2 dm = J_psi:
+    T = 1/2 q'^T M(q) q',  M = [[J_psi, J_pp cos psi_A, 0],
+                                [J_pp cos psi_A, J_phi + J_psi (sin^2 psi_A + sin^2 psi_B),
+                                 -J_pp cos psi_B],
+                                [0, -J_pp cos psi_B, J_psi]],
+  which is the dissertation's small-angle J of (2.1)-(2.2) at psi = 0 (tested).
 U (2.1, 2.3-2.5) = 1/2 (k_psi psi_A^2 + k_phi phi^2 + k_psi psi_B^2)
-dW (2.15-2.17) = F_T L_G dphi - c q' . dq + sum_i (F_i . dr_i - tau^nu_i dpsi_i)
-with the small-angle inertia and stiffness of the dissertation (linear in q). The
+  (small-angle, as the dissertation: the gravity part m g R_cg,y (1 - cos psi) of k_psi
+  differs from its quadratic by 1.3 % at 22.5 deg)
+dW (2.15-2.17) = F_T L_G dphi - c q' . dq + sum_i (F_i . dr_i - tau^nu_i dpsi_i). The
 aerofoils A and B hang from the wing rod on either side of the fulcrum O (see
 `clapping_device`), so J_phi_psi,B = -J_phi_psi,A. The aerodynamic loads of each
 aerofoil (`plate_aerodynamics`, 2.10-2.14) act at its quarter chord, at the span
@@ -28,6 +41,16 @@ from flapopt.models.common import AirModel, Environment, ModelError, symbolic_pa
 from flapopt.models.lagrangian import Model, lagrangian_model
 
 
+def kinetic_energy(D: dict, q: ca.SX, qd: ca.SX) -> ca.SX:
+    """T of the rod and both aerofoils from their point velocities (module docstring)."""
+    psi_a, psi_b = q[0], q[2]
+    psid_a, phid, psid_b = qd[0], qd[1], qd[2]
+    j_psi, j_pp = D["aerofoil.pitch_inertia"], D["aerofoil.product_of_inertia"]
+    flap = D["flap.inertia"] + j_psi * (ca.sin(psi_a) ** 2 + ca.sin(psi_b) ** 2)
+    return 0.5 * (flap * phid**2 + j_psi * (psid_a**2 + psid_b**2)) + j_pp * phid * (
+        ca.cos(psi_a) * psid_a - ca.cos(psi_b) * psid_b)
+
+
 def build(device: Device, environment: Environment, air_model: AirModel | None) -> Model:
     if air_model == "tuned_damping":
         raise ModelError("model 'clapping' has no tuned air damping; in air use air_model: "
@@ -37,11 +60,7 @@ def build(device: Device, environment: Environment, air_model: AirModel | None) 
     q, qd, V = ca.SX.sym("q", 3), ca.SX.sym("qd", 3), ca.SX.sym("V")
     psi_a, phi, psi_b = q[0], q[1], q[2]
 
-    j_psi, j_pp = D["aerofoil.pitch_inertia"], D["aerofoil.product_of_inertia"]
-    inertia = ca.vertcat(ca.horzcat(j_psi, j_pp, 0),
-                         ca.horzcat(j_pp, D["flap.inertia"], -j_pp),
-                         ca.horzcat(0, -j_pp, j_psi))
-    kinetic = 0.5 * ca.mtimes(ca.mtimes(qd.T, inertia), qd)
+    kinetic = kinetic_energy(D, q, qd)
     k_psi = D["aerofoil.pitch_stiffness"]
     potential = 0.5 * (k_psi * psi_a**2 + D["flap.stiffness"] * phi**2 + k_psi * psi_b**2)
 
