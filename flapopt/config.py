@@ -397,7 +397,8 @@ class FieldError(ValueError):
 def _format_location(loc: tuple[Any, ...]) -> str:
     parts = [str(p) for p in loc if not (isinstance(p, str) and p in {"table", "rectangle",
                                                                         "given", "layers"})]
-    parts = [p for p in parts if not p.startswith(("function-", "literal["))]
+    parts = [p if len(p) <= 60 else p[:60] + "..." for p in parts
+             if not p.startswith(("function-", "literal["))]
     return ".".join(parts) or "(top level)"
 
 

@@ -84,7 +84,7 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
                                          else "file not found"))
     spec = validate(StudyFile, read_yaml(path), str(path))
     if spec.problem not in problem_kinds:
-        raise ConfigError(f"{path}: problem: unknown problem kind {spec.problem!r}; "
+        raise ConfigError(f"{path}: problem: unknown problem kind {excerpt(spec.problem)}; "
                           f"expected one of {sorted(problem_kinds)}")
     kind = problem_kinds[spec.problem]
     device_path = device = None

@@ -150,6 +150,10 @@ CASES: dict[str, tuple[dict, list[str], str]] = {
                                                                   "degree": 9}})},
                            ["run", "s.yaml"], "GiB"),
     "unknown_kind": ({"s.yaml": _study(problem="nonsense")}, ["run", "s.yaml"], "problem"),
+    "huge_unknown_key": ({"s.yaml": _study(**{"x" * 5000: 1})}, ["run", "s.yaml"],
+                         "unknown key"),
+    "huge_problem_name": ({"s.yaml": _study(problem="p" * 5000)}, ["run", "s.yaml"],
+                          "problem"),
     "freqresp_dc_over_rating": ({"s.yaml": yaml.safe_dump({
         "name": "fr", "device": str(LF1203), "problem": "freqresp",
         "settings": {"frequency": {"start": "1 Hz", "stop": "100 Hz"},
