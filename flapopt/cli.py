@@ -18,10 +18,11 @@ import typer
 
 import flapopt
 from flapopt import interrupts
-from flapopt.config import ConfigError, load_device
+from flapopt.config import load_device
 from flapopt.device import Device, quantity_units
 from flapopt.publish import Destination, OutputError, destination
 from flapopt.results import SolverError, to_json, write_failure
+from flapopt.schema import ConfigError
 from flapopt.units import excerpt, ureg
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,

@@ -16,15 +16,9 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, BaseModel
 
-from flapopt.config import (
-    ConfigError,
-    StrictModel,
-    load_device,
-    load_device_with_overrides,
-    read_yaml,
-    validate,
-)
+from flapopt.config import load_device, load_device_with_overrides, read_yaml, validate
 from flapopt.device import Device
+from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import excerpt
 
 

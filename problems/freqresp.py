@@ -12,10 +12,10 @@ import numpy as np
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.config import ConfigError, StrictModel
 from flapopt.models import ModelError, build_model
 from flapopt.models.common import AirModel, air_model_record
 from flapopt.results import ResultWriter, SolverError
+from flapopt.schema import ConfigError, StrictModel
 from problems import periodic as periodic_kind
 from problems.settings import (
     Force,

@@ -17,7 +17,6 @@ from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
-from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
 from flapopt.models import build_model
 from flapopt.models.common import air_model_record
@@ -26,6 +25,7 @@ from flapopt.optimize.nlp import DesignProblem, DesignSolution, Limits
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.results import ResultWriter, SolverError
+from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, to_si
 from problems.periodic import MeshSettings, check_mesh, sweep_drive
 from problems.settings import (
@@ -166,8 +166,9 @@ def check(study) -> None:
     settings, device, source = study.settings, study.device, str(study.path)
     variables = design_variables(settings, device, source)
     check_drives([settings.drive], device, source)
-    if device.config.model != "flap_pitch":
-        raise ConfigError(f"{source}: device: optimisation needs a flap_pitch device (lift)")
+    if not device.kind.can("lift"):
+        raise ConfigError(f"{source}: device: optimisation of lift needs a device whose "
+                          f"model has a mean lift; model {device.kind.name!r} has none")
     check_model_options(settings, device, source)
     check_mesh(settings.mesh, device, f"{source}: settings.mesh")
     if settings.start is not None and start_window(settings, variables) is None:

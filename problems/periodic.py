@@ -24,12 +24,12 @@ from flapopt.analysis.periodic import (
 )
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.analysis.statics import rest_guess
-from flapopt.config import ConfigError, StrictModel
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import Model, build_model
 from flapopt.models.common import air_model_record
 from flapopt.results import ResultWriter
+from flapopt.schema import ConfigError, StrictModel
 from problems.settings import (
     DriveSetting,
     Frequency,

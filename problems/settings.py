@@ -6,9 +6,10 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from flapopt.config import ConfigError, StrictModel, quantity
 from flapopt.device import Device
+from flapopt.models import ModelError, build_model
 from flapopt.models.common import AirModel
+from flapopt.schema import ConfigError, StrictModel, quantity
 
 Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
 VoltageAny = quantity("V", "a voltage", "0 V")
@@ -51,8 +52,6 @@ class DriveSetting(StrictModel):
 def check_model_options(options: ModelOptions, device: Device, source: str) -> None:
     """The model the options ask for can be built for the device; ConfigError naming the
     study's settings and what is missing otherwise."""
-    from flapopt.models import ModelError, build_model
-
     try:
         build_model(device, options.environment, options.transmission, options.d31_model,
                     options.air_model)

@@ -30,8 +30,9 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
     curves = {}
     summary: dict = {"device": device.config.name, "problem": "static",
                      "voltage_range_V": [float(voltages[0]), float(voltages[-1])]}
-    # a clapping device's T-beam carries its own d31 law; bimorph devices compare two
-    d31_models = ("linear",) if device.config.model == "clapping" else ("linear", "quadratic")
+    # bimorph devices compare the linear and quadratic d31 of (3.26); others (the T-beam)
+    # carry their own d31 law
+    d31_models = ("linear", "quadratic") if device.kind.can("bimorph_d31") else ("linear",)
     for d31_model in d31_models:
         model = build_model(device, "vacuum", "nonlinear", d31_model)
         solver = StaticSolver(model)

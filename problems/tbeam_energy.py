@@ -14,10 +14,9 @@ from pydantic import Field
 from tqdm import tqdm
 
 from flapopt import interrupts, plots
-from flapopt.clapping_config import ElectricField
 from flapopt.components import tbeam
-from flapopt.config import Length, Modulus, PiezoCoefficient, StrictModel
 from flapopt.results import ResultWriter, SolverError
+from flapopt.schema import ElectricField, Length, Modulus, PiezoCoefficient, StrictModel
 
 NEEDS_DEVICE = False
 

@@ -22,5 +22,6 @@ def oscillator():
         "oscillator", ("phi",), (0.1,), q, qd, V, params,
         kinetic=0.5 * p[0] * qd[0] ** 2, potential=0.5 * p[1] * q[0] ** 2,
         generalized_force=p[3] * V - p[2] * qd,
-        outputs={"phi": q[0], "lift": p[2] * qd[0] ** 2, "input_power": p[3] * V * qd[0]})
+        outputs={"phi": q[0], "lift": p[2] * qd[0] ** 2, "input_power": p[3] * V * qd[0]},
+        reference=ca.SX.zeros(1))
     return model, np.array([MASS, STIFFNESS, DAMPING, GAIN])

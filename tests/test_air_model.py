@@ -14,9 +14,10 @@ from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.config import ConfigError, load_device, load_device_with_overrides
+from flapopt.config import load_device, load_device_with_overrides
 from flapopt.device import Device
 from flapopt.models import ModelError, build_model
+from flapopt.schema import ConfigError
 
 from .conftest import DEVICES
 

@@ -8,7 +8,8 @@ import yaml
 from typer.testing import CliRunner
 
 from flapopt.cli import app
-from flapopt.config import ConfigError, load_device
+from flapopt.config import load_device
+from flapopt.schema import ConfigError
 
 from .conftest import DEVICES
 

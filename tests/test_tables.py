@@ -5,6 +5,7 @@ import math
 import pytest
 
 from flapopt.components import slider_rocker as sr
+from flapopt.devices.lionfly.derived import planform_of
 
 rel = pytest.approx
 
@@ -63,7 +64,7 @@ def test_lf1203_planform_reproduces_table_4_3_4(lf1203):
     assert d["wing.area"] == rel(116.89e-6, rel=1e-2)
     assert d["wing.mean_chord"] == rel(5.82e-3, rel=1e-2)
     p = lf1203.parameters
-    added = wing.added_inertias(lf1203.planform, d["wing.span"], d["wing.mean_chord"],
+    added = wing.added_inertias(planform_of(lf1203.config), d["wing.span"], d["wing.mean_chord"],
                                 p["wing.root_offset_x"], p["wing.root_offset_y"],
                                 p["environment.air_density"])
     assert added[0] == rel(117.84e-12, rel=1e-2)

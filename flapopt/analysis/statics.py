@@ -79,9 +79,7 @@ class StaticSolver:
 
 
 def rest_guess(model: Model, device_parameters: dict[str, float]) -> np.ndarray:
-    """A starting point for the equilibrium at 0 V: the reference configuration
-    (phi_0 and psi = 0 for flap-pitch models; phi_ref = 0 at the toggle for the LF07
-    slider-rocker)."""
-    if model.coordinates == ("phi", "psi"):
-        return np.array([device_parameters["transmission.initial_flap_angle"], 0.0])
-    return np.zeros(model.n)
+    """A starting point for the equilibrium at 0 V: the model's reference configuration
+    (`Model.reference_coordinates`)."""
+    p = model.parameter_vector(device_parameters)
+    return np.asarray(model.reference_coordinates(p), dtype=float).ravel()

@@ -1,14 +1,17 @@
-"""Pieces shared by the device models: symbolic parameters and the actuator drive."""
+"""Pieces shared by every device model: the model options, the symbolic parameters, and
+the record of how the air was modelled."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import casadi as ca
 
-from flapopt.config import ConfigError, DeviceConfig
-from flapopt.device import Device, derive
+from flapopt.schema import ConfigError
+
+if TYPE_CHECKING:
+    from flapopt.device import Device
 
 Environment = Literal["air", "vacuum"]
 Transmission = Literal["nonlinear", "linear"]
@@ -52,39 +55,15 @@ def symbolic_parameters(device: Device) -> SymbolicParameters:
     names = tuple(device.parameters)
     p = ca.SX.sym("p", len(names))
     P = {name: p[i] for i, name in enumerate(names)}
-    values = derive(device.config, P)
+    values = device.kind.derive(device.config, P)
     c = ca.SX.sym("c", len(values))
     D = {name: c[i] for i, name in enumerate(values)}
     return SymbolicParameters(p, names, P, D, c, ca.vertcat(*values.values()))
 
 
-def actuator_force(
-    cfg: DeviceConfig, P: dict, D: dict, voltage: ca.SX, d31_model: D31Model
-) -> ca.SX:
-    """Blocking force G_act V of (3.5)/(4.8), with the field-dependent d31 of (3.26) when
-    `d31_model` is 'quadratic': |d31(E)| = |d31| + alpha E^2, E = V / t_p."""
-    force = D["actuator.force_gain"] * voltage
-    if d31_model == "quadratic":
-        field = voltage / P["actuator.piezo_thickness"]
-        force = force * (1 + P["actuator.d31_field_coefficient"] * field**2 / ca.fabs(
-            P["actuator.d31"]))
-    return force
-
-
 def air_model_in(environment: Environment, air_model: AirModel) -> AirModel | None:
     """The air model that applies: None in vacuum."""
     return air_model if environment == "air" else None
-
-
-def viscous_damping(P: dict, coordinate: str, air_model: AirModel | None) -> ca.SX:
-    """Linear viscous damping of a coordinate ('flap' or 'pitch'): the tuned air value
-    for the `tuned_damping` air model, the vacuum value otherwise (see AirModel)."""
-    key = "tuned_air" if air_model == "tuned_damping" else "vacuum"
-    name = f"damping.{coordinate}.{key}"
-    if name not in P:
-        raise ModelError(f"{name}: required by air_model 'tuned_damping' (the linear air "
-                         "model's tuned damping)")
-    return P[name]
 
 
 def air_model_record(environment: Environment, air_model: AirModel) -> dict[str, str]:
@@ -94,13 +73,3 @@ def air_model_record(environment: Environment, air_model: AirModel) -> dict[str,
             "air_model": applied or "none",
             "aerodynamic_forces": "quasi-steady" if applied == "quasi_steady" else "none",
             "viscous_damping": "tuned_air" if applied == "tuned_damping" else "vacuum"}
-
-
-def bending_ratios(D: dict, deflections: dict[str, ca.SX]) -> dict[str, ca.SX]:
-    """Each hinge's bending over its allowed angle (3.1), `<name>_bending_ratio`; within
-    yield while |ratio| <= 1. `deflections` maps 'flexure_<H>_angle' or
-    'pitch_hinge_angle' to the hinge's deflection from its unstrained state."""
-    allowed = {f"flexure_{h}_angle": f"flexure.{h}.max_angle" for h in "OAB"}
-    allowed["pitch_hinge_angle"] = "wing.hinge_max_angle"
-    return {f"{name.removesuffix('_angle')}_bending_ratio": angle / D[allowed[name]]
-            for name, angle in deflections.items()}

@@ -38,6 +38,9 @@ class Model:
         outputs: named scalar outputs y(q, q', V, p) (e.g. 'x', 'theta_A', 'lift').
         derived_parameters: c(p), the derived quantities (stiffnesses, inertias, ...).
         derived_names: their names (`device.derive` keys), in the order of c.
+        reference_coordinates: q_ref(p), the reference configuration (as fabricated, or
+            the operating point the mechanism is unstrained at): where the search for the
+            equilibrium at 0 V starts.
         state_derivative_c, outputs_c: the same as state_derivative and outputs with c
             supplied as a last input, so that c(p) can be evaluated once for many states.
     """
@@ -59,6 +62,7 @@ class Model:
     derived_names: tuple[str, ...]
     state_derivative_c: ca.Function
     outputs_c: ca.Function
+    reference_coordinates: ca.Function
     symbols: dict = field(repr=False, default_factory=dict)
 
     @property
@@ -82,9 +86,11 @@ def lagrangian_model(
     potential: ca.SX,
     generalized_force: ca.SX,
     outputs: dict[str, ca.SX],
+    reference: ca.SX,
 ) -> Model:
     """Derive the equations of motion of a model from its energies and virtual work,
-    written in terms of the parameters p and the derived-parameter symbols c."""
+    written in terms of the parameters p and the derived-parameter symbols c; `reference`
+    is the reference configuration q_ref (an expression of p and c)."""
     mass = ca.hessian(kinetic, qd)[0]
     momentum = ca.gradient(kinetic, qd)
     grad_U = ca.gradient(potential, q)
@@ -124,5 +130,6 @@ def lagrangian_model(
         state_derivative_c=ca.Function("f_c", [state, voltage, p, c],
                                        [ca.vertcat(qd, qdd)], ["s", "V", "p", "c"], ["sd"]),
         outputs_c=ca.Function("y_c", [*args, p, c], [y], [*names, "p", "c"], ["y"]),
+        reference_coordinates=function("q_ref", [], [], ca.SX(reference), "q_ref"),
         symbols={"q": q, "qd": qd, "V": voltage, "p": p},
     )

@@ -13,23 +13,24 @@ dW (3.15) = -c_O phi' dphi + (G_act V - c_act x') dx
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import casadi as ca
 
 from flapopt.components import slider_rocker as sr
-from flapopt.device import Device
+from flapopt.devices.lionfly.model_parts import actuator_force, bending_ratios, viscous_damping
 from flapopt.models.common import (
     AirModel,
     D31Model,
     Environment,
     ModelError,
     Transmission,
-    actuator_force,
-    bending_ratios,
     symbolic_parameters,
-    viscous_damping,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
+
+if TYPE_CHECKING:
+    from flapopt.device import Device
 
 
 def build(device: Device, environment: Environment, transmission: Transmission,
@@ -99,6 +100,7 @@ def build(device: Device, environment: Environment, transmission: Transmission,
         coordinate_scales=(math.radians(10.0), 1e-4),
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=force, outputs=outputs,
+        reference=initial,   # the flat state (x from the toggle) or the operating point
     )
 
 

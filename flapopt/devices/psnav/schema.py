@@ -1,6 +1,5 @@
 """Config schema of a clapping-wing device driven by PZT T-beams (the PSNAV of Mateti
-Chapter 2, Table 2.3.1): `model: clapping`. Values carry units as in every device file;
-`flapopt.config.load_device` picks this schema by the `model` key."""
+Chapter 2, Table 2.3.1): `model: clapping`. Values carry units as in every device file."""
 
 from __future__ import annotations
 
@@ -9,8 +8,9 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from flapopt.config import (
+from flapopt.schema import (
     DeviceBase,
+    ElectricField,
     Length,
     Mass,
     MassOrZero,
@@ -22,7 +22,6 @@ from flapopt.config import (
 )
 
 SecondMoment = quantity("m^4", "a second moment of area", "0.0371 mm^4", positive=True)
-ElectricField = quantity("V/m", "an electric field", "0.25 V/um", positive=True)
 PositiveNumber = Annotated[float, Field(gt=0.0)]
 
 

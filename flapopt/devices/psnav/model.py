@@ -18,7 +18,7 @@ U (2.1, 2.3-2.5) = 1/2 (k_psi psi_A^2 + k_phi phi^2 + k_psi psi_B^2)
   differs from its quadratic by 1.3 % at 22.5 deg)
 dW (2.15-2.17) = F_T L_G dphi - c q' . dq + sum_i (F_i . dr_i - tau^nu_i dpsi_i). The
 aerofoils A and B hang from the wing rod on either side of the fulcrum O (see
-`clapping_device`), so J_phi_psi,B = -J_phi_psi,A. The aerodynamic loads of each
+`derived`), so J_phi_psi,B = -J_phi_psi,A. The aerodynamic loads of each
 aerofoil (`plate_aerodynamics`, 2.10-2.14) act at its quarter chord, at the span
 r_cp from O: in the cross-section plane (y along the flap motion, z up, the chord hanging
 down at psi = 0) that point is at
@@ -32,13 +32,23 @@ the field (`tbeam.field_enhanced_d31`) when the device asks for it.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import casadi as ca
 
 from flapopt.components import plate_aerodynamics, tbeam
-from flapopt.device import Device
-from flapopt.models.common import AirModel, Environment, ModelError, symbolic_parameters
+from flapopt.models.common import (
+    AirModel,
+    D31Model,
+    Environment,
+    ModelError,
+    Transmission,
+    symbolic_parameters,
+)
 from flapopt.models.lagrangian import Model, lagrangian_model
+
+if TYPE_CHECKING:
+    from flapopt.device import Device
 
 
 def kinetic_energy(D: dict, q: ca.SX, qd: ca.SX) -> ca.SX:
@@ -51,7 +61,11 @@ def kinetic_energy(D: dict, q: ca.SX, qd: ca.SX) -> ca.SX:
         ca.cos(psi_a) * psid_a - ca.cos(psi_b) * psid_b)
 
 
-def build(device: Device, environment: Environment, air_model: AirModel | None) -> Model:
+def build(device: Device, environment: Environment, transmission: Transmission,
+          d31_model: D31Model, air_model: AirModel | None) -> Model:
+    if transmission != "nonlinear" or d31_model != "linear":
+        raise ModelError("model 'clapping' has no slider-rocker transmission and takes "
+                         "its d31 law from the device (actuator.d31_increase)")
     if air_model == "tuned_damping":
         raise ModelError("model 'clapping' has no tuned air damping; in air use air_model: "
                          "quasi_steady (Andersen's plate loads with the structural damping)")
@@ -102,4 +116,5 @@ def build(device: Device, environment: Environment, air_model: AirModel | None) 
         coordinates=("psi_A", "phi", "psi_B"),
         coordinate_scales=(math.radians(10.0), math.radians(5.0), math.radians(10.0)),
         q=q, qd=qd, voltage=V, parameters=params,
-        kinetic=kinetic, potential=potential, generalized_force=Q, outputs=outputs)
+        kinetic=kinetic, potential=potential, generalized_force=Q, outputs=outputs,
+        reference=ca.SX.zeros(3))

@@ -29,25 +29,26 @@ anti-phase with phi; the dissertation calls that "zero degree relative phase".
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import casadi as ca
 
 from flapopt.components import aerodynamics as aero
 from flapopt.components import slider_rocker as sr
 from flapopt.components import wing as wing_geometry
-from flapopt.device import Device
+from flapopt.devices.lionfly.model_parts import actuator_force, bending_ratios, viscous_damping
 from flapopt.models.common import (
     AirModel,
     D31Model,
     Environment,
     ModelError,
     Transmission,
-    actuator_force,
-    bending_ratios,
     symbolic_parameters,
-    viscous_damping,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
+
+if TYPE_CHECKING:
+    from flapopt.device import Device
 
 
 def mechanism_potential(D: dict, phi: ca.SX, phi_ref: ca.SX, x_ref: ca.SX
@@ -156,7 +157,7 @@ def build(
         coordinate_scales=(math.radians(10.0), math.radians(10.0)),
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=ca.vertcat(Q_phi, Q_psi),
-        outputs=outputs,
+        outputs=outputs, reference=ca.vertcat(phi0, 0.0),
     )
 
 

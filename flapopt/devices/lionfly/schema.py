@@ -1,0 +1,286 @@
+"""Config schema of the LionFly family (Mateti Chapters 3-4): a PZT bimorph, an offset
+slider-rocker of flexure hinges, and a wing on a compliant pitch hinge. `model:
+slider_rocker` (flap and actuator coordinates, compliant coupler: LF07) or `flap_pitch`
+(flap and pitch, rigid coupler: LF1203 and its redesign)."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import Field, model_validator
+
+from flapopt.components import slider_rocker
+from flapopt.schema import (
+    Angle,
+    DeviceBase,
+    FieldCoefficient,
+    FieldError,
+    Fraction,
+    Inertia,
+    Length,
+    LinearDamping,
+    LinearStiffness,
+    Mass,
+    MassOrZero,
+    Offset,
+    PiezoCoefficient,
+    PositiveNumber,
+    ProductOfInertia,
+    RotaryDamping,
+    StrictModel,
+    Voltage,
+)
+
+
+class FlexureModel(StrictModel):
+    """Pseudo-rigid-body constants (Tables 3.4.2, 4.3.1)."""
+
+    characteristic_radius_factor: Fraction = 0.8517
+    stiffness_coefficient: PositiveNumber = 2.6762
+
+
+class Flexure(StrictModel):
+    """A flexure hinge: length L_f (bending direction), thickness t_f, width w_f."""
+
+    length: Length
+    thickness: Length
+    width: Length
+    material: str = "SUEX"
+
+
+class Flexures(StrictModel):
+    """The three hinges of the slider-rocker: O (wing), A (rocker-coupler), B (slider)."""
+
+    O: Flexure  # noqa: E741 - the hinge is called O in the dissertation
+    A: Flexure
+    B: Flexure
+
+
+class Actuator(StrictModel):
+    """PZT bimorph with centre shim (Table 3.4.1), clamped at its base."""
+
+    piezo_material: str = "PZT-5H"
+    shim_material: str = "shim"
+    piezo_thickness: Length
+    shim_thickness: Length
+    width: Length
+    free_length: Length
+    mass: Mass
+    d31: PiezoCoefficient
+    d31_field_coefficient: FieldCoefficient = 0.0
+    damping: LinearDamping = 0.0
+    rated_voltage: Voltage | None = None
+
+
+class Transmission(StrictModel):
+    """Offset slider-rocker (Fig. 3.3.1 / 4.2.1).
+
+    reference 'operating': the actuator and all flexures are unstrained at the initial flap
+    angle phi_0 (the LF1203 reading of Sec. 4.2.1; reproduces x_ref = 53.40 um).
+    `linearisation_angle` (reference 'operating' only, used by the linearised transmission
+    of (4.16)): the flap angle at which the flap stiffness k_phi and the amplification a are
+    evaluated, with the mechanism unstrained there; by default the initial angle phi_0.
+    It expresses a device whose rest angle phi_0 differs from the angle its transmission
+    was characterised at (e.g. the redesign of Sec. 4.4 without recomputing k_phi and a).
+    reference 'flat': the reference positions of Table 3.4.2 (LF07): flexures relaxed with
+    the links flat (phi_ref = 0, theta_A,ref = 0, theta_B,ref = pi), the coupler relaxed
+    at r3,ref = r3 of (4.5), x measured from the toggle position r1_0 of (4.3), and the
+    actuator undeformed at `actuator_reference_position` (x_ref = 98 um).
+    """
+
+    coupler_link_length: Length
+    crank_length: Length
+    vertical_offset: Length
+    mass: MassOrZero = 0.0
+    coupler_stiffness: LinearStiffness | None = None
+    reference: Literal["operating", "flat"] = "operating"
+    initial_flap_angle: Angle | None = None
+    linearisation_angle: Angle | None = None
+    actuator_reference_position: Offset | None = None
+
+    @model_validator(mode="after")
+    def _reference_inputs(self) -> Transmission:
+        if self.reference == "operating" and self.initial_flap_angle is None:
+            raise ValueError("reference 'operating' needs initial_flap_angle, e.g. '2.5 deg'")
+        if self.reference == "flat" and self.actuator_reference_position is None:
+            raise ValueError("reference 'flat' needs actuator_reference_position, e.g. '98 um'")
+        if self.reference == "flat" and self.linearisation_angle is not None:
+            raise ValueError("linearisation_angle needs reference 'operating'")
+        return self
+
+
+class TablePlanform(StrictModel):
+    """Chord c(r) and leading-edge offset y_LE(r) at stations r from the wing root O'."""
+
+    kind: Literal["table"]
+    radius: list[Offset]
+    chord: list[Length]
+    leading_edge: list[Offset]
+
+    @model_validator(mode="after")
+    def _consistent(self) -> TablePlanform:
+        n = len(self.radius)
+        if n < 2 or len(self.chord) != n or len(self.leading_edge) != n:
+            raise ValueError("radius, chord and leading_edge need the same length (>= 2)")
+        steps = zip(self.radius, self.radius[1:], strict=False)
+        if self.radius[0] != 0.0 or any(b <= a for a, b in steps):
+            raise ValueError("radius must start at 0 and increase")
+        return self
+
+
+class RectangularPlanform(StrictModel):
+    """Rectangle of span R and mean chord c_bar (Sec. 5.1.2)."""
+
+    kind: Literal["rectangle"]
+    span: Length
+    mean_chord: Length
+
+
+class GivenWingMass(StrictModel):
+    """Mass and inertias of the wing as measured or from CAD (Table 4.3.4)."""
+
+    kind: Literal["given"]
+    mass: Mass
+    inertia_yy: Inertia
+    inertia_xy: ProductOfInertia = 0.0
+    inertia_xx: Inertia | None = None
+
+
+class LayeredWingMass(StrictModel):
+    """Wing mass from a membrane and veins of given thickness over the planform."""
+
+    kind: Literal["layers"]
+    membrane_thickness: Length
+    vein_thickness: Length
+    vein_area_fraction: Fraction
+    membrane_material: str = "SUEX"
+    vein_material: str = "SUEX"
+
+
+class GivenAddedInertia(StrictModel):
+    """Added (apparent-mass) inertias as tabulated (Table 3.4.2 / 4.3.4)."""
+
+    inertia_yy: Inertia
+    inertia_xy: ProductOfInertia = 0.0
+    inertia_xx: Inertia | None = None
+
+
+class Spar(StrictModel):
+    """The wing spar: mass, inertia about the flap axis and its added inertia."""
+
+    mass: MassOrZero = 0.0
+    inertia_yy: Inertia
+    added_inertia_yy: Inertia | None = None
+
+
+class Wing(StrictModel):
+    """Wing, its spar and its pitch hinge (Fig. 4.2.2)."""
+
+    planform: TablePlanform | RectangularPlanform | None = Field(None, discriminator="kind")
+    root_offset_x: Offset = 0.0
+    root_offset_y: Offset = 0.0
+    mass_properties: GivenWingMass | LayeredWingMass = Field(discriminator="kind")
+    added_inertia: GivenAddedInertia | Literal["computed"] = "computed"
+    pitch_hinge: Flexure | None = None
+    spar: Spar | None = None
+
+    @model_validator(mode="after")
+    def _planform_needed(self) -> Wing:
+        if self.planform is None and self.added_inertia == "computed":
+            raise ValueError("added_inertia: 'computed' needs a planform")
+        if self.planform is None and isinstance(self.mass_properties, LayeredWingMass):
+            raise ValueError("mass_properties of kind 'layers' needs a planform")
+        return self
+
+
+class Aerodynamics(StrictModel):
+    """Quasi-steady coefficients (Table 4.3.1)."""
+
+    normal_force_model: Literal["sine", "full"] = "sine"
+    normal_force_coefficient: PositiveNumber = 3.4
+    rotational_damping_coefficient: PositiveNumber = 5.0
+
+
+class EnvironmentDamping(StrictModel):
+    """Linear viscous damping of one coordinate, for its two uses (models.common.AirModel):
+
+    - `vacuum`: the damping measured in vacuum (structural). It is the damping of every
+      analysis in vacuum and of every analysis in air with the quasi-steady aerodynamic
+      forces, which supply the aerodynamic damping themselves (Sec. 4.3.1, (B.6));
+    - `tuned_air`: the damping tuned to the measured air frequency response of the
+      linear model (Table 4.3.4's 'air' column; c_O,f + c_O,air of (3.4)). It contains a
+      linearised aerodynamic damping, so it is used only with the aerodynamic forces off
+      (air_model: tuned_damping), never added to them.
+    """
+
+    vacuum: RotaryDamping
+    tuned_air: RotaryDamping | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed_air(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "air" in data:
+            raise ValueError("'air' is now 'tuned_air': the damping tuned for the linear air "
+                             "model, used only without the aerodynamic forces (the "
+                             "quasi-steady model in air takes the vacuum damping)")
+        return data
+
+
+class Damping(StrictModel):
+    flap: EnvironmentDamping
+    pitch: EnvironmentDamping | None = None
+
+
+class LionFlyConfig(DeviceBase):
+    """A LionFly-type device: bimorph, slider-rocker, wing on a pitch hinge."""
+
+    model: Literal["slider_rocker", "flap_pitch"]
+    flexure_model: FlexureModel = FlexureModel()
+    actuator: Actuator
+    transmission: Transmission
+    flexures: Flexures
+    wing: Wing
+    aerodynamics: Aerodynamics = Aerodynamics()
+    damping: Damping
+
+    @model_validator(mode="after")
+    def _device_checks(self) -> LionFlyConfig:
+        used = {
+            "actuator.piezo_material": self.actuator.piezo_material,
+            "actuator.shim_material": self.actuator.shim_material,
+            **{f"flexures.{h}.material": getattr(self.flexures, h).material for h in "OAB"},
+        }
+        if self.wing.pitch_hinge is not None:
+            used["wing.pitch_hinge.material"] = self.wing.pitch_hinge.material
+        if isinstance(self.wing.mass_properties, LayeredWingMass):
+            used["wing.mass_properties.membrane_material"] = (
+                self.wing.mass_properties.membrane_material
+            )
+            used["wing.mass_properties.vein_material"] = self.wing.mass_properties.vein_material
+        self.check_materials(used)
+        gamma = self.flexure_model.characteristic_radius_factor
+        t, f = self.transmission, self.flexures
+        margin = slider_rocker.assembly_margin(
+            t.coupler_link_length, t.crank_length, t.vertical_offset,
+            f.O.length, f.A.length, f.B.length, gamma,
+        )
+        if margin <= 0:
+            raise FieldError(
+                "transmission",
+                "the slider-rocker cannot assemble: condition (4.1) "
+                "L_AB - L_OA - |r4| + L_A + (1-gamma) L_B - gamma L_O > 0 fails "
+                f"({margin * 1e6:.1f} um)",
+            )
+        if self.model == "flap_pitch":
+            missing = [
+                name
+                for name, value in (
+                    ("wing.pitch_hinge", self.wing.pitch_hinge),
+                    ("wing.planform", self.wing.planform),
+                    ("damping.pitch", self.damping.pitch),
+                )
+                if value is None
+            ]
+            if missing:
+                raise FieldError(missing[0], "required by model 'flap_pitch'")
+        return self

@@ -1,0 +1,132 @@
+"""The building blocks of every config schema: the error types, the strict base model,
+quantities with units (parsed to SI floats by `flapopt.units`), and what every device
+file has besides its parts (name, environment, materials, payload).
+
+Device kinds build their schemas from these (`flapopt.devices.<family>.schema`); problem
+kinds build their settings from them."""
+
+from __future__ import annotations
+
+import difflib
+from typing import Annotated, Any
+
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+)
+
+from flapopt.components.materials import LIBRARY
+from flapopt.units import UnitError, to_si
+
+
+class ConfigError(ValueError):
+    """Invalid input; the message names the file, the field and what was expected."""
+
+
+class UnitTag:
+    """Annotation marker: the SI unit of a field and the unit it is usually written in."""
+
+    def __init__(self, si_unit: str, display_unit: str) -> None:
+        self.si_unit = si_unit
+        self.display_unit = display_unit
+
+
+def quantity(si_unit: str, kind: str, example: str, positive: bool = False) -> Any:
+    def parse(value: object) -> float:
+        try:
+            return to_si(value, si_unit, kind, example)
+        except UnitError as err:
+            raise ValueError(str(err)) from None
+
+    def check_positive(value: float) -> float:
+        if positive and not value > 0:
+            raise ValueError(f"expected a positive {kind.removeprefix('a ').removeprefix('an ')}")
+        return value
+
+    display_unit = example.split(" ", 1)[1]
+    return Annotated[
+        float,
+        BeforeValidator(parse),
+        AfterValidator(check_positive),
+        UnitTag(si_unit, display_unit),
+    ]
+
+
+Length = quantity("m", "a length", "24.7 um", positive=True)
+Offset = quantity("m", "a length", "-0.21 mm")
+Angle = quantity("rad", "an angle", "2.5 deg")
+Mass = quantity("kg", "a mass", "81.69 mg", positive=True)
+MassOrZero = quantity("kg", "a mass", "0 mg")
+Inertia = quantity("kg*m^2", "a moment of inertia", "1738.17 mg*mm^2", positive=True)
+ProductOfInertia = quantity("kg*m^2", "a product of inertia", "-461.07 mg*mm^2")
+Modulus = quantity("Pa", "a Young's modulus", "2.8 GPa", positive=True)
+Strength = quantity("Pa", "a yield strength", "86 MPa", positive=True)
+Density = quantity("kg/m^3", "a density", "1190 kg/m^3", positive=True)
+Acceleration = quantity("m/s^2", "an acceleration", "9.81 m/s^2", positive=True)
+PiezoCoefficient = quantity("m/V", "a piezoelectric coefficient", "-274 pm/V")
+FieldCoefficient = quantity("m^3/V^3", "a field coefficient of d31", "4.5e-22 m^3/V^3")
+LinearStiffness = quantity("N/m", "a linear stiffness", "17.5 N/mm", positive=True)
+LinearDamping = quantity("N*s/m", "a linear damping", "0 N*s/m")
+RotaryDamping = quantity("N*m*s/rad", "a rotational damping", "10.02 mN*um*s")
+Voltage = quantity("V", "a voltage", "150 V", positive=True)
+ElectricField = quantity("V/m", "an electric field", "0.25 V/um", positive=True)
+Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
+PositiveNumber = Annotated[float, Field(gt=0.0)]
+
+
+class StrictModel(BaseModel):
+    """Base of every schema: unknown keys are errors, values are frozen, and a float is
+    finite (NaN and infinity are refused)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class MaterialOverride(StrictModel):
+    """Replaces the library values of one material (Table 3.2.1 / 3.4.1)."""
+
+    youngs_modulus: Modulus | None = None
+    density: Density | None = None
+    yield_strength: Strength | None = None
+
+
+class FieldError(ValueError):
+    """Raised inside validators to report a specific field path."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(message)
+        self.field = field
+
+
+class Environment(StrictModel):
+    air_density: Density = 1.28
+    gravity: Acceleration = 9.81
+
+
+class DeviceBase(StrictModel):
+    """What every device file has besides its parts: name, environment, material
+    overrides, payload."""
+
+    name: str
+    description: str = ""
+    environment: Environment = Environment()
+    materials: dict[str, MaterialOverride] = {}
+    payload_mass: MassOrZero = 0.0
+
+    def check_materials(self, used: dict[str, str]) -> None:
+        """Every material a field names (field path -> name) is in the library or
+        overridden in `materials:`, and every override names a material in use (a
+        misspelt override would otherwise change nothing)."""
+        known = set(LIBRARY) | set(self.materials)
+        for field, name in used.items():
+            if name not in known:
+                raise FieldError(field, f"unknown material {name!r}; known: {sorted(known)}")
+        for name in self.materials:
+            if name not in used.values():
+                close = difflib.get_close_matches(name, sorted(set(used.values())), n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise FieldError(f"materials.{name}", "overrides a material that no part of "
+                                 f"this device uses (it uses {sorted(set(used.values()))})"
+                                 f"{hint}")
