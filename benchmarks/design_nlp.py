@@ -23,6 +23,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+from flapopt.problems import KINDS
+from flapopt.problems.optimize import design_variables, limits_of, start_window
 from scipy.optimize import minimize
 
 from flapopt.analysis.collocation import CollocationMesh
@@ -31,8 +33,6 @@ from flapopt.models import build_model
 from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.study import load_study
-from problems import KINDS
-from problems.optimize import design_variables, limits_of, start_window
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "configs" / "studies"

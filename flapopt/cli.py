@@ -143,8 +143,8 @@ def static(
     out: Annotated[Path | None, typer.Option(help="output folder")] = None,
 ) -> None:
     """Nonlinear static equilibrium over a voltage range (eqs. 3.21 / 4.9)."""
-    from problems.settings import check_rated_voltage
-    from problems.static import run_static
+    from flapopt.problems.settings import check_rated_voltage
+    from flapopt.problems.static import run_static
 
     device = _device(config)
     try:
@@ -169,8 +169,8 @@ def run(
     out: Annotated[Path | None, typer.Option(help="output folder")] = None,
 ) -> None:
     """Run a study: writes summary.json, CSV, PNG and the resolved config."""
+    from flapopt.problems import KINDS
     from flapopt.study import load_study
-    from problems import KINDS
 
     try:
         loaded = load_study(study, KINDS)

@@ -7,7 +7,11 @@ the device. A kind that needs no device file sets `NEEDS_DEVICE = False`."""
 
 from __future__ import annotations
 
-from problems import freqresp, optimize, periodic, simulate, tbeam_energy
+if __name__ != "flapopt.problems":  # pragma: no cover - a guard against a second copy
+    raise ImportError("the problem kinds are the package flapopt.problems; import them under "
+                      "that name, not as 'problems'")
+
+from flapopt.problems import freqresp, optimize, periodic, simulate, tbeam_energy  # noqa: E402
 
 KINDS = {"freqresp": freqresp, "periodic": periodic, "simulate": simulate,
          "optimize": optimize, "tbeam_energy": tbeam_energy}

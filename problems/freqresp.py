@@ -8,6 +8,15 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+from flapopt.problems import periodic as periodic_kind
+from flapopt.problems.settings import (
+    Force,
+    Frequency,
+    FrequencyRange,
+    VoltageAny,
+    check_drives,
+    check_rated_voltage,
+)
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
@@ -16,15 +25,6 @@ from flapopt.models import ModelError, build_model
 from flapopt.models.common import AirModel, air_model_record
 from flapopt.results import ResultWriter, SolverError
 from flapopt.schema import ConfigError, StrictModel
-from problems import periodic as periodic_kind
-from problems.settings import (
-    Force,
-    Frequency,
-    FrequencyRange,
-    VoltageAny,
-    check_drives,
-    check_rated_voltage,
-)
 
 
 class ThrustPoint(StrictModel):

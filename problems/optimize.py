@@ -10,6 +10,17 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
+from flapopt.problems.periodic import MeshSettings, check_mesh, sweep_drive
+from flapopt.problems.settings import (
+    DriveSetting,
+    Force,
+    Frequency,
+    FrequencyRange,
+    ModelOptions,
+    PositiveAngle,
+    check_drives,
+    check_model_options,
+)
 from pydantic import Field
 from tqdm import tqdm
 
@@ -27,17 +38,6 @@ from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.results import ResultWriter, SolverError
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, to_si
-from problems.periodic import MeshSettings, check_mesh, sweep_drive
-from problems.settings import (
-    DriveSetting,
-    Force,
-    Frequency,
-    FrequencyRange,
-    ModelOptions,
-    PositiveAngle,
-    check_drives,
-    check_model_options,
-)
 
 Value = str | float
 

@@ -9,6 +9,14 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
+from flapopt.problems.settings import (
+    DriveSetting,
+    Frequency,
+    FrequencyRange,
+    ModelOptions,
+    check_drives,
+    check_model_options,
+)
 from pydantic import Field, ValidationInfo, field_validator
 from tqdm import tqdm
 
@@ -30,14 +38,6 @@ from flapopt.models import Model, build_model
 from flapopt.models.common import air_model_record
 from flapopt.results import ResultWriter
 from flapopt.schema import ConfigError, StrictModel
-from problems.settings import (
-    DriveSetting,
-    Frequency,
-    FrequencyRange,
-    ModelOptions,
-    check_drives,
-    check_model_options,
-)
 
 
 class MeshSettings(StrictModel):

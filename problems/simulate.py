@@ -12,6 +12,14 @@ from pathlib import Path
 from typing import Annotated
 
 import numpy as np
+from flapopt.problems import periodic
+from flapopt.problems.settings import (
+    DriveSetting,
+    FrequencyRange,
+    ModelOptions,
+    check_drives,
+    check_model_options,
+)
 from pydantic import Field
 from tqdm import tqdm
 
@@ -23,14 +31,6 @@ from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import build_model
 from flapopt.models.common import air_model_record
 from flapopt.results import ResultWriter
-from problems import periodic
-from problems.settings import (
-    DriveSetting,
-    FrequencyRange,
-    ModelOptions,
-    check_drives,
-    check_model_options,
-)
 
 
 class Settings(ModelOptions):

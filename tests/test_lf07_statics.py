@@ -10,10 +10,10 @@ import math
 
 import numpy as np
 import pytest
+from flapopt.problems.static import low_voltage_gains
 
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import build_model
-from problems.static import low_voltage_gains
 
 
 @pytest.fixture(scope="module")

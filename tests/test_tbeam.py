@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 import pytest
+from flapopt.problems.tbeam_energy import EnergyProblem, Settings
 
 from flapopt.components import tbeam
-from problems.tbeam_energy import EnergyProblem, Settings
 
 PZT5H_MODULUS, PZT5H_D31 = 64e9, -265e-12          # Table A.1.2
 TABLE_2_3_1_MODULUS, TABLE_2_3_1_INERTIA = 63e9, 0.0371e-12   # E_PZT5H, I_T
