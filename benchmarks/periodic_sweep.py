@@ -66,7 +66,7 @@ def time_stepping(model, p, q_rest, frequency: float) -> tuple[float, int]:
 
 def main() -> None:
     device = Device.from_config(load_device(ROOT / "configs/devices/lf1203.yaml"))
-    model = build_model(device, "air", "linear")
+    model = build_model(device, "air", "linearised")
     p = model.parameter_vector(device.parameters)
     rest = rest_guess(model, device.parameters)
     q_rest = StaticSolver(model).solve(DC, p, rest).q

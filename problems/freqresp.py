@@ -16,13 +16,15 @@ from flapopt.problems.settings import (
     VoltageAny,
     check_drives,
     check_rated_voltage,
+    refuse_old_transmission_key,
 )
+from pydantic import model_validator
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver, rest_guess
 from flapopt.models import ModelError, build_model
-from flapopt.models.common import AirModel, air_model_record
+from flapopt.models.common import AirModel, Kinematics, air_model_record
 from flapopt.results import ResultWriter, SolverError
 from flapopt.schema import ConfigError, StrictModel
 
@@ -50,8 +52,9 @@ class Settings(StrictModel):
     frequency: FrequencyRange
     amplitude: VoltageAny = 1.0
     dc_voltage: VoltageAny = 0.0
-    transmission: Literal["nonlinear", "linear"] = "nonlinear"
+    kinematics: Kinematics = "exact"
     air_model: AirModel = "tuned_damping"
+    _renamed = model_validator(mode="before")(refuse_old_transmission_key)
     periodic: periodic_kind.Settings | None = None
     reference: Reference = Reference()
 
@@ -60,7 +63,7 @@ def check(study) -> None:
     s = study.settings
     for env in s.environments:
         try:
-            build_model(study.device, env, s.transmission, air_model=s.air_model)
+            build_model(study.device, env, s.kinematics, air_model=s.air_model)
         except ModelError as err:
             raise ConfigError(f"{study.path}: settings: {err}") from None
     check_rated_voltage(abs(s.dc_voltage) + abs(s.amplitude), study.device,
@@ -82,7 +85,7 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     """Linear system at the static equilibrium for one environment, and frequencies."""
     s = study.settings
     device = study.device
-    model = build_model(device, environment, s.transmission, air_model=s.air_model)
+    model = build_model(device, environment, s.kinematics, air_model=s.air_model)
     p = model.parameter_vector(device.parameters)
     solver = StaticSolver(model)
     rest = solver.solve(0.0, p, rest_guess(model, device.parameters))
@@ -97,13 +100,13 @@ def run(study, destination: Path) -> dict:
     s = study.settings
     summary: dict = {"study": study.name, "device": study.device.config.name,
                      "problem": "freqresp", "amplitude_V": s.amplitude,
-                     "dc_voltage_V": s.dc_voltage, "transmission": s.transmission}
+                     "dc_voltage_V": s.dc_voltage, "kinematics": s.kinematics}
     responses: dict[str, dict[str, np.ndarray]] = {}
     frequencies = None
     for env in s.environments:
         system, frequencies = analyse(study, env)
         modes, shapes = system.natural_frequencies()
-        coordinates = build_model(study.device, env, s.transmission,
+        coordinates = build_model(study.device, env, s.kinematics,
                                   air_model=s.air_model).coordinates
         names = sorted(coordinates, key=lambda n: n != "phi")
         responses[env] = {n: system.output_response(frequencies, n) for n in names}
@@ -166,7 +169,7 @@ def _steady_states(study, summary: dict) -> periodic_kind.Sweep:
     """The nonlinear steady states of the `periodic` settings, with the largest mean
     force per drive and the model's value at each reference frequency."""
     settings = study.settings.periodic
-    swept = periodic_kind.sweep_device(study.device, settings, settings.transmission)
+    swept = periodic_kind.sweep_device(study.device, settings, settings.kinematics)
     key, _ = _force_key(swept.points)
     block: dict = {"drives": [d.model_dump() for d in settings.drives],
                    "complete": swept.complete, "branches": swept.branches,

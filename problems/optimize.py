@@ -227,7 +227,7 @@ def run(study, destination: Path) -> dict:
     device = study.device
     source = str(study.path)
     variables = design_variables(s, device, source)
-    model = build_model(device, s.environment, s.transmission, s.d31_model, s.air_model)
+    model = build_model(device, s.environment, s.kinematics, s.d31_model, s.air_model)
     p0 = model.parameter_vector(device.parameters)
     base_drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)

@@ -16,8 +16,9 @@ from flapopt.problems.settings import (
     ModelOptions,
     check_drives,
     check_model_options,
+    refuse_old_transmission_key,
 )
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 from tqdm import tqdm
 
 from flapopt import plots, publish
@@ -35,7 +36,7 @@ from flapopt.analysis.statics import rest_guess
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import Model, build_model
-from flapopt.models.common import air_model_record
+from flapopt.models.common import Kinematics, air_model_record
 from flapopt.results import ResultWriter
 from flapopt.schema import ConfigError, StrictModel
 
@@ -61,12 +62,13 @@ def check_mesh(mesh: MeshSettings, device: Device, field: str) -> None:
 class Variant(StrictModel):
     """A what-if of the study's device: config values replaced by dotted path (with units,
     as in the device file; a value may be a whole mapping) and, optionally, another
-    transmission model. The study sweeps it with the same drives and reports its lift
+    kinematics. The study sweeps it with the same drives and reports its lift
     peak next to the device's own."""
 
     description: str = ""
     device: dict[str, Any] = {}
-    transmission: Literal["nonlinear", "linear"] | None = None
+    kinematics: Kinematics | None = None
+    _renamed = model_validator(mode="before")(refuse_old_transmission_key)
 
 
 #: headline numbers a study may compare with quoted values (`reference:`)
@@ -215,10 +217,10 @@ class Sweep:
         return all(b["complete"] for b in self.branches)
 
 
-def sweep_device(device: Device, s: Settings, transmission: str) -> Sweep:
+def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
     """Sweep every drive of the settings over frequency for one device, printing a line
     per drive; orbits at the trace frequency are kept."""
-    model = build_model(device, s.environment, transmission, s.d31_model, s.air_model)
+    model = build_model(device, s.environment, kinematics, s.d31_model, s.air_model)
     p = model.parameter_vector(device.parameters)
     rest = rest_guess(model, device.parameters)
     mesh = s.mesh.mesh()
@@ -285,16 +287,16 @@ def _peak_line(label: str, peak: dict) -> str:
 def run(study, destination: Path) -> dict:
     s = study.settings
     device = study.device
-    base = sweep_device(device, s, s.transmission)
+    base = sweep_device(device, s, s.kinematics)
     model, points, folds, traces = base.model, base.points, base.folds, base.traces
     variants = {}
     for name, device_variant in variant_devices(study).items():
         variant = s.variants[name]
-        transmission = variant.transmission or s.transmission
+        kinematics = variant.kinematics or s.kinematics
         print(f"  variant {name}: {variant.description}", flush=True)
-        swept = sweep_device(device_variant, s, transmission)
+        swept = sweep_device(device_variant, s, kinematics)
         variants[name] = {"description": variant.description, "device": variant.device,
-                          "transmission": transmission, "points": swept.points,
+                          "kinematics": kinematics, "points": swept.points,
                           "complete": swept.complete, "branches": swept.branches,
                           **lift_peak(swept.points, device_variant.derived()["weight"])}
 
@@ -435,8 +437,8 @@ def sweep_figure(study, points: list[dict], folds: list[dict],
     if has_lift:
         axes[2].set_ylabel("mean lift (uN)")
     axes[-1].set_xlabel("frequency (Hz)")
-    transmission = study.settings.transmission
-    plots.finish(fig, f"{study.device.config.name}: {title}, {transmission} transmission"
+    kinematics = study.settings.kinematics
+    plots.finish(fig, f"{study.device.config.name}: {title}, {kinematics} kinematics"
                       f"{' (dotted: folds)' if folds else ''}")
     return fig
 

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
 from flapopt.device import Device
 from flapopt.models import ModelError, build_model
-from flapopt.models.common import AirModel
-from flapopt.schema import ConfigError, StrictModel, quantity
+from flapopt.models.common import AirModel, Kinematics
+from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
 Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
 VoltageAny = quantity("V", "a voltage", "0 V")
@@ -30,16 +30,28 @@ class FrequencyRange(StrictModel):
         return self
 
 
+def refuse_old_transmission_key(data: Any) -> Any:
+    """A before-validator: the study option `transmission: nonlinear | linear` is now
+    `kinematics: exact | linearised`; say so instead of 'unknown key'."""
+    if isinstance(data, dict) and "transmission" in data:
+        raise FieldError("transmission", "now 'kinematics': exact (was nonlinear) or "
+                         "linearised (was linear)")
+    return data
+
+
 class ModelOptions(StrictModel):
-    """Which model of the device: environment, transmission stiffness, d31 law, and how
+    """Which model of the device: environment, kinematics of the transmission (see
+    `flapopt.models.common.Kinematics`), d31 law, and how
     the air is modelled in air (`air_model`, see `flapopt.models.common.AirModel`): the
     nonlinear analyses take the quasi-steady aerodynamic forces with the vacuum damping
     by default."""
 
     environment: Literal["air", "vacuum"] = "air"
-    transmission: Literal["nonlinear", "linear"] = "nonlinear"
+    kinematics: Kinematics = "exact"
     d31_model: Literal["linear", "quadratic"] = "linear"
     air_model: AirModel = "quasi_steady"
+
+    _renamed = model_validator(mode="before")(refuse_old_transmission_key)
 
 
 class DriveSetting(StrictModel):
@@ -53,7 +65,7 @@ def check_model_options(options: ModelOptions, device: Device, source: str) -> N
     """The model the options ask for can be built for the device; ConfigError naming the
     study's settings and what is missing otherwise."""
     try:
-        build_model(device, options.environment, options.transmission, options.d31_model,
+        build_model(device, options.environment, options.kinematics, options.d31_model,
                     options.air_model)
     except ModelError as err:
         raise ConfigError(f"{source}: settings: {err}") from None

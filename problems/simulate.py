@@ -50,7 +50,7 @@ def check(study) -> None:
 def run(study, destination: Path) -> dict:
     s = study.settings
     device = study.device
-    model = build_model(device, s.environment, s.transmission, s.d31_model, s.air_model)
+    model = build_model(device, s.environment, s.kinematics, s.d31_model, s.air_model)
     p = model.parameter_vector(device.parameters)
     integrator = PeriodIntegrator(model, s.samples_per_period, s.integrator_tolerance)
     statics = StaticSolver(model)

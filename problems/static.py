@@ -34,7 +34,7 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
     # carry their own d31 law
     d31_models = ("linear", "quadratic") if device.kind.can("bimorph_d31") else ("linear",)
     for d31_model in d31_models:
-        model = build_model(device, "vacuum", "nonlinear", d31_model)
+        model = build_model(device, "vacuum", "exact", d31_model)
         solver = StaticSolver(model)
         p = model.parameter_vector(device.parameters)
         q_rest = solver.solve(0.0, p, rest_guess(model, device.parameters)).q

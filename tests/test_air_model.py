@@ -24,7 +24,7 @@ from .conftest import DEVICES
 
 def _response(device: Device, air_model: str, frequency: float) -> tuple[complex, complex]:
     """Flap and pitch per volt of the linearised air model at rest."""
-    model = build_model(device, "air", "nonlinear", air_model=air_model)
+    model = build_model(device, "air", "exact", air_model=air_model)
     p = model.parameter_vector(device.parameters)
     q0 = StaticSolver(model).solve(0.0, p, rest_guess(model, device.parameters)).q
     system = Linearizer(model).at(q0, 0.0, p)
@@ -53,7 +53,7 @@ def test_small_orbits_tend_to_the_linear_response_with_the_vacuum_damping(
     frequency = 36.55
     phi_vac, psi_vac = _response(lf1203_vacuum_damped_linear_air, "tuned_damping", frequency)
     phi_tuned, _ = _response(lf1203, "tuned_damping", frequency)
-    model = build_model(lf1203, "air", "nonlinear", air_model="quasi_steady")
+    model = build_model(lf1203, "air", "exact", air_model="quasi_steady")
     p = model.parameter_vector(lf1203.parameters)
     rest = rest_guess(model, lf1203.parameters)
     solver = PeriodicOrbitSolver(model)

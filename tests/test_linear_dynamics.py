@@ -12,10 +12,10 @@ from flapopt.components import slider_rocker as sr
 from flapopt.models import build_model
 
 
-def _linear(device, environment, transmission="nonlinear", air_model="tuned_damping"):
+def _linear(device, environment, kinematics="exact", air_model="tuned_damping"):
     """The dissertation's linear model: in air, the tuned air damping and no aerodynamic
     forces (Sec. 4.3.1)."""
-    model = build_model(device, environment, transmission, air_model=air_model)
+    model = build_model(device, environment, kinematics, air_model=air_model)
     p = model.parameter_vector(device.parameters)
     rest = StaticSolver(model).solve(0.0, p, rest_guess(model, device.parameters))
     assert rest.converged
@@ -50,12 +50,12 @@ def test_lf07_actuator_zero_near_53_hz(lf07):
 
 
 def test_lf07_linearised_transmission_is_the_taylor_quadratic_about_the_flat_state(lf07):
-    """transmission 'linear': U replaced by its second-order expansion about the
+    """kinematics 'linearised': U replaced by its second-order expansion about the
     as-fabricated flat state (phi = 0, x = 0), prestress included: equal value, gradient
     and Hessian there, a constant Hessian everywhere."""
     full, _, _ = _linear(lf07, "vacuum")
-    nonlinear = build_model(lf07, "vacuum", "nonlinear")
-    linear = build_model(lf07, "vacuum", "linear")
+    nonlinear = build_model(lf07, "vacuum", "exact")
+    linear = build_model(lf07, "vacuum", "linearised")
     p = nonlinear.parameter_vector(lf07.parameters)
     flat = np.zeros(2)
     assert float(linear.potential(flat, p)) == pytest.approx(
@@ -77,19 +77,19 @@ def test_lf07_linearised_transmission_is_the_taylor_quadratic_about_the_flat_sta
                                np.asarray(hessian(flat, p)), rtol=1e-12)
     # the linearised model is stiffer than the full one at its equilibrium (3.2 deg):
     # the preloaded linkage softens as it leaves the flat state
-    linearised, _, _ = _linear(lf07, "vacuum", "linear")
+    linearised, _, _ = _linear(lf07, "vacuum", "linearised")
     assert linearised.natural_frequencies()[0][0] > full.natural_frequencies()[0][0]
 
 
 def test_lf07_zero_near_53_hz_with_the_mechanism_linearised_about_the_flat_state(lf07):
-    air, _, _ = _linear(lf07, "air", "linear")
+    air, _, _ = _linear(lf07, "air", "linearised")
     assert air.zeros_hz("x")[0] == pytest.approx(53, rel=0.05)      # 54.3 Hz
 
 
 @pytest.mark.xfail(strict=True, reason="known gap: linearised about the flat state the LF07 "
                                        "resonance is 53.1 Hz, 6 % above 50 Hz")
 def test_lf07_resonance_near_50_hz_with_the_mechanism_linearised_about_the_flat_state(lf07):
-    air, _, _ = _linear(lf07, "air", "linear")
+    air, _, _ = _linear(lf07, "air", "linearised")
     f = np.linspace(10, 200, 1901)
     assert f[np.argmax(np.abs(air.frequency_response(f)[:, 0]))] == pytest.approx(50, rel=0.05)
 
@@ -132,7 +132,7 @@ def test_lf1203_vacuum_state_space_equals_closed_forms_4_21_to_4_23(lf1203):
 def test_lagrangian_equals_hand_written_4_16(lf1203):
     """The linear-transmission model derived from energies equals (4.16) typed by hand
     from the table values, with the reflected actuator mass m_eq / a^2 added to J_phi."""
-    model = build_model(lf1203, "vacuum", "linear")
+    model = build_model(lf1203, "vacuum", "linearised")
     p = model.parameter_vector(lf1203.parameters)
     d, P = lf1203.derived(), lf1203.parameters
     a = d["transmission.amplification"]

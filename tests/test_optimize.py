@@ -95,7 +95,7 @@ def lf1203_optimum():
     """LF1203 at 75/75 V: pitch-hinge thickness and drive frequency for lift per weight,
     pitch within 60 deg, hinges within yield."""
     device = Device.from_config(load_device(ROOT / "configs" / "devices" / "lf1203.yaml"))
-    model = build_model(device, "air", "linear")
+    model = build_model(device, "air", "linearised")
     p = model.parameter_vector(device.parameters)
     variables = [DesignVariable("wing.pitch_hinge.thickness", 5e-6, 75e-6, 25.74e-6, 25e-6,
                                 log=True),

@@ -30,7 +30,7 @@ def _files(folder: Path) -> dict[str, bytes]:
 
 def _periodic_study(tmp_path: Path, name: str, **settings) -> Path:
     study = {"name": name, "device": str(LF1203), "problem": "periodic",
-             "settings": {"environment": "air", "transmission": "linear",
+             "settings": {"environment": "air", "kinematics": "linearised",
                           "drives": [{"dc": "75 V", "ac": "25 V"}],
                           "frequency": {"start": "30 Hz", "stop": "45 Hz", "points": 61},
                           "mesh": {"intervals": 20, "degree": 4}, **settings}}

@@ -80,7 +80,7 @@ def test_floquet_multipliers_of_a_damped_linear_system_are_exp_lambda_T():
 
 @pytest.fixture(scope="module")
 def lf1203_linear(lf1203):
-    model = build_model(lf1203, "air", "linear")
+    model = build_model(lf1203, "air", "linearised")
     p = model.parameter_vector(lf1203.parameters)
     solver = PeriodicOrbitSolver(model)
     return model, p, solver, rest_guess(model, lf1203.parameters)
@@ -169,7 +169,7 @@ def test_a_branch_that_turns_back_out_of_the_range_is_followed_from_the_other_en
     ever more). The sweep stops that branch once it leaves the range by half its width
     and follows a second branch from 45 Hz back, so the whole range is covered, with no
     orbit at a frequency the range does not ask for."""
-    model = build_model(lf1203, "air", "nonlinear")
+    model = build_model(lf1203, "air", "exact")
     p = model.parameter_vector(lf1203.parameters)
     solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
     branch = frequency_branch(solver, 30.0, 45.0, 61, 75.0, 25.0, p,

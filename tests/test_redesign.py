@@ -30,7 +30,7 @@ QUOTED_PEAK_LIFT_N = 1250e-6
 def lift_curve(device: Device, start: float, stop: float, points: int,
                mesh: CollocationMesh | None = None) -> np.ndarray:
     """Columns: frequency [Hz], flap peak-to-peak [deg], mean lift [N] at 0 / 300 V."""
-    model = build_model(device, "air", "linear")
+    model = build_model(device, "air", "linearised")
     p = model.parameter_vector(device.parameters)
     solver = PeriodicOrbitSolver(model, mesh)
     branch = frequency_branch(solver, start, stop, points, 0.0, 300.0, p,

@@ -120,7 +120,7 @@ def test_simulate_study_reaches_the_collocation_steady_state(tmp_path):
     assert [pt["steady"] for pt in points] == [True, True]
     # the same steady state by collocation, computed here (not read from results/)
     device = Device.from_config(load_device(ROOT / "configs" / "devices" / "lf1203.yaml"))
-    model = build_model(device, "air", "linear", air_model="quasi_steady")
+    model = build_model(device, "air", "linearised", air_model="quasi_steady")
     p = model.parameter_vector(device.parameters)
     drive = Drive(37.0, 75.0, 75.0)
     orbit = PeriodicOrbitSolver(model).solve_from_rest(drive, p,

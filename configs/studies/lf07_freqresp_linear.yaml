@@ -1,5 +1,5 @@
 # Figs 3.4.4-3.4.5 with the mechanism linearised about the as-fabricated flat state
-# (transmission: linear, the second-order expansion of (3.11) at phi = 0, x = 0 with its
+# (kinematics: linearised, the second-order expansion of (3.11) at phi = 0, x = 0 with its
 # prestress). lf07_freqresp.yaml linearises the full model at its 0 V equilibrium (3.2 deg),
 # where the preloaded linkage is softer: 33.9 Hz against the measured 50 Hz. Here the
 # resonance and the X/V zero come out near the measured 50 and 53 Hz, but the static
@@ -13,6 +13,6 @@ settings:
   frequency: {start: 10 Hz, stop: 200 Hz, points: 1901}
   amplitude: 10 V
   dc_voltage: 0 V
-  transmission: linear
+  kinematics: linearised
   reference:
     resonances_hz: [50 Hz]

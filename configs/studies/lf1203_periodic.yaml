@@ -5,7 +5,7 @@ device: ../devices/lf1203.yaml
 problem: periodic
 settings:
   environment: air
-  transmission: linear        # the dissertation's model (Sec. 4.2.2): k_phi and a at the initial angle
+  kinematics: linearised  # the dissertation's model (Sec. 4.2.2): k_phi and a at the initial angle
   drives:
     - {dc: 75 V, ac: 25 V}
     - {dc: 75 V, ac: 75 V}

@@ -5,7 +5,7 @@ device: ../devices/lf1203.yaml
 problem: periodic
 settings:
   environment: air
-  transmission: nonlinear     # full kinematics phi(x): softening near the toggle angle
+  kinematics: exact           # full kinematics phi(x): softening near the toggle angle
   drives:
     - {dc: 75 V, ac: 25 V}
     - {dc: 75 V, ac: 75 V}

@@ -6,7 +6,7 @@ device: ../devices/lf1203.yaml
 problem: simulate
 settings:
   environment: air
-  transmission: linear
+  kinematics: linearised
   drives:
     - {dc: 75 V, ac: 75 V}
   frequency: {start: 30 Hz, stop: 45 Hz, points: 16}

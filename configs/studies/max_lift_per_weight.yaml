@@ -9,7 +9,7 @@ device: ../devices/lf1203_redesign.yaml
 problem: optimize
 settings:
   environment: air
-  transmission: linear
+  kinematics: linearised
   drive: {dc: 0 V, ac: 300 V}         # 0 VDC as in Sec. 4.4
   frequency: 123 Hz                  # replaced by the best point of the start sweep
   process: parylene_membrane

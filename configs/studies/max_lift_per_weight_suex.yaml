@@ -17,7 +17,7 @@ device_overrides:
 problem: optimize
 settings:
   environment: air
-  transmission: linear
+  kinematics: linearised
   drive: {dc: 75 V, ac: 75 V}
   frequency: 37 Hz
   process: suex

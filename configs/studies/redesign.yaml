@@ -9,7 +9,7 @@ device: ../devices/lf1203_redesign.yaml
 problem: periodic
 settings:
   environment: air
-  transmission: linear        # the dissertation's model (Sec. 4.2.2), as in lf1203_periodic
+  kinematics: linearised  # the dissertation's model (Sec. 4.2.2), as in lf1203_periodic
   drives:
     - {dc: 0 V, ac: 300 V}
     - {dc: 0 V, ac: 150 V}
@@ -36,9 +36,9 @@ settings:
     hinge_width_scaled_with_length:
       description: pitch-hinge width scaled with its length (1.710 mm, same width/length as LF1203's hinge)
       device: {wing.pitch_hinge.width: 1.710 mm}
-    nonlinear_transmission:
+    exact_kinematics:
       description: full slider-rocker kinematics phi(x) instead of the linearised transmission
-      transmission: nonlinear
+      kinematics: exact
   reference:                  # Sec. 4.4 / Figs 4.4.2-4.4.3
     peak_mean_lift_uN: 1250
     peak_frequency_hz: 123

@@ -27,7 +27,7 @@ class DeviceKind:
         schema: the pydantic schema of its device files.
         derive: derived quantities from (config, flat parameters), floats or CasADi symbols.
         derived_units: SI and display unit of each derived quantity.
-        build_model: the model for (device, environment, transmission, d31 model, air
+        build_model: the model for (device, environment, kinematics, d31 model, air
             model); raises ModelError for options the kind cannot represent.
         capabilities: what its models can do, for the problem kinds to check:
             'lift' (a mean lift: optimisation of lift per weight), 'thrust',

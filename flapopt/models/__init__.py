@@ -8,8 +8,8 @@ from flapopt.models.common import (
     AirModel,
     D31Model,
     Environment,
+    Kinematics,
     ModelError,
-    Transmission,
     air_model_in,
 )
 from flapopt.models.lagrangian import Model
@@ -25,7 +25,7 @@ _MODELS: dict[tuple, Model] = {}
 def build_model(
     device: Device,
     environment: Environment = "air",
-    transmission: Transmission = "nonlinear",
+    kinematics: Kinematics = "exact",
     d31_model: D31Model = "linear",
     air_model: AirModel = "quasi_steady",
 ) -> Model:
@@ -37,8 +37,8 @@ def build_model(
     so devices that differ only in parameter values share one model (sweeps, design
     variables)."""
     applied = air_model_in(environment, air_model)
-    key = (device.structure_key(), environment, transmission, d31_model, applied)
+    key = (device.structure_key(), environment, kinematics, d31_model, applied)
     if key not in _MODELS:
-        _MODELS[key] = device.kind.build_model(device, environment, transmission,
+        _MODELS[key] = device.kind.build_model(device, environment, kinematics,
                                                d31_model, applied)
     return _MODELS[key]

@@ -14,7 +14,11 @@ if TYPE_CHECKING:
     from flapopt.device import Device
 
 Environment = Literal["air", "vacuum"]
-Transmission = Literal["nonlinear", "linear"]
+Kinematics = Literal["exact", "linearised"]
+"""The transmission's kinematics in a model: `exact`, or `linearised` — for the flap-pitch
+devices the flap stiffness and amplification of (4.16) about the operating angle (or the
+device's `transmission.linearisation_angle`); for the LF07 slider-rocker the second-order
+expansion of the mechanism potential about the as-fabricated flat state."""
 D31Model = Literal["linear", "quadratic"]
 AirModel = Literal["quasi_steady", "tuned_damping"]
 """How a model in air accounts for the air (Sec. 4.3.1, (3.4), (B.6)):

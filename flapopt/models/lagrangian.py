@@ -26,7 +26,7 @@ class Model:
     """A mechanical model: symbolic energies and the Functions derived from them.
 
     Attributes:
-        name: model name, e.g. 'flap_pitch (air, nonlinear transmission)'.
+        name: model name, e.g. 'LF1203 flap-pitch (vacuum, exact kinematics)'.
         coordinates: names of the generalised coordinates.
         coordinate_scales: typical magnitudes (SI) used to scale solver variables.
         parameter_names: keys of the parameter vector p, in order.

@@ -7,7 +7,7 @@ x(phi) = phi^-1 of (4.2) (closed form in `components.slider_rocker.actuator_posi
 U (4.12) = 1/2 k_O (phi - phi_0)^2 + 1/2 sum_{A,B} k_i (theta_i(phi) - theta_i0)^2
            + 1/2 k_act (x(phi) - x_ref)^2 + 1/2 k_psi psi^2
   with the actuator and the flexures unstrained at the operating angle phi_0
-  (x_ref = x_eq, Sec. 4.2.1). With transmission 'linear' the mechanism part is replaced
+  (x_ref = x_eq, Sec. 4.2.1). With kinematics 'linearised' the mechanism part is replaced
   by 1/2 k_phi (phi - phi_0)^2, k_phi = d^2U/dphi^2 at phi_0 = (1/a^2) d^2U/dx^2 (4.16), and
   x(phi) by x_eq + (phi - phi_0)/a (4.11); k_phi and a may instead be taken at another
   angle (transmission.linearisation_angle, see `linearised_transmission`).
@@ -41,8 +41,8 @@ from flapopt.models.common import (
     AirModel,
     D31Model,
     Environment,
+    Kinematics,
     ModelError,
-    Transmission,
     symbolic_parameters,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
@@ -88,7 +88,7 @@ def linearised_transmission(D: dict, P: dict) -> tuple[ca.SX, ca.SX]:
 
 
 def build(
-    device: Device, environment: Environment, transmission: Transmission, d31_model: D31Model,
+    device: Device, environment: Environment, kinematics: Kinematics, d31_model: D31Model,
     air_model: AirModel | None,
 ) -> Model:
     cfg = device.config
@@ -107,7 +107,7 @@ def build(
 
     mech_energy, x_of_phi, deflections = mechanism_potential(
         D, phi, phi0, D["transmission.x_eq"])
-    if transmission == "linear":
+    if kinematics == "linearised":
         flap_stiffness, amplification = linearised_transmission(D, P)
         mech_energy = 0.5 * flap_stiffness * (phi - phi0) ** 2
         x_of_phi = D["transmission.x_eq"] + (phi - phi0) / amplification
@@ -151,8 +151,8 @@ def build(
         - D["actuator.stiffness"] * (x_of_phi - D["transmission.x_eq"]),
     }
     return lagrangian_model(
-        name=f"{cfg.name} flap-pitch ({environment}{_air_label(air_model)}, {transmission} "
-             "transmission)",
+        name=f"{cfg.name} flap-pitch ({environment}{_air_label(air_model)}, {kinematics} "
+             "kinematics)",
         coordinates=("phi", "psi"),
         coordinate_scales=(math.radians(10.0), math.radians(10.0)),
         q=q, qd=qd, voltage=V, parameters=params,

@@ -2,7 +2,7 @@
 
 U (3.11) = 1/2 k_O (phi - phi_ref)^2 + 1/2 sum_{A,B} k_i (theta_i - theta_i,ref)^2
            + 1/2 k_L (r3(phi, x) - r3,ref)^2 + 1/2 k_act (x - x_ref)^2
-  With transmission 'linear', U is replaced by its second-order Taylor expansion about
+  With kinematics 'linearised', U is replaced by its second-order Taylor expansion about
   the initial configuration q_0 (the flat, as-fabricated state phi = 0, x = 0 for
   reference 'flat'; (phi_0, x_eq) for 'operating'), prestress (the gradient at q_0)
   included: the compliant-coupler counterpart of the linearised transmission of (4.16).
@@ -23,8 +23,8 @@ from flapopt.models.common import (
     AirModel,
     D31Model,
     Environment,
+    Kinematics,
     ModelError,
-    Transmission,
     symbolic_parameters,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
@@ -33,7 +33,7 @@ if TYPE_CHECKING:
     from flapopt.device import Device
 
 
-def build(device: Device, environment: Environment, transmission: Transmission,
+def build(device: Device, environment: Environment, kinematics: Kinematics,
           d31_model: D31Model, air_model: AirModel | None) -> Model:
     cfg = device.config
     if air_model == "quasi_steady":
@@ -71,7 +71,7 @@ def build(device: Device, environment: Environment, transmission: Transmission,
         + P["transmission.coupler_stiffness"] * (coupler - r3) ** 2
         + D["actuator.stiffness"] * (x - x_ref) ** 2
     )
-    if transmission == "linear":
+    if kinematics == "linearised":
         potential = _taylor_quadratic(potential, q, initial)
     inertia = D["wing.inertia_yy"] + (D["wing.added_inertia_yy"] if environment == "air" else 0)
     kinetic = 0.5 * inertia * qd[0] ** 2 + 0.5 * D["actuator.equivalent_mass"] * qd[1] ** 2
@@ -95,7 +95,7 @@ def build(device: Device, environment: Environment, transmission: Transmission,
     }
     return lagrangian_model(
         name=f"{cfg.name} slider-rocker ({environment}"
-             f"{', tuned air damping' if air_model else ''}, {transmission} transmission)",
+             f"{', tuned air damping' if air_model else ''}, {kinematics} kinematics)",
         coordinates=("phi", "x"),
         coordinate_scales=(math.radians(10.0), 1e-4),
         q=q, qd=qd, voltage=V, parameters=params,

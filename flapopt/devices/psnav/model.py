@@ -41,8 +41,8 @@ from flapopt.models.common import (
     AirModel,
     D31Model,
     Environment,
+    Kinematics,
     ModelError,
-    Transmission,
     symbolic_parameters,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
@@ -61,10 +61,10 @@ def kinetic_energy(D: dict, q: ca.SX, qd: ca.SX) -> ca.SX:
         ca.cos(psi_a) * psid_a - ca.cos(psi_b) * psid_b)
 
 
-def build(device: Device, environment: Environment, transmission: Transmission,
+def build(device: Device, environment: Environment, kinematics: Kinematics,
           d31_model: D31Model, air_model: AirModel | None) -> Model:
-    if transmission != "nonlinear" or d31_model != "linear":
-        raise ModelError("model 'clapping' has no slider-rocker transmission and takes "
+    if kinematics != "exact" or d31_model != "linear":
+        raise ModelError("model 'clapping' has no transmission to linearise and takes "
                          "its d31 law from the device (actuator.d31_increase)")
     if air_model == "tuned_damping":
         raise ModelError("model 'clapping' has no tuned air damping; in air use air_model: "
