@@ -96,7 +96,7 @@ def compare(study_path: Path, start_index: int | None = None) -> None:
     solver_build = time.perf_counter() - clock
     clock = time.perf_counter()
     problem = DesignProblem(model, variables, s.objective, limits_of(s, device, variables),
-                            solver=solver,
+                            solver=solver, providers=device.kind.constraints,
                             ipopt={"ipopt.tol": s.tolerance})
     nlp_build = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, p0, drive)

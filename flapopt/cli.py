@@ -110,8 +110,8 @@ def _execute(target: Destination, resolved: dict[str, Any],
     except KeyboardInterrupt:
         typer.echo(f"interrupted: nothing was replaced in {target.path}", err=True)
         raise typer.Exit(130) from None
-    except OutputError as err:   # the destination changed during the run
-        _fail(str(err))
+    except (OutputError, ConfigError) as err:   # the destination changed; a model or
+        _fail(str(err))                        # constraint the options cannot build
 
 
 @app.command()

@@ -31,8 +31,9 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.device import Device
 from flapopt.models import build_model
 from flapopt.models.common import air_model_record
+from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
-from flapopt.optimize.nlp import DesignProblem, DesignSolution, Limits
+from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.results import ResultWriter, SolverError
@@ -171,6 +172,10 @@ def check(study) -> None:
                           f"model has a mean lift; model {device.kind.name!r} has none")
     check_model_options(settings, device, source)
     check_mesh(settings.mesh, device, f"{source}: settings.mesh")
+    missing = missing_providers(limits_of(settings, device, variables), device.kind.constraints)
+    if missing:
+        raise ConfigError(f"{source}: settings.limits: {', '.join(missing)}: not a constraint "
+                          f"that model {device.kind.name!r} provides")
     if settings.start is not None and start_window(settings, variables) is None:
         raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
                           "among the design variables")
@@ -238,7 +243,8 @@ def run(study, destination: Path) -> dict:
     solver = PeriodicOrbitSolver(model, mesh)
     limits = limits_of(s, device, variables)
     problem = DesignProblem(model, variables, s.objective, limits, solver=solver,
-                            ipopt={"ipopt.tol": s.tolerance})
+                            ipopt={"ipopt.tol": s.tolerance},
+                            providers=device.kind.constraints)
     build_time = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, p0, base_drive)
     window_range = start_window(s, variables)

@@ -18,8 +18,14 @@ from flapopt.cli import app
 from flapopt.config import load_device
 from flapopt.device import Device
 from flapopt.models import build_model
+from flapopt.optimize.constraints import (
+    ConstraintError,
+    CouplerBuckling,
+    Limits,
+    PitchAmplitude,
+)
 from flapopt.optimize.design import DesignVariable
-from flapopt.optimize.nlp import DesignProblem, Limits
+from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import DesignOptimizer
 
 from .conftest import ROOT
@@ -100,8 +106,9 @@ def lf1203_optimum():
     variables = [DesignVariable("wing.pitch_hinge.thickness", 5e-6, 75e-6, 25.74e-6, 25e-6,
                                 log=True),
                  DesignVariable("drive.frequency", 25.0, 50.0, 37.0, 37.0)]
-    limits = Limits(buckling_safety_factor=None, max_pitch=math.radians(60))
-    problem = DesignProblem(model, variables, "lift_per_weight", limits)
+    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
+    problem = DesignProblem(model, variables, "lift_per_weight", limits,
+                            providers=device.kind.constraints)
     optimizer = DesignOptimizer(problem, p, Drive(37.0, 75.0, 75.0))
     start = optimizer.start({v.name: v.initial for v in variables}, (25.0, 50.0, 26))
     return problem, optimizer, optimizer.solve(start)
@@ -201,3 +208,17 @@ def test_optimize_study_writes_a_verified_optimum(tmp_path):
     assert set(summary["design"]) == {d["path"] for d in yaml.safe_load(
         (ROOT / "configs/studies/max_lift_per_weight_suex.yaml").read_text())["settings"]["design"]}
     assert summary["multistart"]["starts"] == 1
+
+
+def test_a_limit_no_provider_serves_is_an_error_not_dropped(oscillator_solver):
+    solver, p = oscillator_solver
+    variable = DesignVariable("k", 1e-5, 2e-4, STIFFNESS, STIFFNESS)
+    with pytest.raises(ConstraintError, match="toggle_margin"):
+        DesignProblem(solver.model, [variable], "lift", Limits(toggle_margin=0.1),
+                      solver=solver)
+    with pytest.raises(ConstraintError, match="no coordinate 'psi'"):
+        DesignProblem(solver.model, [variable], "lift", Limits(max_pitch=1.0), solver=solver,
+                      providers=(PitchAmplitude(),))
+    with pytest.raises(ConstraintError, match="no output .actuator_force."):
+        DesignProblem(solver.model, [variable], "lift", Limits(buckling_safety_factor=1.0),
+                      solver=solver, providers=(CouplerBuckling(),))

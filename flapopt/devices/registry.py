@@ -14,6 +14,7 @@ if TYPE_CHECKING:
     from flapopt.device import Device
     from flapopt.mathops import Scalar
     from flapopt.models.lagrangian import Model
+    from flapopt.optimize.constraints import ConstraintProvider
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,8 @@ class DeviceKind:
         capabilities: what its models can do, for the problem kinds to check:
             'lift' (a mean lift: optimisation of lift per weight), 'thrust',
             'bimorph_d31' (the quadratic d31 law of (3.26)).
+        constraints: the design constraints its models can express
+            (`flapopt.optimize.constraints`).
     """
 
     name: str
@@ -42,6 +45,7 @@ class DeviceKind:
     derived_units: Mapping[str, tuple[str, str]]
     build_model: Callable[[Device, str, str, str, str | None], Model]
     capabilities: frozenset[str] = frozenset()
+    constraints: tuple[ConstraintProvider, ...] = ()
 
     def can(self, capability: str) -> bool:
         return capability in self.capabilities

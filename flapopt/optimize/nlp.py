@@ -11,16 +11,17 @@ exact first and second derivatives by automatic differentiation.
 
 Constraints (each a named group, so active ones can be reported with their multipliers):
   orbit            collocation and periodicity equations = 0 (scaled residual);
+and those the device kind provides (`optimize.constraints`), for the LionFly:
   <hinge>_bending  SF_y |theta| / theta_max (3.1) <= 1 at every mesh point;
   buckling_<H>     SF_b (compressive actuator force) / F_crit (3.2, times the end-condition
                    factor) <= 1 at every mesh point, for the coupler hinges;
   assembly         condition (4.1): assembly margin >= 0;
-  voltage          (|V_DC| + V_AC) / rated voltage <= 1;
   flap_pp          phi_lo <= phi <= phi_hi, phi_hi - phi_lo <= bound;
   pitch            |psi| <= bound;
   toggle           phi >= toggle angle (dead point of the slider-rocker) + margin, which
                    keeps the linearised transmission of (4.16) meaningful;
-  min_lift, min_lift_to_weight   optional floors.
+and, for every device, voltage: (|V_DC| + V_AC) / rated voltage <= 1, and the optional
+floors min_lift, min_lift_to_weight.
 The objective (maximised) is mean lift over weight, mean lift, or mean lift per mean input
 power; IPOPT minimises its negative divided by its value at the start, so it sees O(1).
 Mean values use the collocation quadrature; bounds hold at the mesh points.
@@ -33,6 +34,7 @@ re-solves reuse it.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -42,31 +44,17 @@ import numpy as np
 from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, state_scale
-from flapopt.components.flexure import BUCKLING_END_CONDITIONS
 from flapopt.models import Model
+from flapopt.optimize.constraints import (
+    ConstraintProvider,
+    Group,
+    Limits,
+    OrbitView,
+    provided_groups,
+)
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 
 Objective = Literal["lift_per_weight", "lift", "lift_per_power"]
-ASSEMBLY_SCALE = 1e-3   # m: the assembly margin is compared in millimetres
-
-
-@dataclass(frozen=True)
-class Limits:
-    """Strength, validity and performance limits of a design (SI, radians).
-
-    `buckling_safety_factor` None leaves buckling out; the critical load is (3.2) for a
-    fixed-free flexure times the factor of `buckling_end_condition`."""
-
-    yield_safety_factor: float = 1.0
-    buckling_safety_factor: float | None = 1.0
-    buckling_end_condition: str = "fixed-free"
-    buckling_hinges: tuple[str, ...] = ("A", "B")
-    rated_voltage: float | None = None
-    max_flap_pp: float | None = None
-    max_pitch: float | None = None
-    toggle_margin: float | None = None
-    min_mean_lift: float | None = None
-    min_lift_to_weight: float | None = None
 
 
 @dataclass(frozen=True)
@@ -120,12 +108,15 @@ class DesignProblem:
         mesh: collocation mesh of the orbit.
         solver: an orbit solver of the same model and mesh to reuse (its residual).
         ipopt: extra IPOPT options.
+        providers: the device kind's constraint providers (`optimize.constraints`); a
+            limit that none of them serves raises ConstraintError.
     """
 
     def __init__(self, model: Model, variables: list[DesignVariable],
                  objective: Objective = "lift_per_weight", limits: Limits | None = None,
                  mesh: CollocationMesh | None = None,
-                 solver: PeriodicOrbitSolver | None = None, ipopt: dict | None = None):
+                 solver: PeriodicOrbitSolver | None = None, ipopt: dict | None = None,
+                 providers: Sequence[ConstraintProvider] = ()):
         self.model = model
         self.variables = list(variables)
         self.objective_name = objective
@@ -179,39 +170,15 @@ class DesignProblem:
         objective_value = {"lift_per_weight": mean_lift / weight, "lift": mean_lift,
                            "lift_per_power": mean_lift / mean_power}[objective]
 
-        groups: list[tuple[str, ca.MX, float | np.ndarray, float | np.ndarray]] = [
-            ("orbit", self.solver.residual(w, ca.vertcat(frequency, dc, ac, p)), 0.0, 0.0)]
-        for name in model.output_names:
-            if name.endswith("_bending_ratio"):
-                groups.append((name.removesuffix("_ratio"),
-                               limits.yield_safety_factor * out[name].T, -1.0, 1.0))
-        if limits.buckling_safety_factor is not None and "actuator_force" in out:
-            end_factor = BUCKLING_END_CONDITIONS[limits.buckling_end_condition]
-            for hinge in limits.buckling_hinges:
-                critical = self._derived(derived, f"flexure.{hinge}.buckling_load")
-                if critical is not None:
-                    compression = -out["actuator_force"].T * limits.buckling_safety_factor
-                    groups.append((f"buckling_{hinge}", compression / (critical * end_factor),
-                                   -np.inf, 1.0))
-        margin = self._derived(derived, "transmission.assembly_margin")
-        if margin is not None:
-            groups.append(("assembly", margin / ASSEMBLY_SCALE, 0.0, np.inf))
+        view = OrbitView(model.coordinates, q, out,
+                         lambda name: self._derived(derived, name), self.flap_index,
+                         phi_hi, phi_lo)
+        groups: list[Group] = [
+            ("orbit", self.solver.residual(w, ca.vertcat(frequency, dc, ac, p)), 0.0, 0.0),
+            *provided_groups(view, limits, providers)]
         if limits.rated_voltage is not None:
             groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / limits.rated_voltage,
                            -np.inf, 1.0))
-        if limits.max_flap_pp is not None:
-            phi = q[self.flap_index, :].T
-            groups.append(("flap_pp", ca.vertcat(phi - phi_hi, phi_lo - phi,
-                                                 (phi_hi - phi_lo) / limits.max_flap_pp),
-                           np.r_[np.full(2 * size, -np.inf), -np.inf],
-                           np.r_[np.zeros(2 * size), 1.0]))
-        if limits.max_pitch is not None and "psi" in model.coordinates:
-            psi = q[model.coordinates.index("psi"), :].T
-            groups.append(("pitch", psi / limits.max_pitch, -1.0, 1.0))
-        toggle = self._derived(derived, "transmission.toggle_flap_angle")
-        if limits.toggle_margin is not None and toggle is not None:
-            groups.append(("toggle", (q[self.flap_index, :].T - toggle) / limits.toggle_margin, 1.0,
-                           np.inf))
         if limits.min_mean_lift is not None:
             groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
         if limits.min_lift_to_weight is not None:

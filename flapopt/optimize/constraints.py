@@ -1,0 +1,203 @@
+"""Design constraints as providers: each device kind lists the constraints its models can
+express (`DeviceKind.constraints`), and the design NLP assembles the ones a study's
+limits ask for. A limit that no provider of the device serves is an error
+(`missing_providers`), and a provider that cannot find a quantity it needs raises — a
+constraint is never dropped silently.
+
+A provider sees the orbit over the mesh through an `OrbitView` and returns named groups
+of rows `(name, expression, lower, upper)`, each dimensionless and O(1)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, fields
+from typing import Protocol
+
+import casadi as ca
+import numpy as np
+
+from flapopt.components.flexure import BUCKLING_END_CONDITIONS
+from flapopt.schema import ConfigError
+
+Group = tuple[str, ca.MX, "float | np.ndarray", "float | np.ndarray"]
+ASSEMBLY_SCALE = 1e-3   # m: the assembly margin is compared in millimetres
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Strength, validity and performance limits of a design (SI, radians).
+
+    A limit left None is not imposed. The critical load of buckling is (3.2) for a
+    fixed-free flexure times the factor of `buckling_end_condition`."""
+
+    yield_safety_factor: float | None = None
+    buckling_safety_factor: float | None = None
+    buckling_end_condition: str = "fixed-free"
+    buckling_hinges: tuple[str, ...] = ("A", "B")
+    rated_voltage: float | None = None
+    max_flap_pp: float | None = None
+    max_pitch: float | None = None
+    toggle_margin: float | None = None
+    min_mean_lift: float | None = None
+    min_lift_to_weight: float | None = None
+
+
+#: the limits the NLP itself serves for every device (drive and performance)
+GENERIC_LIMITS = ("rated_voltage", "min_mean_lift", "min_lift_to_weight")
+#: settings of a limit that are not limits themselves
+LIMIT_SETTINGS = ("buckling_end_condition", "buckling_hinges")
+
+
+class ConstraintError(ConfigError):
+    """A constraint that cannot be built: no provider serves a requested limit, or one
+    needs a model output or derived quantity the model does not have (exit 2)."""
+
+
+@dataclass(frozen=True)
+class OrbitView:
+    """What a constraint provider sees of the orbit in the NLP: coordinates q (n x mesh
+    points), outputs by name (1 x mesh points), derived quantities by name, the flap
+    coordinate's index and the NLP's bounds on it (phi_hi, phi_lo)."""
+
+    coordinates: tuple[str, ...]
+    q: ca.MX
+    outputs: dict[str, ca.MX]
+    derived_lookup: Callable[[str], ca.MX | None]
+    flap_index: int
+    phi_hi: ca.MX
+    phi_lo: ca.MX
+
+    @property
+    def size(self) -> int:
+        return self.q.shape[1]
+
+    def output(self, name: str, needed_by: str) -> ca.MX:
+        if name not in self.outputs:
+            raise ConstraintError(f"{needed_by}: the model has no output {name!r}")
+        return self.outputs[name]
+
+    def derived(self, name: str, needed_by: str) -> ca.MX:
+        value = self.derived_lookup(name)
+        if value is None:
+            raise ConstraintError(f"{needed_by}: the device has no derived quantity {name!r}")
+        return value
+
+    def coordinate(self, name: str, needed_by: str) -> ca.MX:
+        if name not in self.coordinates:
+            raise ConstraintError(f"{needed_by}: the model has no coordinate {name!r}")
+        return self.q[self.coordinates.index(name), :].T
+
+
+class ConstraintProvider(Protocol):
+    """Serves one limit (a `Limits` field, or '' for a constraint that always applies)."""
+
+    limit: str
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]: ...
+
+
+@dataclass(frozen=True)
+class HingeBending:
+    """Every hinge's bending within its allowed angle (3.1), with the yield safety
+    factor: SF_y |theta| / theta_max <= 1 at every mesh point (`<hinge>_bending`)."""
+
+    limit: str = "yield_safety_factor"
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
+        ratios = [name for name in view.outputs if name.endswith("_bending_ratio")]
+        if not ratios:
+            raise ConstraintError("yield_safety_factor: the model reports no hinge bending")
+        return [(name.removesuffix("_ratio"), limits.yield_safety_factor * view.outputs[name].T,
+                 -1.0, 1.0) for name in ratios]
+
+
+@dataclass(frozen=True)
+class CouplerBuckling:
+    """Buckling (3.2) of the named hinges under the compressive actuator force, with the
+    end-condition factor: SF_b max(0, -F_act) / (k_end F_crit) <= 1 (`buckling_<H>`)."""
+
+    limit: str = "buckling_safety_factor"
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
+        end_factor = BUCKLING_END_CONDITIONS[limits.buckling_end_condition]
+        force = view.output("actuator_force", "buckling")
+        out = []
+        for hinge in limits.buckling_hinges:
+            critical = view.derived(f"flexure.{hinge}.buckling_load", f"buckling of {hinge}")
+            compression = -force.T * limits.buckling_safety_factor
+            out.append((f"buckling_{hinge}", compression / (critical * end_factor), -np.inf,
+                        1.0))
+        return out
+
+
+@dataclass(frozen=True)
+class Assembly:
+    """The slider-rocker assembles: condition (4.1), margin >= 0 (`assembly`)."""
+
+    limit: str = ""
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
+        margin = view.derived("transmission.assembly_margin", "assembly")
+        return [("assembly", margin / ASSEMBLY_SCALE, 0.0, np.inf)]
+
+
+@dataclass(frozen=True)
+class FlapStroke:
+    """Peak-to-peak flap within a bound, through the NLP's bounds phi_lo <= phi <= phi_hi
+    (an exact peak-to-peak at the mesh points, `flap_pp`)."""
+
+    limit: str = "max_flap_pp"
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
+        phi = view.q[view.flap_index, :].T
+        size = view.size
+        return [("flap_pp", ca.vertcat(phi - view.phi_hi, view.phi_lo - phi,
+                                       (view.phi_hi - view.phi_lo) / limits.max_flap_pp),
+                 np.r_[np.full(2 * size, -np.inf), -np.inf], np.r_[np.zeros(2 * size), 1.0])]
+
+
+@dataclass(frozen=True)
+class PitchAmplitude:
+    """|psi| within a bound (validity of the quasi-steady C_N(alpha), `pitch`)."""
+
+    limit: str = "max_pitch"
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
+        psi = view.coordinate("psi", "max_pitch")
+        return [("pitch", psi / limits.max_pitch, -1.0, 1.0)]
+
+
+@dataclass(frozen=True)
+class DeadPointMargin:
+    """phi >= the slider-rocker's toggle angle + a margin at every mesh point, which keeps
+    the linearised kinematics of (4.16) meaningful (`toggle`)."""
+
+    limit: str = "toggle_margin"
+
+    def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
+        toggle = view.derived("transmission.toggle_flap_angle", "toggle_margin")
+        phi = view.q[view.flap_index, :].T
+        return [("toggle", (phi - toggle) / limits.toggle_margin, 1.0, np.inf)]
+
+
+def requested_limits(limits: Limits) -> list[str]:
+    """The limits a Limits object asks for (set, not None)."""
+    return [f.name for f in fields(limits) if f.name not in LIMIT_SETTINGS
+            and getattr(limits, f.name) is not None]
+
+
+def missing_providers(limits: Limits, providers: Sequence[ConstraintProvider]) -> list[str]:
+    """The requested limits that neither the NLP nor any provider serves."""
+    served = set(GENERIC_LIMITS) | {p.limit for p in providers}
+    return [name for name in requested_limits(limits) if name not in served]
+
+
+def provided_groups(view: OrbitView, limits: Limits,
+                    providers: Sequence[ConstraintProvider]) -> list[Group]:
+    """The groups of every provider whose limit is requested (or that always applies)."""
+    missing = missing_providers(limits, providers)
+    if missing:
+        raise ConstraintError(f"no constraint of this device serves {', '.join(missing)}")
+    asked = set(requested_limits(limits))
+    return [group for provider in providers if not provider.limit or provider.limit in asked
+            for group in provider.groups(view, limits)]
