@@ -18,7 +18,8 @@ from typing import TYPE_CHECKING
 import casadi as ca
 
 from flapopt.components import slider_rocker as sr
-from flapopt.devices.lionfly.model_parts import actuator_force, bending_ratios, viscous_damping
+from flapopt.devices.flap_pitch import bending_ratios, viscous_damping
+from flapopt.devices.lionfly.model_parts import actuator_force
 from flapopt.models.common import (
     AirModel,
     D31Model,

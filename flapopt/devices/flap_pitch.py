@@ -1,0 +1,186 @@
+"""Flap and pitch of a wing on a compliant pitch hinge, coordinates (phi, psi), driven by
+an actuator through a transmission with a rigid coupler (Mateti Sec. 4.2.2-4.2.3). The
+same model serves every flap-pitch device: what differs between families is the drive
+train (actuator and transmission), given as a `DriveTrain`.
+
+U (4.12) = U_train(phi) + 1/2 k_psi psi^2, U_train the strain energy of the actuator and
+  the transmission as a function of phi (the train's `energy`, exact or linearised);
+T (4.14-4.15) = 1/2 q'^T J q' + 1/2 m_eq (dx/dphi phi')^2, J with the added inertias in air.
+  The reflected actuator mass is small (Sec. 4.2.2) but kept: it comes from the energies.
+dW (4.13) = (F_act dx/dphi - F_N r_cp,x cos(psi) cos(phi) - c_phi phi') dphi
+          + (-F_N r_cp,y + M_psi - c_psi psi') dpsi
+  with the actuator's blocking force F_act = G V, and M_psi of (4.33), which is already
+  dissipative (see `components.aerodynamics.rotational_damping_moment`). The aerodynamic
+  loads act only in air with air_model 'quasi_steady', and then c_phi, c_psi are the
+  vacuum values (B.6: "c_phi is the linear viscous damping in vacuum"); with
+  'tuned_damping' F_N = M_psi = 0 and c_phi, c_psi are the tuned air values (the linear
+  model, Sec. 4.3.1). See `models.common.AirModel`.
+
+Phase: in these sign-consistent equations pure inertial coupling (J_xy < 0) puts psi in
+anti-phase with phi; the dissertation calls that "zero degree relative phase".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
+
+import casadi as ca
+
+from flapopt.components import aerodynamics as aero
+from flapopt.components import wing as wing_geometry
+from flapopt.models.common import (
+    AirModel,
+    D31Model,
+    Environment,
+    Kinematics,
+    ModelError,
+    symbolic_parameters,
+)
+from flapopt.models.lagrangian import Model, lagrangian_model
+
+if TYPE_CHECKING:
+    from flapopt.device import Device
+
+
+@dataclass(frozen=True)
+class TrainState:
+    """The drive train at flap angle phi: the actuator position x(phi), the strain energy
+    of actuator and transmission, the transmission hinges' deflections from their
+    unstrained state (`flexure_<H>_angle`), and the actuator's rest position."""
+
+    position: ca.SX
+    energy: ca.SX
+    deflections: dict[str, ca.SX]
+    rest_position: ca.SX
+
+
+class DriveTrain(Protocol):
+    """An actuator and a transmission, as the flap-pitch model needs them."""
+
+    label: str
+
+    def rest_angle(self, P: dict) -> ca.SX:
+        """The flap angle at which actuator and transmission are unstrained."""
+        ...
+
+    def blocking_force(self, P: dict, D: dict, voltage: ca.SX, d31_model: D31Model) -> ca.SX:
+        """The actuator's blocking force at a voltage."""
+        ...
+
+    def state(self, P: dict, D: dict, phi: ca.SX, kinematics: Kinematics) -> TrainState:
+        ...
+
+
+def viscous_damping(P: dict, coordinate: str, air_model: AirModel | None) -> ca.SX:
+    """Linear viscous damping of a coordinate ('flap' or 'pitch'): the tuned air value
+    for the `tuned_damping` air model, the vacuum value otherwise (see AirModel)."""
+    key = "tuned_air" if air_model == "tuned_damping" else "vacuum"
+    name = f"damping.{coordinate}.{key}"
+    if name not in P:
+        raise ModelError(f"{name}: required by air_model 'tuned_damping' (the linear air "
+                         "model's tuned damping)")
+    return P[name]
+
+
+def bending_ratios(D: dict, deflections: dict[str, ca.SX]) -> dict[str, ca.SX]:
+    """Each hinge's bending over its allowed angle (3.1), `<name>_bending_ratio`; within
+    yield while |ratio| <= 1. `deflections` maps 'flexure_<H>_angle' or
+    'pitch_hinge_angle' to the hinge's deflection from its unstrained state."""
+    allowed = {f"flexure_{h}_angle": f"flexure.{h}.max_angle" for h in "OAB"}
+    allowed["pitch_hinge_angle"] = "wing.hinge_max_angle"
+    return {f"{name.removesuffix('_angle')}_bending_ratio": angle / D[allowed[name]]
+            for name, angle in deflections.items()}
+
+def build_flap_pitch(
+    device: Device, environment: Environment, kinematics: Kinematics, d31_model: D31Model,
+    air_model: AirModel | None, train: DriveTrain,
+) -> Model:
+    """The flap-pitch model of a device with a drive train."""
+    cfg = device.config
+    params = symbolic_parameters(device)
+    P, D = params.P, params.D
+    q = ca.SX.sym("q", 2)
+    qd = ca.SX.sym("qd", 2)
+    V = ca.SX.sym("V")
+    phi, psi = q[0], q[1]
+    phid, psid = qd[0], qd[1]
+    phi0 = train.rest_angle(P)
+    drive_train = train.state(P, D, phi, kinematics)
+    x_of_phi, deflections = drive_train.position, drive_train.deflections
+    dx_dphi = ca.jacobian(x_of_phi, phi)
+    potential = drive_train.energy + 0.5 * D["wing.hinge_stiffness"] * psi**2
+
+    in_air = environment == "air"
+    J_phi = D["wing.inertia_yy"] + P.get("wing.spar.inertia_yy", 0.0)
+    J_phipsi = D["wing.inertia_xy"]
+    J_psi = D["wing.inertia_xx"]
+    if in_air:
+        J_phi = J_phi + D["wing.added_inertia_yy"] + P.get("wing.spar.added_inertia_yy", 0.0)
+        J_phipsi = J_phipsi + D["wing.added_inertia_xy"]
+        J_psi = J_psi + D["wing.added_inertia_xx"]
+    kinetic = 0.5 * (J_phi * phid**2 + 2 * J_phipsi * phid * psid + J_psi * psid**2)
+    kinetic = kinetic + 0.5 * D["actuator.equivalent_mass"] * (dx_dphi * phid) ** 2
+
+    blocking_force = train.blocking_force(P, D, V, d31_model)
+    drive_torque = blocking_force * dx_dphi
+    Q_phi = drive_torque - viscous_damping(P, "flap", air_model) * phid
+    Q_psi = -viscous_damping(P, "pitch", air_model) * psid
+    normal = lift = ca.SX(0)
+    if air_model == "quasi_steady":
+        normal, moment_psi, cp_y = _aerodynamic_loads(device, P, D, phid, psi, psid)
+        Q_phi = Q_phi - normal * D["wing.center_of_pressure_x"] * ca.cos(psi) * ca.cos(phi)
+        Q_psi = Q_psi - normal * cp_y + moment_psi
+        lift = aero.lift_force(normal, psi)
+    outputs = {
+        "phi": phi,
+        "psi": psi,
+        "x": x_of_phi,
+        **deflections,
+        "pitch_hinge_angle": psi,
+        **bending_ratios(D, {**deflections, "pitch_hinge_angle": psi}),
+        "normal_force": normal,
+        "lift": lift,
+        "input_power": drive_torque * phid,
+        # force of the actuator tip on the transmission, positive along x (negative: the
+        # coupler is in compression)
+        "actuator_force": blocking_force
+        - D["actuator.stiffness"] * (x_of_phi - drive_train.rest_position),
+    }
+    return lagrangian_model(
+        name=f"{cfg.name} flap-pitch, {train.label} ({environment}{_air_label(air_model)}, "
+             f"{kinematics} kinematics)",
+        coordinates=("phi", "psi"),
+        coordinate_scales=(math.radians(10.0), math.radians(10.0)),
+        q=q, qd=qd, voltage=V, parameters=params,
+        kinetic=kinetic, potential=potential, generalized_force=ca.vertcat(Q_phi, Q_psi),
+        outputs=outputs, reference=ca.vertcat(phi0, 0.0),
+    )
+
+
+def _air_label(air_model: AirModel | None) -> str:
+    return {None: "", "quasi_steady": ": quasi-steady aerodynamics, vacuum damping",
+            "tuned_damping": ": tuned air damping, no aerodynamic forces"}[air_model]
+
+
+def _aerodynamic_loads(device: Device, P: dict, D: dict, phid, psi, psid):
+    """Normal force (4.27), rotational damping moment (4.33) and chordwise centre of
+    pressure (4.25-4.26) of the quasi-steady model."""
+    cfg = device.config
+    alpha = aero.geometric_angle_of_attack(psi)
+    if cfg.aerodynamics.normal_force_model == "sine":
+        coefficient = aero.normal_force_coefficient_sine(
+            alpha, P["aerodynamics.normal_force_coefficient"])
+    else:
+        coefficient = aero.normal_force_coefficient(alpha)
+    span, chord = D["wing.span"], D["wing.mean_chord"]
+    rho = P["environment.air_density"]
+    normal = aero.normal_force(phid, coefficient, rho, chord, span, D["wing.flap_second_moment"])
+    moment = aero.rotational_damping_moment(
+        psid, P["aerodynamics.rotational_damping_coefficient"], rho, chord, span,
+        D["wing.rotational_damping_arm"],
+    )
+    cp_y = wing_geometry.center_of_pressure_from_moments(
+        chord, D["wing.chordwise_cp_offset"], D["wing.chordwise_cp_spread"], alpha)
+    return normal, moment, cp_y
