@@ -5,7 +5,7 @@ import math
 import pytest
 
 from flapopt.components import slider_rocker as sr
-from flapopt.devices.lionfly.derived import planform_of
+from flapopt.devices.shared_derived import planform_of
 
 rel = pytest.approx
 

@@ -7,10 +7,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-import numpy as np
-
-from flapopt.components import bimorph, flexure, slider_rocker, wing
-from flapopt.devices.lionfly.schema import GivenAddedInertia, GivenWingMass, LionFlyConfig
+from flapopt.components import bimorph, slider_rocker
+from flapopt.devices.lionfly.schema import LionFlyConfig
+from flapopt.devices.shared_derived import (
+    flexure_quantities,
+    material_property,
+    wing_quantities,
+)
 from flapopt.mathops import Scalar
 
 #: SI unit and display unit of each derived quantity
@@ -60,48 +63,6 @@ for _hinge in "OAB":
 
 
 
-def planform_of(cfg: LionFlyConfig) -> wing.Planform | None:
-    """The wing planform of a config (numeric data, not a design parameter)."""
-    spec = cfg.wing.planform
-    if spec is None:
-        return None
-    if spec.kind == "rectangle":
-        return wing.rectangular_planform()
-    planform, _, _ = wing.planform_from_table(
-        np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge)
-    )
-    return planform
-
-
-def _span_and_chord(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> tuple[Scalar, Scalar]:
-    spec = cfg.wing.planform
-    if spec.kind == "rectangle":
-        return p["wing.planform.span"], p["wing.planform.mean_chord"]
-    _, span, mean_chord = wing.planform_from_table(
-        np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge)
-    )
-    return span, mean_chord
-
-
-def _material(p: Mapping[str, Scalar], name: str, prop: str) -> Scalar:
-    return p[f"materials.{name}.{prop}"]
-
-
-def _flexure_quantities(
-    p: Mapping[str, Scalar], prefix: str, material: str, gamma: Scalar, k_theta: Scalar
-) -> dict[str, Scalar]:
-    E = _material(p, material, "youngs_modulus")
-    L, t, w = (p[f"{prefix}.{k}"] for k in ("length", "thickness", "width"))
-    out = {
-        "stiffness": flexure.flexure_stiffness(w, t, L, E, gamma, k_theta),
-        "buckling_load": flexure.critical_buckling_load(w, t, L, E),
-    }
-    yield_key = f"materials.{material}.yield_strength"
-    if yield_key in p:
-        out["max_angle"] = flexure.max_bending_angle(L, t, E, p[yield_key])
-    return out
-
-
 def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Scalar]:
     """Derived quantities of a LionFly device from its parameters."""
     out: dict[str, Scalar] = {}
@@ -110,14 +71,14 @@ def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Sca
 
     for hinge in "OAB":
         material = getattr(cfg.flexures, hinge).material
-        for key, value in _flexure_quantities(
+        for key, value in flexure_quantities(
             p, f"flexures.{hinge}", material, gamma, k_theta
         ).items():
             out[f"flexure.{hinge}.{key}"] = value
 
     act = cfg.actuator
-    E_p = _material(p, act.piezo_material, "youngs_modulus")
-    E_m = _material(p, act.shim_material, "youngs_modulus")
+    E_p = material_property(p, act.piezo_material, "youngs_modulus")
+    E_m = material_property(p, act.shim_material, "youngs_modulus")
     t_p, t_m = p["actuator.piezo_thickness"], p["actuator.shim_thickness"]
     L_act = p["actuator.free_length"]
     EI = bimorph.effective_bending_stiffness(p["actuator.width"], t_p, t_m, E_p, E_m)
@@ -155,7 +116,7 @@ def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Sca
         out["transmission.x_eq"] = x_eq
         out["transmission.amplification"] = slider_rocker.amplification(phi0, x_eq, r1_0, r2, r4)
 
-    out.update(_wing_quantities(cfg, p, gamma, k_theta))
+    out.update(wing_quantities(cfg, p, gamma, k_theta))
 
     masses = {
         "mass.actuator": p["actuator.mass"],
@@ -167,65 +128,4 @@ def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Sca
     out.update(masses)
     out["mass.total"] = sum(masses.values())
     out["weight"] = out["mass.total"] * p["environment.gravity"]
-    return out
-
-
-def _wing_quantities(
-    cfg: LionFlyConfig, p: Mapping[str, Scalar], gamma: Scalar, k_theta: Scalar
-) -> dict[str, Scalar]:
-    spec = cfg.wing
-    out: dict[str, Scalar] = {}
-    planform = planform_of(cfg)
-    x_r, y_r = p["wing.root_offset_x"], p["wing.root_offset_y"]
-    if planform is not None:
-        span, mean_chord = _span_and_chord(cfg, p)
-        out["wing.span"] = span
-        out["wing.mean_chord"] = mean_chord
-        out["wing.area"] = span * mean_chord
-        out["wing.flap_second_moment"] = wing.flap_second_moment(planform, x_r, span)
-        out["wing.center_of_pressure_x"] = wing.spanwise_center_of_pressure(planform, span, x_r)
-        out["wing.rotational_damping_arm"] = wing.rotational_damping_arm(planform, mean_chord, y_r)
-        out["wing.chordwise_cp_offset"], out["wing.chordwise_cp_spread"] = (
-            wing.chordwise_pressure_moments(planform, span, mean_chord, x_r, y_r))
-
-    mp = spec.mass_properties
-    if isinstance(mp, GivenWingMass):
-        out["wing.mass"] = p["wing.mass_properties.mass"]
-        out["wing.inertia_yy"] = p["wing.mass_properties.inertia_yy"]
-        out["wing.inertia_xy"] = p["wing.mass_properties.inertia_xy"]
-        if mp.inertia_xx is not None:
-            out["wing.inertia_xx"] = p["wing.mass_properties.inertia_xx"]
-    else:
-        sigma = wing.areal_density(
-            p["wing.mass_properties.membrane_thickness"],
-            _material(p, mp.membrane_material, "density"),
-            p["wing.mass_properties.vein_thickness"],
-            _material(p, mp.vein_material, "density"),
-            p["wing.mass_properties.vein_area_fraction"],
-        )
-        m, j_yy, j_xy, j_xx = wing.wing_mass_properties(
-            planform, out["wing.span"], out["wing.mean_chord"], x_r, y_r, sigma
-        )
-        out.update({"wing.mass": m, "wing.inertia_yy": j_yy, "wing.inertia_xy": j_xy,
-                    "wing.inertia_xx": j_xx})
-
-    if isinstance(spec.added_inertia, GivenAddedInertia):
-        out["wing.added_inertia_yy"] = p["wing.added_inertia.inertia_yy"]
-        out["wing.added_inertia_xy"] = p["wing.added_inertia.inertia_xy"]
-        if spec.added_inertia.inertia_xx is not None:
-            out["wing.added_inertia_xx"] = p["wing.added_inertia.inertia_xx"]
-    else:
-        j_yy, j_xy, j_xx = wing.added_inertias(
-            planform, out["wing.span"], out["wing.mean_chord"], x_r, y_r,
-            p["environment.air_density"],
-        )
-        out.update({"wing.added_inertia_yy": j_yy, "wing.added_inertia_xy": j_xy,
-                    "wing.added_inertia_xx": j_xx})
-
-    if spec.pitch_hinge is not None:
-        hinge = _flexure_quantities(p, "wing.pitch_hinge", spec.pitch_hinge.material, gamma,
-                                    k_theta)
-        out["wing.hinge_stiffness"] = hinge["stiffness"]
-        if "max_angle" in hinge:
-            out["wing.hinge_max_angle"] = hinge["max_angle"]
     return out

@@ -1,0 +1,118 @@
+"""Derived quantities of the parts that device families share (floats or CasADi
+symbols): a flexure hinge's stiffness (4.7), allowed angle (3.1) and buckling load
+(3.2); the wing's planform integrals, masses, inertias and added inertias (4.24-4.40) and
+its pitch hinge."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from flapopt.components import flexure, wing
+from flapopt.devices.shared_schema import GivenAddedInertia, GivenWingMass
+from flapopt.mathops import Scalar
+
+
+def planform_of(cfg: Any) -> wing.Planform | None:
+    """The wing planform of a config (numeric data, not a design parameter)."""
+    spec = cfg.wing.planform
+    if spec is None:
+        return None
+    if spec.kind == "rectangle":
+        return wing.rectangular_planform()
+    planform, _, _ = wing.planform_from_table(
+        np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge)
+    )
+    return planform
+
+
+def span_and_chord(cfg: Any, p: Mapping[str, Scalar]) -> tuple[Scalar, Scalar]:
+    spec = cfg.wing.planform
+    if spec.kind == "rectangle":
+        return p["wing.planform.span"], p["wing.planform.mean_chord"]
+    _, span, mean_chord = wing.planform_from_table(
+        np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge)
+    )
+    return span, mean_chord
+
+
+def material_property(p: Mapping[str, Scalar], name: str, prop: str) -> Scalar:
+    return p[f"materials.{name}.{prop}"]
+
+
+def flexure_quantities(
+    p: Mapping[str, Scalar], prefix: str, material: str, gamma: Scalar, k_theta: Scalar
+) -> dict[str, Scalar]:
+    E = material_property(p, material, "youngs_modulus")
+    L, t, w = (p[f"{prefix}.{k}"] for k in ("length", "thickness", "width"))
+    out = {
+        "stiffness": flexure.flexure_stiffness(w, t, L, E, gamma, k_theta),
+        "buckling_load": flexure.critical_buckling_load(w, t, L, E),
+    }
+    yield_key = f"materials.{material}.yield_strength"
+    if yield_key in p:
+        out["max_angle"] = flexure.max_bending_angle(L, t, E, p[yield_key])
+    return out
+
+
+def wing_quantities(
+    cfg: Any, p: Mapping[str, Scalar], gamma: Scalar, k_theta: Scalar
+) -> dict[str, Scalar]:
+    spec = cfg.wing
+    out: dict[str, Scalar] = {}
+    planform = planform_of(cfg)
+    x_r, y_r = p["wing.root_offset_x"], p["wing.root_offset_y"]
+    if planform is not None:
+        span, mean_chord = span_and_chord(cfg, p)
+        out["wing.span"] = span
+        out["wing.mean_chord"] = mean_chord
+        out["wing.area"] = span * mean_chord
+        out["wing.flap_second_moment"] = wing.flap_second_moment(planform, x_r, span)
+        out["wing.center_of_pressure_x"] = wing.spanwise_center_of_pressure(planform, span, x_r)
+        out["wing.rotational_damping_arm"] = wing.rotational_damping_arm(planform, mean_chord, y_r)
+        out["wing.chordwise_cp_offset"], out["wing.chordwise_cp_spread"] = (
+            wing.chordwise_pressure_moments(planform, span, mean_chord, x_r, y_r))
+
+    mp = spec.mass_properties
+    if isinstance(mp, GivenWingMass):
+        out["wing.mass"] = p["wing.mass_properties.mass"]
+        out["wing.inertia_yy"] = p["wing.mass_properties.inertia_yy"]
+        out["wing.inertia_xy"] = p["wing.mass_properties.inertia_xy"]
+        if mp.inertia_xx is not None:
+            out["wing.inertia_xx"] = p["wing.mass_properties.inertia_xx"]
+    else:
+        sigma = wing.areal_density(
+            p["wing.mass_properties.membrane_thickness"],
+            material_property(p, mp.membrane_material, "density"),
+            p["wing.mass_properties.vein_thickness"],
+            material_property(p, mp.vein_material, "density"),
+            p["wing.mass_properties.vein_area_fraction"],
+        )
+        m, j_yy, j_xy, j_xx = wing.wing_mass_properties(
+            planform, out["wing.span"], out["wing.mean_chord"], x_r, y_r, sigma
+        )
+        out.update({"wing.mass": m, "wing.inertia_yy": j_yy, "wing.inertia_xy": j_xy,
+                    "wing.inertia_xx": j_xx})
+
+    if isinstance(spec.added_inertia, GivenAddedInertia):
+        out["wing.added_inertia_yy"] = p["wing.added_inertia.inertia_yy"]
+        out["wing.added_inertia_xy"] = p["wing.added_inertia.inertia_xy"]
+        if spec.added_inertia.inertia_xx is not None:
+            out["wing.added_inertia_xx"] = p["wing.added_inertia.inertia_xx"]
+    else:
+        j_yy, j_xy, j_xx = wing.added_inertias(
+            planform, out["wing.span"], out["wing.mean_chord"], x_r, y_r,
+            p["environment.air_density"],
+        )
+        out.update({"wing.added_inertia_yy": j_yy, "wing.added_inertia_xy": j_xy,
+                    "wing.added_inertia_xx": j_xx})
+
+    if spec.pitch_hinge is not None:
+        hinge = flexure_quantities(p, "wing.pitch_hinge", spec.pitch_hinge.material, gamma,
+                                    k_theta)
+        out["wing.hinge_stiffness"] = hinge["stiffness"]
+        if "max_angle" in hinge:
+            out["wing.hinge_max_angle"] = hinge["max_angle"]
+    return out

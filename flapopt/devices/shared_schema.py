@@ -1,0 +1,161 @@
+"""Config schema of the parts that device families share: flexure hinges and their
+pseudo-rigid-body model, the wing (planform, mass properties, added inertia, spar, pitch
+hinge), the quasi-steady aerodynamic coefficients, and the viscous damping of the flap
+and pitch coordinates."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import Field, model_validator
+
+from flapopt.schema import (
+    Fraction,
+    Inertia,
+    Length,
+    Mass,
+    MassOrZero,
+    Offset,
+    PositiveNumber,
+    ProductOfInertia,
+    RotaryDamping,
+    StrictModel,
+)
+
+
+class FlexureModel(StrictModel):
+    """Pseudo-rigid-body constants (Tables 3.4.2, 4.3.1)."""
+
+    characteristic_radius_factor: Fraction = 0.8517
+    stiffness_coefficient: PositiveNumber = 2.6762
+
+
+class Flexure(StrictModel):
+    """A flexure hinge: length L_f (bending direction), thickness t_f, width w_f."""
+
+    length: Length
+    thickness: Length
+    width: Length
+    material: str = "SUEX"
+
+
+class TablePlanform(StrictModel):
+    """Chord c(r) and leading-edge offset y_LE(r) at stations r from the wing root O'."""
+
+    kind: Literal["table"]
+    radius: list[Offset]
+    chord: list[Length]
+    leading_edge: list[Offset]
+
+    @model_validator(mode="after")
+    def _consistent(self) -> TablePlanform:
+        n = len(self.radius)
+        if n < 2 or len(self.chord) != n or len(self.leading_edge) != n:
+            raise ValueError("radius, chord and leading_edge need the same length (>= 2)")
+        steps = zip(self.radius, self.radius[1:], strict=False)
+        if self.radius[0] != 0.0 or any(b <= a for a, b in steps):
+            raise ValueError("radius must start at 0 and increase")
+        return self
+
+
+class RectangularPlanform(StrictModel):
+    """Rectangle of span R and mean chord c_bar (Sec. 5.1.2)."""
+
+    kind: Literal["rectangle"]
+    span: Length
+    mean_chord: Length
+
+
+class GivenWingMass(StrictModel):
+    """Mass and inertias of the wing as measured or from CAD (Table 4.3.4)."""
+
+    kind: Literal["given"]
+    mass: Mass
+    inertia_yy: Inertia
+    inertia_xy: ProductOfInertia = 0.0
+    inertia_xx: Inertia | None = None
+
+
+class LayeredWingMass(StrictModel):
+    """Wing mass from a membrane and veins of given thickness over the planform."""
+
+    kind: Literal["layers"]
+    membrane_thickness: Length
+    vein_thickness: Length
+    vein_area_fraction: Fraction
+    membrane_material: str = "SUEX"
+    vein_material: str = "SUEX"
+
+
+class GivenAddedInertia(StrictModel):
+    """Added (apparent-mass) inertias as tabulated (Table 3.4.2 / 4.3.4)."""
+
+    inertia_yy: Inertia
+    inertia_xy: ProductOfInertia = 0.0
+    inertia_xx: Inertia | None = None
+
+
+class Spar(StrictModel):
+    """The wing spar: mass, inertia about the flap axis and its added inertia."""
+
+    mass: MassOrZero = 0.0
+    inertia_yy: Inertia
+    added_inertia_yy: Inertia | None = None
+
+
+class Wing(StrictModel):
+    """Wing, its spar and its pitch hinge (Fig. 4.2.2)."""
+
+    planform: TablePlanform | RectangularPlanform | None = Field(None, discriminator="kind")
+    root_offset_x: Offset = 0.0
+    root_offset_y: Offset = 0.0
+    mass_properties: GivenWingMass | LayeredWingMass = Field(discriminator="kind")
+    added_inertia: GivenAddedInertia | Literal["computed"] = "computed"
+    pitch_hinge: Flexure | None = None
+    spar: Spar | None = None
+
+    @model_validator(mode="after")
+    def _planform_needed(self) -> Wing:
+        if self.planform is None and self.added_inertia == "computed":
+            raise ValueError("added_inertia: 'computed' needs a planform")
+        if self.planform is None and isinstance(self.mass_properties, LayeredWingMass):
+            raise ValueError("mass_properties of kind 'layers' needs a planform")
+        return self
+
+
+class Aerodynamics(StrictModel):
+    """Quasi-steady coefficients (Table 4.3.1)."""
+
+    normal_force_model: Literal["sine", "full"] = "sine"
+    normal_force_coefficient: PositiveNumber = 3.4
+    rotational_damping_coefficient: PositiveNumber = 5.0
+
+
+class EnvironmentDamping(StrictModel):
+    """Linear viscous damping of one coordinate, for its two uses (models.common.AirModel):
+
+    - `vacuum`: the damping measured in vacuum (structural). It is the damping of every
+      analysis in vacuum and of every analysis in air with the quasi-steady aerodynamic
+      forces, which supply the aerodynamic damping themselves (Sec. 4.3.1, (B.6));
+    - `tuned_air`: the damping tuned to the measured air frequency response of the
+      linear model (Table 4.3.4's 'air' column; c_O,f + c_O,air of (3.4)). It contains a
+      linearised aerodynamic damping, so it is used only with the aerodynamic forces off
+      (air_model: tuned_damping), never added to them.
+    """
+
+    vacuum: RotaryDamping
+    tuned_air: RotaryDamping | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed_air(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "air" in data:
+            raise ValueError("'air' is now 'tuned_air': the damping tuned for the linear air "
+                             "model, used only without the aerodynamic forces (the "
+                             "quasi-steady model in air takes the vacuum damping)")
+        return data
+
+
+class Damping(StrictModel):
+    flap: EnvironmentDamping
+    pitch: EnvironmentDamping | None = None
