@@ -46,7 +46,9 @@ class Settings(StrictModel):
     """The linear responses are per volt; `amplitude` records the drive of the experiment
     being compared with (it matters for the nonlinear studies, not for these). `periodic`
     adds nonlinear steady states over frequency (the settings of a `periodic` study) to
-    the same study, e.g. the thrust of a clapping wing against frequency."""
+    the same study, e.g. the thrust of a clapping wing against frequency. `locked` holds
+    coordinates at their equilibrium in the linear analysis (e.g. `[psi]`: the flap mode
+    of a flap-pitch device with its pitch locked)."""
 
     environments: list[Literal["air", "vacuum"]] = ["air", "vacuum"]
     frequency: FrequencyRange
@@ -54,6 +56,7 @@ class Settings(StrictModel):
     dc_voltage: VoltageAny = 0.0
     kinematics: Kinematics = "exact"
     air_model: AirModel = "tuned_damping"
+    locked: list[str] = []
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
     periodic: periodic_kind.Settings | None = None
     reference: Reference = Reference()
@@ -63,9 +66,14 @@ def check(study) -> None:
     s = study.settings
     for env in s.environments:
         try:
-            build_model(study.device, env, s.kinematics, air_model=s.air_model)
+            model = build_model(study.device, env, s.kinematics, air_model=s.air_model)
         except ModelError as err:
             raise ConfigError(f"{study.path}: settings: {err}") from None
+        for name in s.locked:
+            if name not in model.coordinates or name == "phi":
+                raise ConfigError(f"{study.path}: settings.locked: {name!r} is not a "
+                                  f"coordinate that can be locked; expected one of "
+                                  f"{[c for c in model.coordinates if c != 'phi']}")
     check_rated_voltage(abs(s.dc_voltage) + abs(s.amplitude), study.device,
                         f"{study.path}: settings.dc_voltage + amplitude")
     if study.settings.periodic is not None:
@@ -93,14 +101,16 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     if not point.converged:
         raise SolverError(f"static equilibrium at {s.dc_voltage} V failed: {point.status}")
     frequencies = np.linspace(s.frequency.start, s.frequency.stop, s.frequency.points)
-    return Linearizer(model).at(point.q, s.dc_voltage, p), frequencies
+    system = Linearizer(model).at(point.q, s.dc_voltage, p)
+    return system.with_locked([model.coordinates.index(c) for c in s.locked]), frequencies
 
 
 def run(study, destination: Path) -> dict:
     s = study.settings
     summary: dict = {"study": study.name, "device": study.device.config.name,
                      "problem": "freqresp", "amplitude_V": s.amplitude,
-                     "dc_voltage_V": s.dc_voltage, "kinematics": s.kinematics}
+                     "dc_voltage_V": s.dc_voltage, "kinematics": s.kinematics,
+                     "locked": s.locked}
     responses: dict[str, dict[str, np.ndarray]] = {}
     frequencies = None
     for env in s.environments:
@@ -108,7 +118,7 @@ def run(study, destination: Path) -> dict:
         modes, shapes = system.natural_frequencies()
         coordinates = build_model(study.device, env, s.kinematics,
                                   air_model=s.air_model).coordinates
-        names = sorted(coordinates, key=lambda n: n != "phi")
+        names = sorted((c for c in coordinates if c not in s.locked), key=lambda n: n != "phi")
         responses[env] = {n: system.output_response(frequencies, n) for n in names}
         entry = {
             **air_model_record(env, s.air_model),

@@ -192,12 +192,17 @@ def start_window(settings: Settings, variables: list[DesignVariable]) -> Frequen
 
 
 def limits_of(settings: Settings, device: Device, variables: list[DesignVariable]) -> Limits:
-    """The NLP limits of the settings. The voltage rating becomes a constraint only when
+    """The NLP limits of the settings. Buckling is on by default for devices that provide
+    it, and a study that asks for it on one that does not is refused. The voltage rating
+    becomes a constraint only when
     the bounds of the drive voltages allow |V_DC| + V_AC above it (otherwise the bounds,
     or the fixed drive checked at load, already keep it, and a duplicate constraint would
     share the multiplier of the bound)."""
     lim = settings.limits
     buckling = lim.buckling
+    if "buckling" not in lim.model_fields_set and not any(
+            c.limit == "buckling_safety_factor" for c in device.kind.constraints):
+        buckling = None      # the default applies only to devices with coupler hinges
     bounds = {v.name: (v.lower, v.upper) for v in variables}
     dc_lo, dc_hi = bounds.get("drive.dc", (settings.drive.dc, settings.drive.dc))
     ac_hi = bounds.get("drive.ac", (settings.drive.ac, settings.drive.ac))[1]

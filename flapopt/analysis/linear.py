@@ -9,7 +9,8 @@ the implementation.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
@@ -30,6 +31,15 @@ class LinearSystem:
     voltage: float
     output_names: tuple[str, ...]
     output_jacobian: np.ndarray
+
+    def with_locked(self, indices: Sequence[int]) -> LinearSystem:
+        """The system with the coordinates at `indices` held at their equilibrium (their
+        rows and columns removed), e.g. the pitch of a flap-pitch device locked."""
+        free = [i for i in range(self.M.shape[0]) if i not in set(indices)]
+        block = np.ix_(free, free)
+        return replace(self, M=self.M[block], C=self.C[block], K=self.K[block],
+                       B=self.B[free], q_eq=self.q_eq[free],
+                       output_jacobian=self.output_jacobian[:, free])
 
     def state_space(self) -> tuple[np.ndarray, np.ndarray]:
         """(A, B) of x' = A x + B V with x = [dq, dq']."""

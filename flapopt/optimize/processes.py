@@ -15,6 +15,10 @@ other limits are choices, written here:
   - flexure and pitch hinges 7.5-75 um: the 20 um SUEX minimum comes from membrane
     perforation over large thin areas (Sec. 5.1.1), which this process removes; 7.5 um is
     the thinnest hinge the redesign specifies.
+
+`pc_mems` is the laser-cut laminate of RoboBee-class devices (not in the dissertation):
+the flexure hinges are polyimide films, here 7.5-25 um (the thinnest common polyimide
+film to the thickest used for such hinges; an assumption, for the RoboBee-class device).
 """
 
 from __future__ import annotations
@@ -56,6 +60,10 @@ PROCESSES: dict[str, tuple[ThicknessLimit, ...]] = {
                        "Parylene C membrane (Sec. 5.1.1)"),
         ThicknessLimit("wing.mass_properties.vein_thickness", *_SUEX_VEINS,
                        "SUEX veins (Sec. 4.4)"),
+    ),
+    "pc_mems": (
+        ThicknessLimit("wing.pitch_hinge.thickness", 7.5 * _um, 25 * _um,
+                       "polyimide film of a laser-cut laminate (assumed)"),
     ),
 }
 

@@ -1,0 +1,42 @@
+"""Config schema of the RoboBee-class family: `model: lumped_flap_pitch`, a flap-pitch
+device whose actuator and transmission are given by lumped values (a lumped actuator;
+a constant-ratio or polynomial transmission) rather than by their geometry."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from flapopt.devices.robobee.lumped_actuator import LumpedActuator
+from flapopt.devices.robobee.polynomial import PolynomialTransmission
+from flapopt.devices.robobee.ratio import RatioTransmission
+from flapopt.devices.shared_schema import Aerodynamics, Damping, FlexureModel, LayeredWingMass, Wing
+from flapopt.schema import DeviceBase, FieldError
+
+
+class LumpedFlapPitchConfig(DeviceBase):
+    """A flap-pitch device with a lumped actuator and a lumped transmission."""
+
+    model: Literal["lumped_flap_pitch"]
+    flexure_model: FlexureModel = FlexureModel()
+    actuator: LumpedActuator
+    transmission: RatioTransmission | PolynomialTransmission = Field(discriminator="kind")
+    wing: Wing
+    aerodynamics: Aerodynamics = Aerodynamics()
+    damping: Damping
+
+    @model_validator(mode="after")
+    def _parts_needed(self) -> LumpedFlapPitchConfig:
+        for name, value in (("wing.pitch_hinge", self.wing.pitch_hinge),
+                            ("wing.planform", self.wing.planform),
+                            ("damping.pitch", self.damping.pitch)):
+            if value is None:
+                raise FieldError(name, "required by model 'lumped_flap_pitch'")
+        used = {"wing.pitch_hinge.material": self.wing.pitch_hinge.material}
+        if isinstance(self.wing.mass_properties, LayeredWingMass):
+            used["wing.mass_properties.membrane_material"] = (
+                self.wing.mass_properties.membrane_material)
+            used["wing.mass_properties.vein_material"] = self.wing.mass_properties.vein_material
+        self.check_materials(used)
+        return self
