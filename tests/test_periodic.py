@@ -163,12 +163,11 @@ def test_stiff_lf07_orbit_converges_at_its_rounding_floor(lf07):
     assert PeriodIntegrator(model).closure_error(orbit) < 1e-5
 
 
-def test_a_branch_that_turns_back_out_of_the_range_is_followed_from_the_other_end(lf1203):
+def test_exact_kinematics_branch_passes_both_folds_without_jumping(lf1203):
     """LF1203 with the exact kinematics at 75 VDC / 25 VAC: the softening resonance folds
-    near 35 Hz and its upper branch runs back towards 0 Hz (the dead point softens it
-    ever more). The sweep stops that branch once it leaves the range by half its width
-    and follows a second branch from 45 Hz back, so the whole range is covered, with no
-    orbit at a frequency the range does not ask for."""
+    at 35.22 and 34.92 Hz. The corrector must not run off from the middle branch to the
+    upper one near the lower fold (it did, with steps of a 61-point grid: the branch then
+    turned back to 0 Hz): the branch passes both folds once and ends at 45 Hz."""
     model = build_model(lf1203, "air", "exact")
     p = model.parameter_vector(lf1203.parameters)
     solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
@@ -176,7 +175,5 @@ def test_a_branch_that_turns_back_out_of_the_range_is_followed_from_the_other_en
                               rest_guess(model, lf1203.parameters))
     frequencies = [o.drive.frequency for o in branch.orbits if o.converged]
     assert branch.complete, branch.stop_reason
-    assert 30.0 - 7.5 - 0.5 <= min(frequencies) < 30.0 - 7.5     # left the range, stopped
-    assert max(frequencies) <= 45.0 + 1e-9
-    assert any(abs(f - 45.0) < 1e-9 for f in frequencies)      # reached from the far end
-    assert len(branch.folds_hz) >= 2
+    assert min(frequencies) >= 30.0 and frequencies[-1] == 45.0
+    assert sorted(branch.folds_hz) == pytest.approx([34.92, 35.22], abs=0.01)

@@ -141,6 +141,11 @@ class ArclengthContinuation:
         drive = replace(current.drive, frequency=float(y[n] * self.f_ref))
         return self.solver.orbit(drive, current.p, y[:n], stats)
 
+    def _distance(self, orbit: PeriodicOrbit, point: np.ndarray) -> float:
+        """W-norm distance of an orbit's (z, f~) from a point."""
+        y = np.concatenate([orbit.z, [orbit.drive.frequency / self.f_ref]])
+        return float(np.sqrt(np.sum(self.weights * (y - point) ** 2)))
+
     def tangent(self, orbit: PeriodicOrbit, previous: np.ndarray | None) -> np.ndarray:
         """Unit tangent (W-norm) of the branch at an orbit, oriented like `previous`
         (or towards increasing frequency)."""
@@ -172,7 +177,13 @@ class ArclengthContinuation:
         current = start
         while len(branch.orbits) < max_points:
             y = np.concatenate([current.z, [current.drive.frequency / self.f_ref]])
-            orbit = self._corrector(current, y + step * t, t)
+            predicted = y + step * t
+            orbit = self._corrector(current, predicted, t)
+            if orbit.converged and self._distance(orbit, predicted) > step:
+                # the corrector ran off to another part of the branch (near a fold, where
+                # branches lie close): not the continuation of this one; a shorter step
+                orbit = replace(orbit, converged=False,
+                                status="corrector left the neighbourhood of the prediction")
             if not orbit.converged:
                 if step > min_step:
                     step /= 2
