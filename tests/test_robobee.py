@@ -22,6 +22,7 @@ from flapopt.models import build_model
 from flapopt.schema import ConfigError
 
 from .conftest import DEVICES, ROOT
+from .studies import run_study
 
 runner = CliRunner()
 ROBOBEE = DEVICES / "robobee_like.yaml"
@@ -133,39 +134,25 @@ def test_bad_polynomials_name_the_coefficient(coefficients, field):
 
 def test_show_periodic_and_optimize_run_on_the_robobee(tmp_path):
     assert runner.invoke(app, ["show", str(ROBOBEE)]).exit_code == 0
-    data = yaml.safe_load((ROOT / "configs/studies/robobee_periodic.yaml").read_text())
-    data["device"] = str(ROBOBEE)
-    data["settings"].update(drives=[{"dc": "0 V", "ac": "50 V"}], trace_frequency="120 Hz",
-                            frequency={"start": "100 Hz", "stop": "140 Hz", "points": 9})
-    path = tmp_path / "periodic.yaml"
-    path.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app, ["run", str(path), "--out", str(tmp_path / "periodic")])
+    result, summary = run_study(tmp_path, "robobee_periodic", ROBOBEE,
+                                drives=[{"dc": "0 V", "ac": "50 V"}], trace_frequency="120 Hz",
+                                frequency={"start": "100 Hz", "stop": "140 Hz", "points": 9})
     assert result.exit_code == 0, result.output
-    summary = json.loads((tmp_path / "periodic" / "summary.json").read_text())
     assert summary["complete"] and summary["failed_points"] == 0
     assert summary["peak_mean_lift_uN"] > 0
 
-    data = yaml.safe_load((ROOT / "configs/studies/robobee_optimize.yaml").read_text())
-    data["device"] = str(ROBOBEE)
-    data["settings"].update(multistart={"starts": 0},
-                            design=[{"path": "drive.frequency", "lower": "60 Hz",
-                                     "upper": "250 Hz"}],
-                            start={"start": "100 Hz", "stop": "160 Hz", "points": 13})
-    path = tmp_path / "optimize.yaml"
-    path.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app, ["run", str(path), "--out", str(tmp_path / "optimize")])
+    result, summary = run_study(tmp_path, "robobee_optimize", ROBOBEE,
+                                multistart={"starts": 0},
+                                design=[{"path": "drive.frequency", "lower": "60 Hz",
+                                         "upper": "250 Hz"}],
+                                start={"start": "100 Hz", "stop": "160 Hz", "points": 13})
     assert result.exit_code == 0, result.output
-    summary = json.loads((tmp_path / "optimize" / "summary.json").read_text())
     assert summary["verified"]
     assert "buckling_A" not in {c["constraint"] for c in summary["active_constraints"]}
 
 
 def test_a_constraint_the_robobee_cannot_provide_is_refused(tmp_path):
-    data = yaml.safe_load((ROOT / "configs/studies/robobee_optimize.yaml").read_text())
-    data["device"] = str(ROBOBEE)
-    data["settings"]["limits"]["toggle_margin"] = "5 deg"
-    path = tmp_path / "optimize.yaml"
-    path.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app, ["run", str(path), "--out", str(tmp_path / "optimize")])
-    assert result.exit_code == 2
+    limits = {"yield_safety_factor": 1.5, "toggle_margin": "5 deg"}
+    result, summary = run_study(tmp_path, "robobee_optimize", ROBOBEE, limits=limits)
+    assert result.exit_code == 2 and summary is None
     assert "toggle_margin" in result.output and "lumped_flap_pitch" in result.output
