@@ -186,8 +186,9 @@ def start_window(settings: Settings, variables: list[DesignVariable]) -> Frequen
     drive.frequency; None when the frequency is fixed."""
     for v in variables:
         if v.name == "drive.frequency":
-            return settings.start or FrequencyRange(start=f"{v.lower} Hz",
-                                                    stop=f"{v.upper} Hz", points=41)
+            # the bounds are validated SI floats already: no round trip through text
+            return settings.start or FrequencyRange.model_construct(start=v.lower,
+                                                                    stop=v.upper, points=41)
     return None
 
 

@@ -139,6 +139,10 @@ def test_show_periodic_and_optimize_run_on_the_robobee(tmp_path):
                                 frequency={"start": "100 Hz", "stop": "140 Hz", "points": 9})
     assert result.exit_code == 0, result.output
     assert summary["complete"] and summary["failed_points"] == 0
+    # at 50 VAC the flap resonance stays near the linear air mode (124.7 Hz)
+    system, _ = _linear(Device.from_config(load_device(ROBOBEE)), "air")
+    first_mode = system.natural_frequencies()[0][0]
+    assert summary["flap_resonance_hz"] == pytest.approx(first_mode, rel=0.05)
     assert summary["peak_mean_lift_uN"] > 0
 
     result, summary = run_study(tmp_path, "robobee_optimize", ROBOBEE,

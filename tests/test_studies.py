@@ -130,18 +130,48 @@ def test_simulate_study_reaches_the_collocation_steady_state(tmp_path):
     assert points[0]["phi_pp_deg"] == pytest.approx(at_37["phi_pp_deg"], rel=1e-3)
 
 
-def test_tbeam_energy_study_writes_per_beam_optima(tmp_path):
+def test_tbeam_energy_study_finds_the_dissertations_optima(tmp_path):
+    """Sec. 2.2.1: b = 245 / 490 um and t = 331 um for s = 1 / 2 mm (within 3 %); the
+    optimal section scales with the width (b / s and t / h independent of s), so the
+    centre beam's energy is exactly twice the outer beam's."""
     out = tmp_path / "tbeam"
     study = ROOT / "configs" / "studies" / "tbeam_energy.yaml"
     result = runner.invoke(app, ["run", str(study), "--out", str(out)])
     assert result.exit_code == 0, result.output
+    beams = json.loads((out / "summary.json").read_text())["beams"]
+    for beam, web in (("outer", 245.0), ("centre", 490.0)):
+        assert beams[beam]["optimal_web_thickness_um"] == pytest.approx(web, rel=0.03)
+        assert beams[beam]["optimal_flange_thickness_um"] == pytest.approx(331.0, rel=0.03)
+    assert beams["centre"]["max_energy_uJ"] == pytest.approx(
+        2 * beams["outer"]["max_energy_uJ"], rel=1e-6)
+    assert beams["centre"]["web_ratio"] == pytest.approx(beams["outer"]["web_ratio"],
+                                                         rel=1e-6)
+    rows = (out / "energy_curve.csv").read_text().splitlines()
+    assert len(rows) == 1 + 2 * 60     # header, 60 points per beam
+    assert (out / "energy_curve.png").stat().st_size > 0
+
+
+def test_a_variant_run_reports_each_what_if(tmp_path):
+    """An identity variant reproduces the device's own peak exactly; a thicker pitch
+    hinge (stiffer) changes it; both are reported beside the device's."""
+    path = _study(tmp_path, lambda d: d["settings"].update(
+        drives=[{"dc": "75 V", "ac": "75 V"}], trace_frequency=None,
+        frequency={"start": "34 Hz", "stop": "39 Hz", "points": 11},
+        mesh={"intervals": 20, "degree": 4},
+        variants={"same": {"description": "no change"},
+                  "stiffer_hinge": {"description": "30 um pitch hinge",
+                                    "device": {"wing.pitch_hinge.thickness": "30 um"}}}),
+        study=PERIODIC)
+    out = tmp_path / "variants"
+    result = runner.invoke(app, ["run", str(path), "--out", str(out)])
+    assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
-    for beam in ("outer", "centre"):
-        entry = summary["beams"][beam]
-        for key in ("optimal_web_thickness_um", "optimal_flange_thickness_um",
-                    "max_energy_uJ"):
-            assert entry[key] > 0
-    assert {"energy_curve.csv", "energy_curve.png"} <= {p.name for p in out.iterdir()}
+    same, stiffer = summary["variants"]["same"], summary["variants"]["stiffer_hinge"]
+    assert same["peak_mean_lift_uN"] == summary["peak_mean_lift_uN"]
+    assert stiffer["peak_mean_lift_uN"] != pytest.approx(summary["peak_mean_lift_uN"],
+                                                         rel=1e-3)
+    assert {"variants.csv", "variants.png"} <= {p.name for p in out.iterdir()}
+    assert "variant stiffer_hinge" in result.output
 
 
 def test_psnav_study_reports_modes_thrust_and_the_measured_values(tmp_path):

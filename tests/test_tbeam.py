@@ -1,6 +1,5 @@
 """T-beam actuator (Appendix A.1.3-A.1.4) and the energy optimum of Sec. 2.2.1."""
 
-import math
 
 import numpy as np
 import pytest
@@ -121,4 +120,3 @@ def test_elastic_energy_optimum_is_a_quarter_width_and_a_third_height():
     b, t, _ = EnergyProblem(_settings(False)).solve(1e-3)
     assert b == pytest.approx(250.0, rel=1e-5)
     assert t == pytest.approx(1000.0 / 3, rel=1e-5)
-    assert not math.isnan(b)
