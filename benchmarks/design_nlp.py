@@ -29,7 +29,6 @@ from scipy.optimize import minimize
 
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
-from flapopt.models import build_model
 from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.study import load_study
@@ -87,8 +86,8 @@ def compare(study_path: Path, start_index: int | None = None) -> None:
     study = load_study(study_path, KINDS)
     s, device = study.settings, study.device
     variables = design_variables(s, device, str(study_path))
-    model = build_model(device, s.environment, s.kinematics, s.d31_model, s.air_model)
-    p0 = model.parameter_vector(device.parameters)
+    bound = s.bound(device)
+    model, p0 = bound.model, bound.p
     drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
     clock = time.perf_counter()

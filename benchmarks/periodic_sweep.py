@@ -22,10 +22,10 @@ from scipy.integrate import solve_ivp
 from flapopt.analysis.continuation import natural_sweep
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import PeriodicOrbitSolver
-from flapopt.analysis.statics import StaticSolver, rest_guess
+from flapopt.analysis.statics import StaticSolver
 from flapopt.config import load_device
 from flapopt.device import Device
-from flapopt.models import build_model
+from flapopt.models import bind
 
 ROOT = Path(__file__).resolve().parents[1]
 FREQUENCIES = np.linspace(30.0, 45.0, 16)
@@ -66,9 +66,8 @@ def time_stepping(model, p, q_rest, frequency: float) -> tuple[float, int]:
 
 def main() -> None:
     device = Device.from_config(load_device(ROOT / "configs/devices/lf1203.yaml"))
-    model = build_model(device, "air", "linearised")
-    p = model.parameter_vector(device.parameters)
-    rest = rest_guess(model, device.parameters)
+    bound = bind(device, "air", "linearised")
+    model, p, rest = bound.model, bound.p, bound.reference
     q_rest = StaticSolver(model).solve(DC, p, rest).q
 
     start = time.perf_counter()

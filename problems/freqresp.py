@@ -22,8 +22,8 @@ from pydantic import model_validator
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
-from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.models import ModelError, build_model
+from flapopt.analysis.statics import StaticSolver
+from flapopt.models import ModelError, bind, build_model
 from flapopt.models.common import AirModel, Kinematics, air_model_record
 from flapopt.results import ResultWriter, SolverError
 from flapopt.schema import ConfigError, StrictModel
@@ -93,10 +93,10 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     """Linear system at the static equilibrium for one environment, and frequencies."""
     s = study.settings
     device = study.device
-    model = build_model(device, environment, s.kinematics, air_model=s.air_model)
-    p = model.parameter_vector(device.parameters)
+    bound = bind(device, environment, s.kinematics, air_model=s.air_model)
+    model, p = bound.model, bound.p
     solver = StaticSolver(model)
-    rest = solver.solve(0.0, p, rest_guess(model, device.parameters))
+    rest = solver.solve(0.0, p, bound.reference)
     point = solver.solve(s.dc_voltage, p, rest.q) if s.dc_voltage else rest
     if not point.converged:
         raise SolverError(f"static equilibrium at {s.dc_voltage} V failed: {point.status}")

@@ -29,7 +29,6 @@ from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.device import Device
-from flapopt.models import build_model
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
@@ -238,8 +237,8 @@ def run(study, destination: Path) -> dict:
     device = study.device
     source = str(study.path)
     variables = design_variables(s, device, source)
-    model = build_model(device, s.environment, s.kinematics, s.d31_model, s.air_model)
-    p0 = model.parameter_vector(device.parameters)
+    bound = s.bound(device)
+    model, p0 = bound.model, bound.p
     base_drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
     clock = time.perf_counter()

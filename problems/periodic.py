@@ -32,7 +32,6 @@ from flapopt.analysis.periodic import (
     PeriodicOrbitSolver,
 )
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
-from flapopt.analysis.statics import rest_guess
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import Model, build_model
@@ -220,9 +219,8 @@ class Sweep:
 def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
     """Sweep every drive of the settings over frequency for one device, printing a line
     per drive; orbits at the trace frequency are kept."""
-    model = build_model(device, s.environment, kinematics, s.d31_model, s.air_model)
-    p = model.parameter_vector(device.parameters)
-    rest = rest_guess(model, device.parameters)
+    bound = s.bound(device, kinematics)
+    model, p, rest = bound.model, bound.p, bound.reference
     mesh = s.mesh.mesh()
     print(f"  building collocation equations ({mesh.intervals} x degree {mesh.degree} "
           f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)", flush=True)

@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from flapopt.device import Device
-from flapopt.models import ModelError, build_model
+from flapopt.models import BoundModel, ModelError, bind, build_model
 from flapopt.models.common import AirModel, Kinematics
 from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
@@ -52,6 +52,12 @@ class ModelOptions(StrictModel):
     air_model: AirModel = "quasi_steady"
 
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
+
+    def bound(self, device: Device, kinematics: Kinematics | None = None) -> BoundModel:
+        """The device's model under these options (another kinematics if given), with
+        its parameter values."""
+        return bind(device, self.environment, kinematics or self.kinematics, self.d31_model,
+                    self.air_model)
 
 
 class DriveSetting(StrictModel):

@@ -27,8 +27,7 @@ from flapopt import plots
 from flapopt.analysis.orbit_report import cycle_samples, report
 from flapopt.analysis.periodic import Drive, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
-from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.models import build_model
+from flapopt.analysis.statics import StaticSolver
 from flapopt.models.common import air_model_record
 from flapopt.results import ResultWriter
 
@@ -50,11 +49,11 @@ def check(study) -> None:
 def run(study, destination: Path) -> dict:
     s = study.settings
     device = study.device
-    model = build_model(device, s.environment, s.kinematics, s.d31_model, s.air_model)
-    p = model.parameter_vector(device.parameters)
+    bound = s.bound(device)
+    model, p = bound.model, bound.p
     integrator = PeriodIntegrator(model, s.samples_per_period, s.integrator_tolerance)
     statics = StaticSolver(model)
-    rest = rest_guess(model, device.parameters)
+    rest = bound.reference
     frequencies = np.linspace(s.frequency.start, s.frequency.stop, s.frequency.points)
     points = []
     jobs = [(d, f) for d in s.drives for f in frequencies]

@@ -10,9 +10,9 @@ import numpy as np
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer
-from flapopt.analysis.statics import StaticSolver, rest_guess
+from flapopt.analysis.statics import StaticSolver
 from flapopt.device import Device
-from flapopt.models import build_model
+from flapopt.models import bind
 from flapopt.results import ResultWriter
 
 
@@ -34,10 +34,10 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
     # carry their own d31 law
     d31_models = ("linear", "quadratic") if device.kind.can("bimorph_d31") else ("linear",)
     for d31_model in d31_models:
-        model = build_model(device, "vacuum", "exact", d31_model)
+        bound = bind(device, "vacuum", "exact", d31_model)
+        model, p = bound.model, bound.p
         solver = StaticSolver(model)
-        p = model.parameter_vector(device.parameters)
-        q_rest = solver.solve(0.0, p, rest_guess(model, device.parameters)).q
+        q_rest = solver.solve(0.0, p, bound.reference).q
         points = solver.sweep(voltages, p, q_rest)
         outputs = np.array([np.asarray(model.outputs(pt.q, np.zeros(model.n), pt.voltage, p))
                             .ravel() for pt in points])

@@ -81,5 +81,5 @@ class StaticSolver:
 def rest_guess(model: Model, device_parameters: dict[str, float]) -> np.ndarray:
     """A starting point for the equilibrium at 0 V: the model's reference configuration
     (`Model.reference_coordinates`)."""
-    p = model.parameter_vector(device_parameters)
-    return np.asarray(model.reference_coordinates(p), dtype=float).ravel()
+    return np.asarray(model.reference_coordinates(model.parameter_vector(device_parameters)),
+                      dtype=float).ravel()

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from flapopt.models.common import (
     AirModel,
@@ -17,7 +20,7 @@ from flapopt.models.lagrangian import Model
 if TYPE_CHECKING:
     from flapopt.device import Device
 
-__all__ = ["Model", "ModelError", "build_model"]
+__all__ = ["BoundModel", "Model", "ModelError", "bind", "build_model"]
 
 _MODELS: dict[tuple, Model] = {}
 
@@ -42,3 +45,27 @@ def build_model(
         _MODELS[key] = device.kind.build_model(device, environment, kinematics,
                                                d31_model, applied)
     return _MODELS[key]
+
+
+@dataclass(frozen=True)
+class BoundModel:
+    """A model with one device's parameter values bound: the model, its parameter vector
+    p, and its reference configuration q_ref(p), where the search for the equilibrium at
+    0 V starts."""
+
+    model: Model
+    p: np.ndarray
+    reference: np.ndarray
+
+
+def bind(
+    device: Device,
+    environment: Environment = "air",
+    kinematics: Kinematics = "exact",
+    d31_model: D31Model = "linear",
+    air_model: AirModel = "quasi_steady",
+) -> BoundModel:
+    """The device's model (`build_model`) with its parameter values."""
+    model = build_model(device, environment, kinematics, d31_model, air_model)
+    p = model.parameter_vector(device.parameters)
+    return BoundModel(model, p, np.asarray(model.reference_coordinates(p), dtype=float).ravel())

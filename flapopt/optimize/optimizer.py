@@ -13,7 +13,6 @@ from flapopt.analysis.continuation import frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbit
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
-from flapopt.analysis.statics import rest_guess
 from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 
@@ -60,7 +59,7 @@ class DesignOptimizer:
 
     def rest_of(self, p: np.ndarray) -> np.ndarray:
         """A starting point for the static equilibrium of the model at parameters p."""
-        return rest_guess(self.model, dict(zip(self.model.parameter_names, p, strict=True)))
+        return np.asarray(self.model.reference_coordinates(p), dtype=float).ravel()
 
     # -- start ------------------------------------------------------------------------
 
