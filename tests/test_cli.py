@@ -12,8 +12,8 @@ runner = CliRunner()
 
 REQUIRED = ["actuator.stiffness", "actuator.force_gain", "transmission.r1_0", "transmission.r2",
             "transmission.r3", "transmission.x_eq", "transmission.amplification",
-            "flexure.O.stiffness", "flexure.A.stiffness", "flexure.B.stiffness",
-            "wing.hinge_stiffness", "mass.total", "weight"]
+            "flexures.O.stiffness", "flexures.A.stiffness", "flexures.B.stiffness",
+            "wing.pitch_hinge.stiffness", "mass.total", "weight"]
 
 
 def test_show_json_has_the_required_si_keys():

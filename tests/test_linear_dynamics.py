@@ -145,13 +145,13 @@ def test_lagrangian_equals_hand_written_4_16(lf1203):
 
     h = 1e-6
     dA, dB = ((u - v) / (2 * h) for u, v in zip(angles(phi0 + h), angles(phi0 - h), strict=True))
-    k_phi = (d["actuator.stiffness"] / a**2 + d["flexure.O.stiffness"]
-             + d["flexure.A.stiffness"] * dA**2 + d["flexure.B.stiffness"] * dB**2)
+    k_phi = (d["actuator.stiffness"] / a**2 + d["flexures.O.stiffness"]
+             + d["flexures.A.stiffness"] * dA**2 + d["flexures.B.stiffness"] * dB**2)
     J = np.array([[P["wing.mass_properties.inertia_yy"] + P["wing.spar.inertia_yy"]
                    + d["actuator.equivalent_mass"] / a**2, P["wing.mass_properties.inertia_xy"]],
                   [P["wing.mass_properties.inertia_xy"], P["wing.mass_properties.inertia_xx"]]])
     C = np.diag([P["damping.flap.vacuum"], P["damping.pitch.vacuum"]])
-    K = np.diag([k_phi, d["wing.hinge_stiffness"]])
+    K = np.diag([k_phi, d["wing.pitch_hinge.stiffness"]])
     B = np.array([d["actuator.force_gain"] / a, 0.0])
     rng = np.random.default_rng(1)
     for _ in range(5):

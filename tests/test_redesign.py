@@ -57,7 +57,7 @@ def test_redesign_inputs_are_those_of_sec_4_4(redesign):
     d = redesign.derived()
     assert d["wing.mass"] == pytest.approx(1.35e-6, rel=2e-3)
     # k_psi ~ w t^3 / L (4.7): LF1203's 44.05 uN m scaled to t = 7.5 um, L = 352 um
-    assert d["wing.hinge_stiffness"] == pytest.approx(
+    assert d["wing.pitch_hinge.stiffness"] == pytest.approx(
         44.05e-6 * (7.5 / 25.74) ** 3 * (1000 / 352), rel=2e-3)
     assert np.degrees(redesign.parameters["transmission.initial_flap_angle"]) == 45.0
     parts = ("actuator", "mechanism", "wing", "spar", "payload")

@@ -85,7 +85,7 @@ def test_lumped_parts_enter_the_model_as_their_closed_forms(robobee):
     on the flap, B = G / T; the mass budget of the device file."""
     system, _ = _linear(robobee, "vacuum")
     d = robobee.derived()
-    assert system.K == pytest.approx(np.diag([K_A / T**2 + K_T, d["wing.hinge_stiffness"]]),
+    assert system.K == pytest.approx(np.diag([K_A / T**2 + K_T, d["wing.pitch_hinge.stiffness"]]),
                                      rel=1e-12)
     assert system.M[0, 0] == pytest.approx(J + M_A / T**2, rel=1e-12)
     assert system.M[0, 1] == pytest.approx(d["wing.inertia_xy"], rel=1e-12)
@@ -152,7 +152,7 @@ def test_show_periodic_and_optimize_run_on_the_robobee(tmp_path):
                                 start={"start": "100 Hz", "stop": "160 Hz", "points": 13})
     assert result.exit_code == 0, result.output
     assert summary["verified"]
-    assert "buckling_A" not in {c["constraint"] for c in summary["active_constraints"]}
+    assert "flexures.A.buckling" not in {c["constraint"] for c in summary["active_constraints"]}
 
 
 def test_a_constraint_the_robobee_cannot_provide_is_refused(tmp_path):

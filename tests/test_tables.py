@@ -12,14 +12,14 @@ rel = pytest.approx
 
 def test_lf1203_flexure_stiffnesses_table_4_3_3(lf1203):
     d = lf1203.derived()
-    assert d["flexure.A.stiffness"] == rel(18.43e-6, rel=5e-3)
-    assert d["flexure.B.stiffness"] == rel(73.73e-6, rel=5e-3)
-    assert d["flexure.O.stiffness"] == rel(44.88e-6, rel=5e-3)
+    assert d["flexures.A.stiffness"] == rel(18.43e-6, rel=5e-3)
+    assert d["flexures.B.stiffness"] == rel(73.73e-6, rel=5e-3)
+    assert d["flexures.O.stiffness"] == rel(44.88e-6, rel=5e-3)
 
 
 def test_lf1203_pitch_hinge_stiffness_table_4_3_4(lf1203):
     # width chosen by (B.21) for an assumed 1 mm hinge length; k_psi = 44.05 uN m
-    assert lf1203.derived()["wing.hinge_stiffness"] == rel(44.05e-6, rel=5e-3)
+    assert lf1203.derived()["wing.pitch_hinge.stiffness"] == rel(44.05e-6, rel=5e-3)
 
 
 def test_actuator_of_table_4_3_2_from_table_3_4_1_bimorph(lf1203):

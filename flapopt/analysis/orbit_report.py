@@ -42,7 +42,7 @@ OUTPUT_UNITS: dict[str, tuple[str, float]] = {
 
 
 def output_unit(name: str) -> tuple[str, float]:
-    if name.endswith("_angle"):
+    if name.endswith(".angle"):
         return "deg", math.degrees(1.0)
     return OUTPUT_UNITS.get(name, ("1", 1.0))
 
@@ -125,8 +125,8 @@ def report(model: Model, drive: Drive, p: np.ndarray, quadrature: Samples,
         out["peak_thrust_mN"] = float(np.max(on_dense["thrust"]) * 1e3)
     out["mean_input_power_uW"] = mean["input_power"] * 1e6
     out["peak_bending_ratio"] = {
-        name.removesuffix("_bending_ratio"): float(np.max(np.abs(values)))
-        for name, values in on_dense.items() if name.endswith("_bending_ratio")}
+        name.removesuffix(".bending_ratio"): float(np.max(np.abs(values)))
+        for name, values in on_dense.items() if name.endswith(".bending_ratio")}
     return out
 
 

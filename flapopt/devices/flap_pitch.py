@@ -48,7 +48,7 @@ if TYPE_CHECKING:
 class TrainState:
     """The drive train at flap angle phi: the actuator position x(phi), the strain energy
     of actuator and transmission, the transmission hinges' deflections from their
-    unstrained state (`flexure_<H>_angle`), and the actuator's rest position."""
+    unstrained state (`flexures.<H>.angle`), and the actuator's rest position."""
 
     position: ca.SX
     energy: ca.SX
@@ -85,12 +85,12 @@ def viscous_damping(P: dict, coordinate: str, air_model: AirModel | None) -> ca.
 
 
 def bending_ratios(D: dict, deflections: dict[str, ca.SX]) -> dict[str, ca.SX]:
-    """Each hinge's bending over its allowed angle (3.1), `<name>_bending_ratio`; within
-    yield while |ratio| <= 1. `deflections` maps 'flexure_<H>_angle' or
+    """Each hinge's bending over its allowed angle (3.1), `<hinge>.bending_ratio`; within
+    yield while |ratio| <= 1. `deflections` maps 'flexures.<H>.angle' or
     'pitch_hinge_angle' to the hinge's deflection from its unstrained state."""
-    allowed = {f"flexure_{h}_angle": f"flexure.{h}.max_angle" for h in "OAB"}
-    allowed["pitch_hinge_angle"] = "wing.hinge_max_angle"
-    return {f"{name.removesuffix('_angle')}_bending_ratio": angle / D[allowed[name]]
+    allowed = {f"flexures.{h}.angle": f"flexures.{h}.max_angle" for h in "OAB"}
+    allowed["wing.pitch_hinge.angle"] = "wing.pitch_hinge.max_angle"
+    return {f"{name.removesuffix('.angle')}.bending_ratio": angle / D[allowed[name]]
             for name, angle in deflections.items()}
 
 def build_flap_pitch(
@@ -110,7 +110,7 @@ def build_flap_pitch(
     drive_train = train.state(P, D, phi, kinematics)
     x_of_phi, deflections = drive_train.position, drive_train.deflections
     dx_dphi = ca.jacobian(x_of_phi, phi)
-    potential = drive_train.energy + 0.5 * D["wing.hinge_stiffness"] * psi**2
+    potential = drive_train.energy + 0.5 * D["wing.pitch_hinge.stiffness"] * psi**2
 
     in_air = environment == "air"
     J_phi = D["wing.inertia_yy"] + P.get("wing.spar.inertia_yy", 0.0)
@@ -138,8 +138,8 @@ def build_flap_pitch(
         "psi": psi,
         "x": x_of_phi,
         **deflections,
-        "pitch_hinge_angle": psi,
-        **bending_ratios(D, {**deflections, "pitch_hinge_angle": psi}),
+        "wing.pitch_hinge.angle": psi,
+        **bending_ratios(D, {**deflections, "wing.pitch_hinge.angle": psi}),
         "normal_force": normal,
         "lift": lift,
         "input_power": drive_torque * phid,

@@ -112,7 +112,7 @@ def wing_quantities(
     if spec.pitch_hinge is not None:
         hinge = flexure_quantities(p, "wing.pitch_hinge", spec.pitch_hinge.material, gamma,
                                     k_theta)
-        out["wing.hinge_stiffness"] = hinge["stiffness"]
+        out["wing.pitch_hinge.stiffness"] = hinge["stiffness"]
         if "max_angle" in hinge:
-            out["wing.hinge_max_angle"] = hinge["max_angle"]
+            out["wing.pitch_hinge.max_angle"] = hinge["max_angle"]
     return out

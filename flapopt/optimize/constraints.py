@@ -99,12 +99,12 @@ class ConstraintProvider(Protocol):
 @dataclass(frozen=True)
 class HingeBending:
     """Every hinge's bending within its allowed angle (3.1), with the yield safety
-    factor: SF_y |theta| / theta_max <= 1 at every mesh point (`<hinge>_bending`)."""
+    factor: SF_y |theta| / theta_max <= 1 at every mesh point (`<hinge>.bending`)."""
 
     limit: str = "yield_safety_factor"
 
     def groups(self, view: OrbitView, limits: Limits) -> list[Group]:
-        ratios = [name for name in view.outputs if name.endswith("_bending_ratio")]
+        ratios = [name for name in view.outputs if name.endswith(".bending_ratio")]
         if not ratios:
             raise ConstraintError("yield_safety_factor: the model reports no hinge bending")
         return [(name.removesuffix("_ratio"), limits.yield_safety_factor * view.outputs[name].T,
@@ -114,7 +114,7 @@ class HingeBending:
 @dataclass(frozen=True)
 class CouplerBuckling:
     """Buckling (3.2) of the named hinges under the compressive actuator force, with the
-    end-condition factor: SF_b max(0, -F_act) / (k_end F_crit) <= 1 (`buckling_<H>`)."""
+    end-condition factor: SF_b max(0, -F_act) / (k_end F_crit) <= 1 (`flexures.<H>.buckling`)."""
 
     limit: str = "buckling_safety_factor"
 
@@ -123,10 +123,10 @@ class CouplerBuckling:
         force = view.output("actuator_force", "buckling")
         out = []
         for hinge in limits.buckling_hinges:
-            critical = view.derived(f"flexure.{hinge}.buckling_load", f"buckling of {hinge}")
+            critical = view.derived(f"flexures.{hinge}.buckling_load", f"buckling of {hinge}")
             compression = -force.T * limits.buckling_safety_factor
-            out.append((f"buckling_{hinge}", compression / (critical * end_factor), -np.inf,
-                        1.0))
+            out.append((f"flexures.{hinge}.buckling", compression / (critical * end_factor),
+                        -np.inf, 1.0))
         return out
 
 

@@ -12,8 +12,9 @@ exact first and second derivatives by automatic differentiation.
 Constraints (each a named group, so active ones can be reported with their multipliers):
   orbit            collocation and periodicity equations = 0 (scaled residual);
 and those the device kind provides (`optimize.constraints`), for the LionFly:
-  <hinge>_bending  SF_y |theta| / theta_max (3.1) <= 1 at every mesh point;
-  buckling_<H>     SF_b (compressive actuator force) / F_crit (3.2, times the end-condition
+  <hinge>.bending SF_y |theta| / theta_max (3.1) <= 1 at every mesh point, e.g.
+                   flexures.A.bending, wing.pitch_hinge.bending;
+  flexures.<H>.buckling  SF_b (compressive actuator force) / F_crit (3.2, times the end-condition
                    factor) <= 1 at every mesh point, for the coupler hinges;
   assembly         condition (4.1): assembly margin >= 0;
   flap_pp          phi_lo <= phi <= phi_hi, phi_hi - phi_lo <= bound;
@@ -100,7 +101,7 @@ class DesignProblem:
 
     Args:
         model: the device model (its outputs must include 'lift' unless the objective is
-            evaluated otherwise; 'phi', 'psi', '<hinge>_bending_ratio', 'actuator_force'
+            evaluated otherwise; 'phi', 'psi', '<hinge>.bending_ratio', 'actuator_force'
             and 'input_power' are used when present).
         variables: the design variables (device parameters by name, or drive settings).
         objective: what to maximise.

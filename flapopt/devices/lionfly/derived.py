@@ -46,8 +46,8 @@ DERIVED_UNITS: dict[str, tuple[str, str]] = {
     "wing.added_inertia_yy": ("kg*m^2", "mg*mm^2"),
     "wing.added_inertia_xy": ("kg*m^2", "mg*mm^2"),
     "wing.added_inertia_xx": ("kg*m^2", "mg*mm^2"),
-    "wing.hinge_stiffness": ("N*m", "uN*m"),
-    "wing.hinge_max_angle": ("rad", "deg"),
+    "wing.pitch_hinge.stiffness": ("N*m", "uN*m"),
+    "wing.pitch_hinge.max_angle": ("rad", "deg"),
     "mass.actuator": ("kg", "mg"),
     "mass.mechanism": ("kg", "mg"),
     "mass.wing": ("kg", "mg"),
@@ -57,9 +57,9 @@ DERIVED_UNITS: dict[str, tuple[str, str]] = {
     "weight": ("N", "uN"),
 }
 for _hinge in "OAB":
-    DERIVED_UNITS[f"flexure.{_hinge}.stiffness"] = ("N*m", "uN*m")
-    DERIVED_UNITS[f"flexure.{_hinge}.max_angle"] = ("rad", "deg")
-    DERIVED_UNITS[f"flexure.{_hinge}.buckling_load"] = ("N", "mN")
+    DERIVED_UNITS[f"flexures.{_hinge}.stiffness"] = ("N*m", "uN*m")
+    DERIVED_UNITS[f"flexures.{_hinge}.max_angle"] = ("rad", "deg")
+    DERIVED_UNITS[f"flexures.{_hinge}.buckling_load"] = ("N", "mN")
 
 
 
@@ -74,7 +74,7 @@ def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Sca
         for key, value in flexure_quantities(
             p, f"flexures.{hinge}", material, gamma, k_theta
         ).items():
-            out[f"flexure.{hinge}.{key}"] = value
+            out[f"flexures.{hinge}.{key}"] = value
 
     act = cfg.actuator
     E_p = material_property(p, act.piezo_material, "youngs_modulus")

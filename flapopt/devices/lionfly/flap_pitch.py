@@ -41,14 +41,14 @@ def mechanism_potential(D: dict, phi: ca.SX, phi_ref: ca.SX, x_ref: ca.SX
     theta_A, theta_B = sr.hinge_angles(phi, x, r1_0, r2, r4)
     theta_A0, theta_B0 = sr.hinge_angles(phi_ref, x_ref, r1_0, r2, r4)
     deflections = {
-        "flexure_O_angle": phi - phi_ref,
-        "flexure_A_angle": theta_A - theta_A0,
-        "flexure_B_angle": theta_B - theta_B0,
+        "flexures.O.angle": phi - phi_ref,
+        "flexures.A.angle": theta_A - theta_A0,
+        "flexures.B.angle": theta_B - theta_B0,
     }
     energy = 0.5 * (
-        D["flexure.O.stiffness"] * deflections["flexure_O_angle"] ** 2
-        + D["flexure.A.stiffness"] * deflections["flexure_A_angle"] ** 2
-        + D["flexure.B.stiffness"] * deflections["flexure_B_angle"] ** 2
+        D["flexures.O.stiffness"] * deflections["flexures.O.angle"] ** 2
+        + D["flexures.A.stiffness"] * deflections["flexures.A.angle"] ** 2
+        + D["flexures.B.stiffness"] * deflections["flexures.B.angle"] ** 2
         + D["actuator.stiffness"] * (x - x_ref) ** 2
     )
     return energy, x, deflections

@@ -64,7 +64,7 @@ def build(device: Device, environment: Environment, kinematics: Kinematics,
     coupler, _ = sr.coupler_extent(phi, x, r1_0, r2, r4)
     theta_A, theta_B = sr.hinge_angles(phi, x, r1_0, r2, r4)
 
-    k = {h: D[f"flexure.{h}.stiffness"] for h in "OAB"}
+    k = {h: D[f"flexures.{h}.stiffness"] for h in "OAB"}
     potential = 0.5 * (
         k["O"] * (phi - phi_ref) ** 2
         + k["A"] * (theta_A - theta_A_ref) ** 2
@@ -82,9 +82,9 @@ def build(device: Device, environment: Environment, kinematics: Kinematics,
         drive - P["actuator.damping"] * qd[1],
     )
     deflections = {
-        "flexure_O_angle": phi - phi_ref,
-        "flexure_A_angle": theta_A - theta_A_ref,
-        "flexure_B_angle": theta_B - theta_B_ref,
+        "flexures.O.angle": phi - phi_ref,
+        "flexures.A.angle": theta_A - theta_A_ref,
+        "flexures.B.angle": theta_B - theta_B_ref,
     }
     outputs = {
         "phi": phi,
