@@ -7,30 +7,27 @@ nothing replaced)."""
 
 from __future__ import annotations
 
-import math
+import re
 import sys
-from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
-import numpy as np
 import typer
 
 import flapopt
 from flapopt import interrupts
-from flapopt.config import load_device
+from flapopt.config import load_device, validate
 from flapopt.device import Device, quantity_units
 from flapopt.publish import Destination, OutputError, destination
-from flapopt.results import SolverError, to_json, write_failure
+from flapopt.results import SolverError, to_json, write_failure, write_result
 from flapopt.schema import ConfigError
 from flapopt.units import excerpt, ureg
 
+if TYPE_CHECKING:
+    from flapopt.study import Study
+
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="flapopt: design of piezo-driven flapping-wing robots.")
-
-#: most voltages of one `static --voltage` range
-MAX_VOLTAGE_STEPS = 10_001
-
 
 def _fail(message: str) -> None:
     typer.echo(f"error: {message}", err=True)
@@ -65,23 +62,15 @@ def _destination(path: Path) -> Destination:
         _fail(str(err))
 
 
-def parse_range(text: str, field: str) -> np.ndarray:
-    """'start:stop:step' (inclusive of stop) as an array; raises ConfigError naming field."""
+def voltage_range(text: str) -> dict[str, str]:
+    """'START:STOP:STEP' in volts as the `voltage` settings of the static kind; ConfigError
+    naming --voltage."""
     parts = text.split(":")
-    try:
-        start, stop, step = (float(v) for v in parts)
-    except ValueError:
-        raise ConfigError(f"{field}: expected START:STOP:STEP such as -150:150:5, "
-                          f"got {excerpt(text)}") from None
-    if not all(math.isfinite(v) for v in (start, stop, step)):
-        raise ConfigError(f"{field}: expected finite numbers, got {excerpt(text)}")
-    if step <= 0 or stop < start:
-        raise ConfigError(f"{field}: expected STOP >= START and STEP > 0, got {excerpt(text)}")
-    count = math.floor((stop - start) / step + 1e-9) + 1
-    if count > MAX_VOLTAGE_STEPS:
-        raise ConfigError(f"{field}: {count} values; at most {MAX_VOLTAGE_STEPS} (use a "
-                          "larger STEP)")
-    return start + step * np.arange(count)
+    if len(parts) != 3 or not all(part.strip() for part in parts):
+        raise ConfigError(f"--voltage: expected START:STOP:STEP such as -150:150:5, "
+                          f"got {excerpt(text)}")
+    return dict(zip(("start", "stop", "step"), (f"{part.strip()} V" for part in parts),
+                    strict=True))
 
 
 def _display(value: float, si_unit: str, display_unit: str) -> str:
@@ -91,14 +80,21 @@ def _display(value: float, si_unit: str, display_unit: str) -> str:
     return f"{converted:.6g} {display_unit}"
 
 
-def _execute(target: Destination, resolved: dict[str, Any],
-             work: Callable[[], dict]) -> dict:
-    """Run `work` with signals recorded; map its failures to exit codes."""
+def _execute(study: Study, out: Path | None) -> None:
+    """Check the destination, run the study's problem kind with signals recorded, publish
+    its result, print its headline; map failures to exit codes."""
+    from flapopt.problems import KINDS
+
+    kind = KINDS[study.problem]
+    target = _destination(out or Path("results") / study.name)
+    subject = f" of {study.device.config.name}" if study.device is not None else ""
+    typer.echo(f"{study.name}: {study.problem}{subject} -> {target.path}")
+    resolved = study.resolved()
     try:
         with interrupts.handling():
-            summary = work()
+            result = kind.run(study)
             interrupts.check()
-            return summary
+            write_result(target, resolved, result)
     except SolverError as err:
         failed = write_failure(target, resolved, err)
         message = str(err) if err.diagnostics is not None else f"{err}; diagnostics in {failed}"
@@ -112,6 +108,8 @@ def _execute(target: Destination, resolved: dict[str, Any],
         raise typer.Exit(130) from None
     except (OutputError, ConfigError) as err:   # the destination changed; a model or
         _fail(str(err))                        # constraint the options cannot build
+    for line in kind.headline(result.summary):
+        typer.echo(f"  {line}")
 
 
 @app.command()
@@ -143,24 +141,20 @@ def static(
     out: Annotated[Path | None, typer.Option(help="output folder")] = None,
 ) -> None:
     """Nonlinear static equilibrium over a voltage range (eqs. 3.21 / 4.9)."""
-    from flapopt.problems.settings import check_rated_voltage
-    from flapopt.problems.static import run_static
+    from flapopt.problems import static as static_kind
+    from flapopt.study import device_study
 
     device = _device(config)
     try:
-        voltages = parse_range(voltage, "--voltage")
-        check_rated_voltage(float(np.max(np.abs(voltages))), device, "--voltage")
+        settings = validate(static_kind.Settings, {"voltage": voltage_range(voltage)},
+                            "--voltage")
+        study = device_study(config, device, "static", settings,
+                             f"{device.config.name.lower()}_static")
+        static_kind.check(study)
     except ConfigError as err:
-        _fail(str(err))
-    target = _destination(out or Path("results") / f"{device.config.name.lower()}_static")
-    typer.echo(f"static equilibria of {device.config.name} at {len(voltages)} voltages "
-               f"-> {target.path}")
-    resolved = {"device": device.config.model_dump(), "voltage_V": voltages.tolist()}
-    summary = _execute(target, resolved,
-                       lambda: run_static(device, voltages, target, resolved))
-    for key, value in summary.items():
-        if isinstance(value, float):
-            typer.echo(f"  {key}: {value:.4g}")
+        _fail(re.sub(r"^--voltage: voltage[.:] ?", "--voltage: ", str(err)).replace(
+            f"{config}: settings.voltage", "--voltage"))
+    _execute(study, out)
 
 
 @app.command()
@@ -176,13 +170,7 @@ def run(
         loaded = load_study(study, KINDS)
     except ConfigError as err:
         _fail(str(err))
-    target = _destination(out or Path("results") / loaded.name)
-    subject = f" of {loaded.device.config.name}" if loaded.device is not None else ""
-    typer.echo(f"{loaded.name}: {loaded.problem}{subject} -> {target.path}")
-    kind = KINDS[loaded.problem]
-    summary = _execute(target, loaded.resolved(), lambda: kind.run(loaded, target))
-    for line in kind.headline(summary):
-        typer.echo(f"  {line}")
+    _execute(loaded, out)
 
 
 def main() -> None:  # pragma: no cover - console entry

@@ -10,6 +10,7 @@ import json
 import platform
 import shutil
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -67,6 +68,49 @@ def provenance(resolved: dict[str, Any]) -> dict[str, str]:
         "python": platform.python_version(),
         "config_sha256": config_hash(resolved),
     }
+
+
+@dataclass
+class Result:
+    """What a problem kind produces: its summary, its tables (CSV files: header and rows)
+    and figures (PNG files), by file name, and `failure` when the run could not produce
+    the result it was asked for (then everything is published as diagnostics into
+    `<destination>.failed/` and the run exits 1). Written by `write_result` only."""
+
+    summary: dict[str, Any]
+    tables: dict[str, tuple[Sequence[str], Iterable[Sequence[Any]]]] = field(
+        default_factory=dict)
+    figures: dict[str, Any] = field(default_factory=dict)
+    failure: str | None = None
+
+    def table(self, name: str, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
+        self.tables[name] = (header, rows)
+
+    def figure(self, name: str, figure: Any) -> None:
+        self.figures[name] = figure
+
+    def failed(self, message: str) -> Result:
+        """Mark the result as a failure with its reason; returns itself."""
+        self.failure = message
+        return self
+
+
+def write_result(destination: Path | publish.Destination, resolved_config: dict[str, Any],
+                 result: Result) -> Path:
+    """Publish a Result (summary.json, CSV, PNG, the resolved config, the manifest) into
+    its destination, or into `<destination>.failed/` with SolverError if it failed."""
+    from flapopt import plots
+
+    with ResultWriter(destination, resolved_config) as out:
+        out.write_summary(result.summary)
+        for name, (header, rows) in result.tables.items():
+            out.write_csv(name, header, rows)
+        for name, figure in result.figures.items():
+            out.save_figure(name, figure)
+            plots.close(figure)
+        if result.failure is not None:
+            out.fail(result.failure)
+        return out.destination
 
 
 class ResultWriter:

@@ -87,7 +87,7 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
         if not device_path.is_file():
             raise ConfigError(f"{path}: device: device file not found: {device_path}")
         device = _device(device_path, spec.device_overrides, f"{path}: device_overrides")
-    elif getattr(kind, "NEEDS_DEVICE", True):
+    elif kind.NEEDS_DEVICE:
         raise ConfigError(f"{path}: device: required by problem kind {spec.problem!r}")
     elif spec.device_overrides:
         raise ConfigError(f"{path}: device_overrides: given without a device")
@@ -98,9 +98,16 @@ def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
         raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
     study = Study(spec.name, spec.description, path, device_path, spec.device, device,
                   spec.problem, settings, spec.device_overrides)
-    if hasattr(kind, "check"):
-        kind.check(study)
+    kind.check(study)
     return study
+
+
+def device_study(device_path: Path, device: Device, problem: str, settings: BaseModel,
+                 name: str) -> Study:
+    """A study of one device file with validated settings, as a command line builds it
+    (e.g. `flapopt static`)."""
+    return Study(name, "", Path(device_path), Path(device_path).resolve(), str(device_path),
+                 device, problem, settings)
 
 
 def _device(path: Path, overrides: dict[str, Any], source: str) -> Device:

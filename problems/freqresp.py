@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -25,7 +24,7 @@ from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver
 from flapopt.models import ModelError, bind, build_model
 from flapopt.models.common import AirModel, Kinematics, air_model_record
-from flapopt.results import ResultWriter, SolverError
+from flapopt.results import Result, SolverError
 from flapopt.schema import ConfigError, StrictModel
 
 
@@ -60,6 +59,9 @@ class Settings(StrictModel):
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
     periodic: periodic_kind.Settings | None = None
     reference: Reference = Reference()
+
+
+NEEDS_DEVICE = True
 
 
 def check(study) -> None:
@@ -105,7 +107,7 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     return system.with_locked([model.coordinates.index(c) for c in s.locked]), frequencies
 
 
-def run(study, destination: Path) -> dict:
+def run(study) -> Result:
     s = study.settings
     summary: dict = {"study": study.name, "device": study.device.config.name,
                      "problem": "freqresp", "amplitude_V": s.amplitude,
@@ -136,30 +138,25 @@ def run(study, destination: Path) -> dict:
         summary[env] = entry
     swept = _steady_states(study, summary) if s.periodic is not None else None
 
-    with ResultWriter(destination, study.resolved()) as out:
-        out.write_summary(summary)
-        header, columns = ["frequency_hz"], [frequencies]
-        for env, by_name in responses.items():
-            for name, h in by_name.items():
-                unit, factor = _UNITS[name]
-                header += [f"{env}_{name}_magnitude_{unit.replace('/', '_per_')}",
-                           f"{env}_{name}_phase_deg"]
-                columns += [np.abs(h) * factor, np.degrees(np.unwrap(np.angle(h)))]
-        out.write_csv("freqresp.csv", header, np.column_stack(columns).tolist())
-        for name in next(iter(responses.values())):
-            fig = _bode(study, frequencies, responses, name)
-            out.save_figure(f"bode_{name}.png", fig)
-            plots.close(fig)
-        if swept is not None:
-            points = swept.points
-            columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
-                                         if not isinstance(v, dict | list)))
-            out.write_csv("periodic.csv", columns, [[pt.get(k) for k in columns]
-                                                    for pt in points])
-            fig = _steady_state_figure(study, points)
-            out.save_figure("periodic.png", fig)
-            plots.close(fig)
-    return summary
+    result = Result(summary)
+    header, columns = ["frequency_hz"], [frequencies]
+    for env, by_name in responses.items():
+        for name, h in by_name.items():
+            unit, factor = _UNITS[name]
+            header += [f"{env}_{name}_magnitude_{unit.replace('/', '_per_')}",
+                       f"{env}_{name}_phase_deg"]
+            columns += [np.abs(h) * factor, np.degrees(np.unwrap(np.angle(h)))]
+    result.table("freqresp.csv", header, np.column_stack(columns).tolist())
+    for name in next(iter(responses.values())):
+        result.figure(f"bode_{name}.png", _bode(study, frequencies, responses, name))
+    if swept is not None:
+        points = swept.points
+        columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                     if not isinstance(v, dict | list)))
+        result.table("periodic.csv", columns, [[pt.get(k) for k in columns]
+                                                for pt in points])
+        result.figure("periodic.png", _steady_state_figure(study, points))
+    return result
 
 
 def _nearest_modes(modes: list[float], references: list[float]) -> list[dict]:

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import difflib
 import time
-from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
@@ -28,6 +27,7 @@ from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
+from flapopt.console import say
 from flapopt.device import Device
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
@@ -35,7 +35,7 @@ from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
-from flapopt.results import ResultWriter, SolverError
+from flapopt.results import Result, SolverError
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, to_si
 
@@ -162,6 +162,9 @@ def design_variables(settings: Settings, device: Device, source: str) -> list[De
     return variables
 
 
+NEEDS_DEVICE = True
+
+
 def check(study) -> None:
     settings, device, source = study.settings, study.device, str(study.path)
     variables = design_variables(settings, device, source)
@@ -232,7 +235,7 @@ def _orbit_report(orbit: PeriodicOrbit) -> dict:
     return report(orbit.model, orbit.drive, orbit.p, *orbit_samples(orbit))
 
 
-def run(study, destination: Path) -> dict:
+def run(study) -> Result:
     s = study.settings
     device = study.device
     source = str(study.path)
@@ -242,9 +245,9 @@ def run(study, destination: Path) -> dict:
     base_drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
     clock = time.perf_counter()
-    print(f"  building the NLP: {len(variables)} design variables + "
+    say(f"building the NLP: {len(variables)} design variables + "
           f"{2 * model.n * mesh.size} orbit unknowns ({mesh.intervals} x degree {mesh.degree}"
-          f" {mesh.scheme})", flush=True)
+          f" {mesh.scheme})")
     solver = PeriodicOrbitSolver(model, mesh)
     limits = limits_of(s, device, variables)
     problem = DesignProblem(model, variables, s.objective, limits, solver=solver,
@@ -263,14 +266,15 @@ def run(study, destination: Path) -> dict:
                             "frequency of the start sweep); cannot start the optimisation")
     initial = _design_point(problem, optimizer, start.x0, device)
     initial["violations"] = problem.violations(start.x0, p0, base_drive)
-    print(f"  initial design: lift/weight {initial['lift_to_weight']:.4g} "
-          f"({initial['mean_lift_uN']:.4g} uN) at {start.values.get('drive.frequency', s.frequency):.2f} Hz"  # noqa: E501
-          + (f"; violates {', '.join(v['constraint'] for v in initial['violations'])}"
-             if initial["violations"] else ""), flush=True)
+    start_frequency = start.values.get("drive.frequency", s.frequency)
+    violated = ", ".join(v["constraint"] for v in initial["violations"])
+    say(f"initial design: lift/weight {initial['lift_to_weight']:.4g} "
+        f"({initial['mean_lift_uN']:.4g} uN) at {start_frequency:.2f} Hz"
+        + (f"; violates {violated}" if violated else ""))
 
     solution = optimizer.solve(start)
-    print(f"  IPOPT: {solution.status} after {solution.iterations} iterations "
-          f"({solution.wall_time_s:.2f} s)", flush=True)
+    say(f"IPOPT: {solution.status} after {solution.iterations} iterations "
+          f"({solution.wall_time_s:.2f} s)")
     runs = []
     if s.multistart.starts:
         with tqdm(total=s.multistart.starts, desc="multi-start", leave=False) as bar:
@@ -281,10 +285,10 @@ def run(study, destination: Path) -> dict:
         if better:
             solution = max(better, key=lambda r: r.objective)
     verification, orbit = optimizer.verify(solution)
-    print(f"  verification: {'passed' if verification['verified'] else 'FAILED'} "
+    say(f"verification: {'passed' if verification['verified'] else 'FAILED'} "
           f"(re-solve {verification['newton_status']}, closure "
           f"{verification.get('closure_error', float('nan')):.2g}, Floquet "
-          f"{verification.get('floquet_max_abs', float('nan')):.3f})", flush=True)
+          f"{verification.get('floquet_max_abs', float('nan')):.3f})")
 
     optimum = _design_point(problem, optimizer, solution.x, device)
     summary = {
@@ -323,28 +327,23 @@ def run(study, destination: Path) -> dict:
     compare_range = s.compare or window_range
     comparison = _compare(compare_range, optimizer, start.values,
                           solution) if compare_range else {}
-    with ResultWriter(destination, study.resolved()) as out:
-        out.write_summary(summary)
-        out.write_csv("design.csv", ["variable", "unit", "lower", "initial", "optimal",
-                                     "upper"], _design_rows(device, variables, solution))
-        if orbit.converged:
-            header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
-            out.write_csv("orbit.csv", header, rows.tolist())
-            fig = _orbit_figure(study, start.orbit, orbit)
-            out.save_figure("orbit.png", fig)
-            plots.close(fig)
-        if comparison:
-            out.write_csv("lift_vs_frequency.csv",
-                          ["design", "frequency_hz", "phi_pp_deg", "mean_lift_uN"],
-                          [[name, *row] for name, rows in comparison.items() for row in rows])
-            fig = _comparison_figure(study, comparison, solution)
-            out.save_figure("lift_vs_frequency.png", fig)
-            plots.close(fig)
-        if not (solution.success and verification["verified"]):
-            out.fail(f"the optimisation did not produce a verified optimum (IPOPT: "
-                     f"{solution.status}; verification "
-                     f"{'passed' if verification['verified'] else 'failed'})")
-    return summary
+    result = Result(summary)
+    result.table("design.csv", ["variable", "unit", "lower", "initial", "optimal",
+                                 "upper"], _design_rows(device, variables, solution))
+    if orbit.converged:
+        header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
+        result.table("orbit.csv", header, rows.tolist())
+        result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
+    if comparison:
+        result.table("lift_vs_frequency.csv",
+                      ["design", "frequency_hz", "phi_pp_deg", "mean_lift_uN"],
+                      [[name, *row] for name, rows in comparison.items() for row in rows])
+        result.figure("lift_vs_frequency.png", _comparison_figure(study, comparison, solution))
+    if not (solution.success and verification["verified"]):
+        return result.failed(f"the optimisation did not produce a verified optimum (IPOPT: "
+                             f"{solution.status}; verification "
+                             f"{'passed' if verification['verified'] else 'failed'})")
+    return result
 
 
 def _design_point(problem: DesignProblem, optimizer: DesignOptimizer, x: np.ndarray,

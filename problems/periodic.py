@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
@@ -32,11 +31,12 @@ from flapopt.analysis.periodic import (
     PeriodicOrbitSolver,
 )
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
+from flapopt.console import say
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import Model, build_model
 from flapopt.models.common import Kinematics, air_model_record
-from flapopt.results import ResultWriter
+from flapopt.results import Result
 from flapopt.schema import ConfigError, StrictModel
 
 
@@ -105,6 +105,9 @@ class Settings(ModelOptions):
         if f is not None and span is not None and not span.start <= f <= span.stop:
             raise ValueError("expected a frequency within frequency.start..frequency.stop")
         return f
+
+
+NEEDS_DEVICE = True
 
 
 def check(study) -> None:
@@ -222,8 +225,8 @@ def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
     bound = s.bound(device, kinematics)
     model, p, rest = bound.model, bound.p, bound.reference
     mesh = s.mesh.mesh()
-    print(f"  building collocation equations ({mesh.intervals} x degree {mesh.degree} "
-          f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)", flush=True)
+    say(f"building collocation equations ({mesh.intervals} x degree {mesh.degree} "
+          f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)")
     solver = PeriodicOrbitSolver(model, mesh, tolerance=s.tolerance)
     evaluator = OrbitEvaluator(solver, s.floquet, s.closure_tolerance)
     points, folds, traces, branches = [], [], {}, []
@@ -242,10 +245,10 @@ def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
         if not branch.complete:
             publish.note(f"{drive.dc:g} VDC / {drive.ac:g} VAC: the sweep stopped before "
                          f"{s.frequency.stop:g} Hz: {branch.stop_reason}")
-        print(f"  {drive.dc:g} VDC / {drive.ac:g} VAC: {len(branch.orbits)} orbits"
-              f"{f', {failed} failed' if failed else ''}"
-              f"{', folds at ' + ', '.join(f'{f:.2f}' for f in branch.folds_hz) + ' Hz' if branch.folds_hz else ''}",  # noqa: E501
-              flush=True)
+        folds = ", ".join(f"{f:.2f}" for f in branch.folds_hz)
+        say(f"{drive.dc:g} VDC / {drive.ac:g} VAC: {len(branch.orbits)} orbits"
+            f"{f', {failed} failed' if failed else ''}"
+            f"{f', folds at {folds} Hz' if folds else ''}")
         if s.trace_frequency is not None and any(o.converged for o in branch.orbits):
             traces[(drive.dc, drive.ac)] = orbit_at(solver, branch, s.trace_frequency)
     return Sweep(model, solver, evaluator, points, folds, traces, branches)
@@ -282,7 +285,7 @@ def _peak_line(label: str, peak: dict) -> str:
             f" lift/weight {peak['lift_to_weight']:.3f}")
 
 
-def run(study, destination: Path) -> dict:
+def run(study) -> Result:
     s = study.settings
     device = study.device
     base = sweep_device(device, s, s.kinematics)
@@ -291,7 +294,7 @@ def run(study, destination: Path) -> dict:
     for name, device_variant in variant_devices(study).items():
         variant = s.variants[name]
         kinematics = variant.kinematics or s.kinematics
-        print(f"  variant {name}: {variant.description}", flush=True)
+        say(f"variant {name}: {variant.description}")
         swept = sweep_device(device_variant, s, kinematics)
         variants[name] = {"description": variant.description, "device": variant.device,
                           "kinematics": kinematics, "points": swept.points,
@@ -324,38 +327,31 @@ def run(study, destination: Path) -> dict:
     if variants:
         summary["variants"] = {name: {k: v for k, v in entry.items() if k != "points"}
                                for name, entry in variants.items()}
-    with ResultWriter(destination, study.resolved()) as out:
-        out.write_summary(summary)
-        columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
-                                     if not isinstance(v, dict | list)))
-        out.write_csv("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
-        if not summary["converged_points"]:
-            out.fail(f"no periodic orbit converged ({len(points)} tried; see "
-                     "summary.json for each point's status)")
-        fig = sweep_figure(study, points, folds)
-        out.save_figure("sweep.png", fig)
-        plots.close(fig)
-        for (dc, ac), orbit in traces.items():
-            _, dense = orbit_samples(orbit, dense_per_interval=8)
-            header, rows = time_series(model, dense, orbit.drive, orbit.p)
-            name = f"trace_{dc:g}VDC_{ac:g}VAC"
-            out.write_csv(f"{name}.csv", header, rows.tolist())
-        if traces:
-            fig = _trace_figure(study, model, traces)
-            out.save_figure("trace.png", fig)
-            plots.close(fig)
-        if variants:
-            rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
-                     pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]
-                    for name, entry in (("device", {"points": points}), *variants.items())
-                    for pt in entry["points"]]
-            out.write_csv("variants.csv", ["variant", "voltage_dc_V", "voltage_ac_V",
-                                           "frequency_hz", "phi_pp_deg", "psi_pp_deg",
-                                           "mean_lift_uN"], rows)
-            fig = _variants_figure(study, summary, points, variants)
-            out.save_figure("variants.png", fig)
-            plots.close(fig)
-    return summary
+    result = Result(summary)
+    columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                 if not isinstance(v, dict | list)))
+    result.table("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
+    if not summary["converged_points"]:
+        return result.failed(f"no periodic orbit converged ({len(points)} tried; see "
+                             "summary.json for each point's status)")
+    result.figure("sweep.png", sweep_figure(study, points, folds))
+    for (dc, ac), orbit in traces.items():
+        _, dense = orbit_samples(orbit, dense_per_interval=8)
+        header, rows = time_series(model, dense, orbit.drive, orbit.p)
+        name = f"trace_{dc:g}VDC_{ac:g}VAC"
+        result.table(f"{name}.csv", header, rows.tolist())
+    if traces:
+        result.figure("trace.png", _trace_figure(study, model, traces))
+    if variants:
+        rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
+                 pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]
+                for name, entry in (("device", {"points": points}), *variants.items())
+                for pt in entry["points"]]
+        result.table("variants.csv", ["variant", "voltage_dc_V", "voltage_ac_V",
+                                       "frequency_hz", "phi_pp_deg", "psi_pp_deg",
+                                       "mean_lift_uN"], rows)
+        result.figure("variants.png", _variants_figure(study, summary, points, variants))
+    return result
 
 
 def headline(summary: dict) -> list[str]:

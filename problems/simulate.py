@@ -8,7 +8,6 @@ t = 0."""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated
 
 import numpy as np
@@ -23,13 +22,12 @@ from flapopt.problems.settings import (
 from pydantic import Field
 from tqdm import tqdm
 
-from flapopt import plots
 from flapopt.analysis.orbit_report import cycle_samples, report
 from flapopt.analysis.periodic import Drive, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver
 from flapopt.models.common import air_model_record
-from flapopt.results import ResultWriter
+from flapopt.results import Result
 
 
 class Settings(ModelOptions):
@@ -41,12 +39,15 @@ class Settings(ModelOptions):
     integrator_tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
 
 
+NEEDS_DEVICE = True
+
+
 def check(study) -> None:
     check_drives(study.settings.drives, study.device, str(study.path))
     check_model_options(study.settings, study.device, str(study.path))
 
 
-def run(study, destination: Path) -> dict:
+def run(study) -> Result:
     s = study.settings
     device = study.device
     bound = s.bound(device)
@@ -70,15 +71,13 @@ def run(study, destination: Path) -> dict:
                "model": model.name, **air_model_record(s.environment, s.air_model),
                "start": "static equilibrium at V_DC, at rest",
                "phase_convention": "as in periodic studies", "points": points}
-    with ResultWriter(destination, study.resolved()) as out:
-        out.write_summary(summary)
-        columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
-                                     if not isinstance(v, dict | list)))
-        out.write_csv("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
-        fig = periodic.sweep_figure(study, points, [], "time-stepped steady state")
-        out.save_figure("sweep.png", fig)
-        plots.close(fig)
-    return summary
+    result = Result(summary)
+    columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                 if not isinstance(v, dict | list)))
+    result.table("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
+    result.figure("sweep.png", periodic.sweep_figure(study, points, [],
+                                                     "time-stepped steady state"))
+    return result
 
 
 def headline(summary: dict) -> list[str]:

@@ -1,19 +1,22 @@
 """Static response over a DC voltage range (Fig. 3.4.3 style): flap angle and actuator
-displacement, with the linear and (for bimorph devices) the quadratic d31 of (3.26)."""
+displacement, with the linear and (for bimorph devices) the quadratic d31 of (3.26).
+Run by `flapopt static DEVICE --voltage START:STOP:STEP` or a study with `problem:
+static`."""
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
+from flapopt.problems.settings import VoltageAny, check_rated_voltage
+from pydantic import model_validator
 
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
-from flapopt.device import Device
 from flapopt.models import bind
-from flapopt.results import ResultWriter
+from flapopt.results import Result
+from flapopt.schema import StrictModel
 
 
 def low_voltage_gains(solver: StaticSolver, p: np.ndarray, q_rest: np.ndarray) -> np.ndarray:
@@ -23,12 +26,55 @@ def low_voltage_gains(solver: StaticSolver, p: np.ndarray, q_rest: np.ndarray) -
     return (plus - minus) / 2.0
 
 
-def run_static(device: Device, voltages: np.ndarray, destination: Path,
-               resolved_config: dict) -> dict:
-    """Solve the equilibria, write summary.json, static.csv and static.png; return the
-    summary."""
+#: most voltages of one range
+MAX_VOLTAGES = 10_001
+
+
+class VoltageRange(StrictModel):
+    """DC voltages from start to stop (inclusive) in steps."""
+
+    start: VoltageAny
+    stop: VoltageAny
+    step: VoltageAny
+
+    @model_validator(mode="after")
+    def _ordered(self) -> VoltageRange:
+        if not self.step > 0:
+            raise ValueError("expected step > 0")
+        if not self.stop >= self.start:
+            raise ValueError("expected stop >= start")
+        if self.count > MAX_VOLTAGES:
+            raise ValueError(f"{self.count} voltages; at most {MAX_VOLTAGES} (use a larger "
+                             "step)")
+        return self
+
+    @property
+    def count(self) -> int:
+        return math.floor((self.stop - self.start) / self.step + 1e-9) + 1
+
+    def values(self) -> np.ndarray:
+        return self.start + self.step * np.arange(self.count)
+
+
+class Settings(StrictModel):
+    voltage: VoltageRange
+
+
+NEEDS_DEVICE = True
+
+
+def check(study) -> None:
+    voltages = study.settings.voltage.values()
+    check_rated_voltage(float(np.max(np.abs(voltages))), study.device,
+                        f"{study.path}: settings.voltage")
+
+
+def run(study) -> Result:
+    """Solve the equilibria; the summary, static.csv and static.png."""
+    device = study.device
+    voltages = study.settings.voltage.values()
     curves = {}
-    summary: dict = {"device": device.config.name, "problem": "static",
+    summary: dict = {"study": study.name, "device": device.config.name, "problem": "static",
                      "voltage_range_V": [float(voltages[0]), float(voltages[-1])]}
     # bimorph devices compare the linear and quadratic d31 of (3.26); others (the T-beam)
     # carry their own d31 law
@@ -61,26 +107,28 @@ def run_static(device: Device, voltages: np.ndarray, destination: Path,
             })
         summary[f"failed_points_{d31_model}_d31"] = int(sum(not c for c in curves[d31_model][2]))
 
-    with ResultWriter(destination, resolved_config) as out:
-        out.write_summary(summary)
-        header = ["voltage_V"]
-        for name in curves:
-            header += [f"phi_{name}_deg", f"x_{name}_um", f"converged_{name}"]
-        out.write_csv("static.csv", header, [
-            [v, *(value for phi, x, ok in curves.values()
-                  for value in (math.degrees(phi[i]), x[i] * 1e6, ok[i]))]
-            for i, v in enumerate(voltages)])
-        fig, (ax_phi, ax_x) = plots.figure(2)
-        for name, (phi, x, _) in curves.items():
-            style = {"color": plots.COLORS[name], "ls": plots.LINESTYLES[name],
-                     "label": f"{name} d31"}
-            ax_phi.plot(voltages, np.degrees(phi), **style)
-            ax_x.plot(voltages, x * 1e6, **style)
-        ax_phi.set_ylabel("flap angle phi (deg)")
-        ax_x.set_ylabel("actuator position x (um)")
-        ax_x.set_xlabel("DC voltage (V)")
-        plots.finish(fig, f"{device.config.name}: quasi-static response")
-        out.save_figure("static.png", fig)
-        plots.close(fig)
-    return summary
+    result = Result(summary)
+    header = ["voltage_V"]
+    for name in curves:
+        header += [f"phi_{name}_deg", f"x_{name}_um", f"converged_{name}"]
+    result.table("static.csv", header, [
+        [v, *(value for phi, x, ok in curves.values()
+              for value in (math.degrees(phi[i]), x[i] * 1e6, ok[i]))]
+        for i, v in enumerate(voltages)])
+    fig, (ax_phi, ax_x) = plots.figure(2)
+    for name, (phi, x, _) in curves.items():
+        style = {"color": plots.COLORS[name], "ls": plots.LINESTYLES[name],
+                 "label": f"{name} d31"}
+        ax_phi.plot(voltages, np.degrees(phi), **style)
+        ax_x.plot(voltages, x * 1e6, **style)
+    ax_phi.set_ylabel("flap angle phi (deg)")
+    ax_x.set_ylabel("actuator position x (um)")
+    ax_x.set_xlabel("DC voltage (V)")
+    plots.finish(fig, f"{device.config.name}: quasi-static response")
+    result.figure("static.png", fig)
+    return result
 
+
+
+def headline(summary: dict) -> list[str]:
+    return [f"{key}: {value:.4g}" for key, value in summary.items() if isinstance(value, float)]

@@ -5,7 +5,6 @@ the largest energy against web thickness with its optimal flange thickness."""
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated, Literal
 
 import casadi as ca
@@ -15,10 +14,14 @@ from tqdm import tqdm
 
 from flapopt import interrupts, plots
 from flapopt.components import tbeam
-from flapopt.results import ResultWriter, SolverError
+from flapopt.results import Result, SolverError
 from flapopt.schema import ElectricField, Length, Modulus, PiezoCoefficient, StrictModel
 
 NEEDS_DEVICE = False
+
+
+def check(study) -> None:
+    """Nothing to check against a device: the settings are the whole input."""
 
 
 
@@ -91,7 +94,7 @@ class EnergyProblem:
         return b, t, float(self.energy(b, t, width))
 
 
-def run(study, destination: Path) -> dict:
+def run(study) -> Result:
     s = study.settings
     problem = EnergyProblem(s)
     beams, curves = {}, {}
@@ -114,16 +117,13 @@ def run(study, destination: Path) -> dict:
                "length_mm": s.length * 1e3, "height_mm": s.height * 1e3,
                "field_V_per_um": s.field * 1e-6,
                "electromechanical_coupling": s.electromechanical_coupling, "beams": beams}
-    with ResultWriter(destination, study.resolved()) as out:
-        out.write_summary(summary)
-        out.write_csv("energy_curve.csv", ["beam", "web_thickness_um",
-                                           "optimal_flange_thickness_um", "max_energy_uJ"],
-                      [[name, web, t, e * 1e6] for name, rows in curves.items()
-                       for web, t, e in rows])
-        fig = _curve_figure(study, curves, beams)
-        out.save_figure("energy_curve.png", fig)
-        plots.close(fig)
-    return summary
+    result = Result(summary)
+    result.table("energy_curve.csv", ["beam", "web_thickness_um",
+                                       "optimal_flange_thickness_um", "max_energy_uJ"],
+                  [[name, web, t, e * 1e6] for name, rows in curves.items()
+                   for web, t, e in rows])
+    result.figure("energy_curve.png", _curve_figure(study, curves, beams))
+    return result
 
 
 def _curve_figure(study, curves: dict, beams: dict):
