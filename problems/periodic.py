@@ -245,10 +245,10 @@ def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
         if not branch.complete:
             publish.note(f"{drive.dc:g} VDC / {drive.ac:g} VAC: the sweep stopped before "
                          f"{s.frequency.stop:g} Hz: {branch.stop_reason}")
-        folds = ", ".join(f"{f:.2f}" for f in branch.folds_hz)
+        fold_list = ", ".join(f"{f:.2f}" for f in branch.folds_hz)
         say(f"{drive.dc:g} VDC / {drive.ac:g} VAC: {len(branch.orbits)} orbits"
             f"{f', {failed} failed' if failed else ''}"
-            f"{f', folds at {folds} Hz' if folds else ''}")
+            f"{f', folds at {fold_list} Hz' if fold_list else ''}")
         if s.trace_frequency is not None and any(o.converged for o in branch.orbits):
             traces[(drive.dc, drive.ac)] = orbit_at(solver, branch, s.trace_frequency)
     return Sweep(model, solver, evaluator, points, folds, traces, branches)

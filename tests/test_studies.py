@@ -88,16 +88,18 @@ def test_periodic_study_writes_points_traces_and_figures(tmp_path):
     def small(d):
         d["settings"].update(frequency={"start": "36 Hz", "stop": "38 Hz", "points": 3},
                              continuation="natural", mesh={"intervals": 20, "degree": 3},
-                             drives=[{"dc": "75 V", "ac": "75 V"}])
+                             drives=[{"dc": "75 V", "ac": "25 V"}, {"dc": "75 V", "ac": "75 V"}])
     out = tmp_path / "periodic"
     result = runner.invoke(app, ["run", str(_study(tmp_path, small, PERIODIC)),
                                  "--out", str(out)])
     assert result.exit_code == 0, result.output
     names = {p.name for p in out.iterdir()}
     assert {"summary.json", "points.csv", "sweep.png", "trace.png",
-            "trace_75VDC_75VAC.csv", "config.resolved.json"} <= names
-    points = json.loads((out / "summary.json").read_text())["points"]
-    assert [pt["frequency_hz"] for pt in points] == [36.0, 37.0, 38.0]
+            "trace_75VDC_25VAC.csv", "trace_75VDC_75VAC.csv", "config.resolved.json"} <= names
+    summary = json.loads((out / "summary.json").read_text())
+    points = summary["points"]
+    assert [pt["frequency_hz"] for pt in points] == [36.0, 37.0, 38.0] * 2
+    assert [b["voltage_ac_V"] for b in summary["branches"]] == [25.0, 75.0]
     keys = {"voltage_dc_V", "voltage_ac_V", "frequency_hz", "phi_pp_deg", "psi_pp_deg",
             "phase_deg", "mean_lift_uN", "peak_lift_uN", "floquet_max_abs", "stable",
             "closure_error", "solver_status"}
