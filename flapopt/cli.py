@@ -125,6 +125,7 @@ def show(
         return
     units = quantity_units(device)
     typer.echo(f"{device.config.name}: {device.config.description}")
+    typer.echo(f"model {device.kind.name}: {device.kind.description}")
     for title, values in (("parameters", device.parameters), ("derived", derived)):
         typer.echo(f"\n{title}:")
         width = max(len(k) for k in values)
