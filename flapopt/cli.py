@@ -17,11 +17,11 @@ import typer
 import flapopt
 from flapopt import interrupts
 from flapopt.config import load_device, validate
-from flapopt.device import Device, quantity_units
+from flapopt.device import Device, in_display_unit, quantity_units
 from flapopt.publish import Destination, OutputError, destination
 from flapopt.results import SolverError, to_json, write_failure, write_result
 from flapopt.schema import ConfigError
-from flapopt.units import excerpt, ureg
+from flapopt.units import excerpt
 
 if TYPE_CHECKING:
     from flapopt.study import Study
@@ -71,13 +71,6 @@ def voltage_range(text: str) -> dict[str, str]:
                           f"got {excerpt(text)}")
     return dict(zip(("start", "stop", "step"), (f"{part.strip()} V" for part in parts),
                     strict=True))
-
-
-def _display(value: float, si_unit: str, display_unit: str) -> str:
-    if not si_unit or not display_unit:
-        return f"{value:.6g}"
-    converted = ureg.Quantity(value, si_unit).to(display_unit).magnitude
-    return f"{converted:.6g} {display_unit}"
 
 
 def _execute(study: Study, out: Path | None) -> None:
@@ -130,8 +123,8 @@ def show(
         typer.echo(f"\n{title}:")
         width = max(len(k) for k in values)
         for key, value in values.items():
-            si, disp = units.get(key, ("", ""))
-            typer.echo(f"  {key:<{width}}  {_display(value, si, disp)}")
+            shown, unit = in_display_unit(units, key, value)
+            typer.echo(f"  {key:<{width}}  {shown:.6g} {unit}".rstrip())
 
 
 @app.command()

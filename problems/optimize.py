@@ -28,7 +28,7 @@ from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.console import say
-from flapopt.device import Device
+from flapopt.device import DRIVE_UNITS, Device, in_display_unit, quantity_units
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
@@ -40,9 +40,6 @@ from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, to_si
 
 Value = str | float
-
-_DRIVE_UNITS = {"drive.frequency": ("Hz", "Hz"), "drive.dc": ("V", "V"),
-                "drive.ac": ("V", "V")}
 
 
 
@@ -123,7 +120,7 @@ def design_variables(settings: Settings, device: Device, source: str) -> list[De
             raise ConfigError(f"{field}.path: {item.path!r} appears twice")
         seen.add(item.path)
         if item.path in DRIVE_VARIABLES:
-            unit = _DRIVE_UNITS[item.path][0]
+            unit = DRIVE_UNITS[item.path][0]
             default = drive_values[item.path]
         elif item.path in device.parameters:
             unit = device.parameter_units[item.path][0]
@@ -225,10 +222,7 @@ def limits_of(settings: Settings, device: Device, variables: list[DesignVariable
 # -- run --------------------------------------------------------------------------------
 
 def _display(device: Device, name: str, value: float) -> tuple[float, str]:
-    si, display = _DRIVE_UNITS.get(name) or device.parameter_units.get(name, ("", ""))
-    if not si or si == display:
-        return value, si
-    return float(to_si(f"{value} {si}", display, "a value", f"1 {display}")), display
+    return in_display_unit(quantity_units(device), name, value)
 
 
 def _orbit_report(orbit: PeriodicOrbit) -> dict:
