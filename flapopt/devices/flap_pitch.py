@@ -9,9 +9,9 @@ T (4.14-4.15) = 1/2 q'^T J q' + 1/2 m_eq (dx/dphi phi')^2, J with the added iner
   The reflected actuator mass is small (Sec. 4.2.2) but kept: it comes from the energies.
 dW (4.13) = (F_act dx/dphi - F_N r_cp,x cos(psi) cos(phi) - c_phi phi') dphi
           + (-F_N r_cp,y + M_psi - c_psi psi') dpsi
-  with the actuator's blocking force F_act = G V, and M_psi of (4.33), which is already
-  dissipative (see `components.aerodynamics.rotational_damping_moment`). The aerodynamic
-  loads act only in air with air_model 'quasi_steady', and then c_phi, c_psi are the
+  with the actuator's blocking force F_act = G V and the blade-element loads F_N, M_psi of
+  `blade_element.BladeElementAerodynamics`. The aerodynamic loads act only in air with
+  air_model 'quasi_steady', and then c_phi, c_psi are the
   vacuum values (B.6: "c_phi is the linear viscous damping in vacuum"); with
   'tuned_damping' F_N = M_psi = 0 and c_phi, c_psi are the tuned air values (the linear
   model, Sec. 4.3.1). See `models.common.AirModel`.
@@ -28,8 +28,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import casadi as ca
 
-from flapopt.components import aerodynamics as aero
-from flapopt.components import wing as wing_geometry
+from flapopt.devices.blade_element import BladeElementAerodynamics
 from flapopt.models.common import (
     AirModel,
     D31Model,
@@ -127,12 +126,11 @@ def build_flap_pitch(
     drive_torque = blocking_force * dx_dphi
     Q_phi = drive_torque - viscous_damping(P, "flap", air_model) * phid
     Q_psi = -viscous_damping(P, "pitch", air_model) * psid
-    normal = lift = ca.SX(0)
+    air_outputs = {"normal_force": ca.SX(0), "lift": ca.SX(0)}
     if air_model == "quasi_steady":
-        normal, moment_psi, cp_y = _aerodynamic_loads(device, P, D, phid, psi, psid)
-        Q_phi = Q_phi - normal * D["wing.center_of_pressure_x"] * ca.cos(psi) * ca.cos(phi)
-        Q_psi = Q_psi - normal * cp_y + moment_psi
-        lift = aero.lift_force(normal, psi)
+        air = BladeElementAerodynamics(cfg.aerodynamics).loads(P, D, q, qd)
+        Q_phi, Q_psi = Q_phi + air.generalized_forces[0], Q_psi + air.generalized_forces[1]
+        air_outputs.update(air.outputs)
     outputs = {
         "phi": phi,
         "psi": psi,
@@ -140,8 +138,7 @@ def build_flap_pitch(
         **deflections,
         "wing.pitch_hinge.angle": psi,
         **bending_ratios(D, {**deflections, "wing.pitch_hinge.angle": psi}),
-        "normal_force": normal,
-        "lift": lift,
+        **air_outputs,
         "input_power": drive_torque * phid,
         # force of the actuator tip on the transmission, positive along x (negative: the
         # coupler is in compression)
@@ -162,25 +159,3 @@ def build_flap_pitch(
 def _air_label(air_model: AirModel | None) -> str:
     return {None: "", "quasi_steady": ": quasi-steady aerodynamics, vacuum damping",
             "tuned_damping": ": tuned air damping, no aerodynamic forces"}[air_model]
-
-
-def _aerodynamic_loads(device: Device, P: dict, D: dict, phid, psi, psid):
-    """Normal force (4.27), rotational damping moment (4.33) and chordwise centre of
-    pressure (4.25-4.26) of the quasi-steady model."""
-    cfg = device.config
-    alpha = aero.geometric_angle_of_attack(psi)
-    if cfg.aerodynamics.normal_force_model == "sine":
-        coefficient = aero.normal_force_coefficient_sine(
-            alpha, P["aerodynamics.normal_force_coefficient"])
-    else:
-        coefficient = aero.normal_force_coefficient(alpha)
-    span, chord = D["wing.span"], D["wing.mean_chord"]
-    rho = P["environment.air_density"]
-    normal = aero.normal_force(phid, coefficient, rho, chord, span, D["wing.flap_second_moment"])
-    moment = aero.rotational_damping_moment(
-        psid, P["aerodynamics.rotational_damping_coefficient"], rho, chord, span,
-        D["wing.rotational_damping_arm"],
-    )
-    cp_y = wing_geometry.center_of_pressure_from_moments(
-        chord, D["wing.chordwise_cp_offset"], D["wing.chordwise_cp_spread"], alpha)
-    return normal, moment, cp_y

@@ -36,7 +36,8 @@ from typing import TYPE_CHECKING
 
 import casadi as ca
 
-from flapopt.components import plate_aerodynamics, tbeam
+from flapopt.components import tbeam
+from flapopt.devices.psnav.plate import AndersenPlateAerodynamics
 from flapopt.models.common import (
     AirModel,
     D31Model,
@@ -88,25 +89,9 @@ def build(device: Device, environment: Environment, kinematics: Kinematics,
 
     thrust = ca.SX(0)
     if air_model == "quasi_steady":
-        chord, span = P["aerofoil.chord"], P["aerofoil.span"]
-        r_cp = D["aerofoil.center_of_pressure_span"]
-        for index, side in ((0, 1.0), (2, -1.0)):
-            psi = q[index]
-            point = ca.vertcat(side * r_cp * phi + chord / 4 * ca.sin(psi),
-                               -chord / 4 * ca.cos(psi))
-            jacobian = ca.jacobian(point, q)
-            velocity = ca.mtimes(jacobian, qd)
-            along = ca.vertcat(ca.sin(psi), -ca.cos(psi))     # leading to trailing edge
-            normal = ca.vertcat(ca.cos(psi), ca.sin(psi))
-            fx, fy, torque = plate_aerodynamics.plate_loads(
-                ca.dot(velocity, along), ca.dot(velocity, normal), qd[index], span, chord,
-                P["environment.air_density"], P["aerodynamics.translational_circulation"],
-                P["aerodynamics.rotational_circulation"], P["aerodynamics.drag_at_zero"],
-                P["aerodynamics.drag_at_normal"], P["aerodynamics.speed_floor"])
-            force = fx * along + fy * normal
-            Q = Q + ca.mtimes(jacobian.T, force)
-            Q[index] = Q[index] - torque
-            thrust = thrust + force[1]
+        air = AndersenPlateAerodynamics().loads(P, D, q, qd)
+        Q = Q + air.generalized_forces
+        thrust = air.outputs["thrust"]
 
     outputs = {"phi": phi, "psi_A": psi_a, "psi_B": psi_b, "thrust": thrust,
                "actuator_force": actuator_force, "tbeam_tip": arm * phi,
