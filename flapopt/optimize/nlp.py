@@ -123,81 +123,41 @@ class DesignProblem:
         self.objective_name = objective
         self.limits = limits = limits or Limits()
         self.solver = solver or PeriodicOrbitSolver(model, mesh)
-        self.mesh = mesh = self.solver.mesh
+        self.mesh = self.solver.mesh
         names = model.parameter_names
         for v in self.variables:
             if not v.is_drive and v.name not in names:
                 raise ValueError(f"{v.name}: not a parameter of the model")
-        n, size = model.n, mesh.size
         #: the flap coordinate, whose extremes the flap_pp and toggle limits bound
         self.flap_index = model.coordinates.index("phi") if "phi" in model.coordinates else 0
-        n_design, n_orbit = len(self.variables), self.solver.size
-        u = ca.MX.sym("u", n_design)
-        w = ca.MX.sym("w", n_orbit)
+        self._derived_index = {name: i for i, name in enumerate(model.derived_names)}
+        self.n_design, self.n_orbit = len(self.variables), self.solver.size
+        u = ca.MX.sym("u", self.n_design)
+        w = ca.MX.sym("w", self.n_orbit)
         phi_hi, phi_lo = ca.MX.sym("phi_hi"), ca.MX.sym("phi_lo")
         base_p = ca.MX.sym("p_base", len(names))
         base_drive = ca.MX.sym("drive_base", 3)
         objective_scale = ca.MX.sym("objective_scale")
 
-        p, drive = base_p, base_drive
-        for k, v in enumerate(self.variables):
-            value = v.from_nlp(u[k])
-            if v.is_drive:
-                i = DRIVE_VARIABLES.index(v.name)
-                drive = drive + ca.DM(np.eye(3)[:, i]) * (value - base_drive[i])
-            else:
-                i = names.index(v.name)
-                p = p + ca.DM(np.eye(len(names))[:, i]) * (value - base_p[i])
-        frequency, dc, ac = drive[0], drive[1], drive[2]
+        p, drive = self._design_in_place(u, base_p, base_drive)
         derived = model.derived_parameters(p)
-        self._derived_index = {name: i for i, name in enumerate(model.derived_names)}
-
-        Z = ca.reshape(w, 2 * n, size)
-        s = state_scale(model)
-        q = ca.mtimes(ca.DM(np.diag(s[:n])), Z[:n, :])
-        qd = ca.mtimes(ca.DM(np.diag(s[n:])), Z[n:, :]) * frequency
-        voltage = dc + ac * ca.sin(2 * np.pi * ca.DM(mesh.times).T)
-        Y = model.outputs_c.map(size)(q, qd, voltage, p, derived)
-        out = {name: Y[i, :] for i, name in enumerate(model.output_names)}
-        quadrature = mesh.collocation_columns.tolist()
-        weights = ca.DM(mesh.weights)
-
-        def mean(name: str) -> ca.MX:
-            return ca.mtimes(out[name][quadrature], weights)
-
-        mean_lift = mean("lift") if "lift" in out else ca.MX(0)
-        mean_power = mean("input_power") if "input_power" in out else ca.MX(1)
+        q, out = self._orbit_on_mesh(w, p, drive, derived)
+        mean_lift = self._mean(out, "lift", ca.MX(0))
+        mean_power = self._mean(out, "input_power", ca.MX(1))
         weight = self._derived(derived, "weight", ca.MX(1))
         objective_value = {"lift_per_weight": mean_lift / weight, "lift": mean_lift,
                            "lift_per_power": mean_lift / mean_power}[objective]
-
         view = OrbitView(model.coordinates, q, out,
                          lambda name: self._derived(derived, name), self.flap_index,
                          phi_hi, phi_lo)
         groups: list[Group] = [
-            ("orbit", self.solver.residual(w, ca.vertcat(frequency, dc, ac, p)), 0.0, 0.0),
-            *provided_groups(view, limits, providers)]
-        if limits.rated_voltage is not None:
-            groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / limits.rated_voltage,
-                           -np.inf, 1.0))
-        if limits.min_mean_lift is not None:
-            groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
-        if limits.min_lift_to_weight is not None:
-            groups.append(("min_lift_to_weight", mean_lift / weight
-                           / limits.min_lift_to_weight, 1.0, np.inf))
+            ("orbit", self.solver.residual(w, ca.vertcat(drive, p)), 0.0, 0.0),
+            *provided_groups(view, limits, providers),
+            *self._drive_and_performance_groups(drive, mean_lift, weight)]
+        g = self._register_groups(groups)
 
-        self.groups: list[ConstraintGroup] = []
-        rows = 0
-        for name, expression, lower, upper in groups:
-            count = expression.shape[0]
-            self.groups.append(ConstraintGroup(
-                name, rows, rows + count, np.broadcast_to(lower, count).astype(float),
-                np.broadcast_to(upper, count).astype(float)))
-            rows += count
-        g = ca.vertcat(*(expression for _, expression, _, _ in groups))
         x = ca.vertcat(u, w, phi_hi, phi_lo)
         parameters = ca.vertcat(base_p, base_drive, objective_scale)
-        self.n_design, self.n_orbit = n_design, n_orbit
         self.evaluate = ca.Function(
             "design_evaluate", [x, parameters],
             [objective_value, mean_lift, weight, mean_power, p, drive, g],
@@ -211,8 +171,74 @@ class DesignProblem:
         self.nlp = ca.nlpsol("design", "ipopt",
                              {"x": x, "p": parameters, "f": -objective_value / objective_scale,
                               "g": g}, options)
+
+    # -- building ---------------------------------------------------------------------
+
+    def _design_in_place(self, u: ca.MX, base_p: ca.MX, base_drive: ca.MX
+                         ) -> tuple[ca.MX, ca.MX]:
+        """The parameter vector p(u) and the drive [f, V_DC, V_AC](u): the base values
+        with each design variable put in place."""
+        names = self.model.parameter_names
+        p, drive = base_p, base_drive
+        for k, v in enumerate(self.variables):
+            value = v.from_nlp(u[k])
+            if v.is_drive:
+                i = DRIVE_VARIABLES.index(v.name)
+                drive = drive + ca.DM(np.eye(3)[:, i]) * (value - base_drive[i])
+            else:
+                i = names.index(v.name)
+                p = p + ca.DM(np.eye(len(names))[:, i]) * (value - base_p[i])
+        return p, drive
+
+    def _orbit_on_mesh(self, w: ca.MX, p: ca.MX, drive: ca.MX, derived: ca.MX
+                       ) -> tuple[ca.MX, dict[str, ca.MX]]:
+        """The coordinates (n x mesh points) and the model's outputs by name over the
+        mesh, from the scaled collocation unknowns."""
+        model, mesh = self.model, self.mesh
+        n, size = model.n, mesh.size
+        Z = ca.reshape(w, 2 * n, size)
+        s = state_scale(model)
+        q = ca.mtimes(ca.DM(np.diag(s[:n])), Z[:n, :])
+        qd = ca.mtimes(ca.DM(np.diag(s[n:])), Z[n:, :]) * drive[0]
+        voltage = drive[1] + drive[2] * ca.sin(2 * np.pi * ca.DM(mesh.times).T)
+        Y = model.outputs_c.map(size)(q, qd, voltage, p, derived)
+        return q, {name: Y[i, :] for i, name in enumerate(model.output_names)}
+
+    def _mean(self, out: dict[str, ca.MX], name: str, default: ca.MX) -> ca.MX:
+        """The mean of an output over the period (collocation quadrature)."""
+        if name not in out:
+            return default
+        quadrature = self.mesh.collocation_columns.tolist()
+        return ca.mtimes(out[name][quadrature], ca.DM(self.mesh.weights))
+
+    def _drive_and_performance_groups(self, drive: ca.MX, mean_lift: ca.MX, weight: ca.MX
+                                      ) -> list[Group]:
+        """The voltage rating and the optional floors on lift, for every device."""
+        limits, dc, ac = self.limits, drive[1], drive[2]
+        groups: list[Group] = []
+        if limits.rated_voltage is not None:
+            groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / limits.rated_voltage,
+                           -np.inf, 1.0))
+        if limits.min_mean_lift is not None:
+            groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
+        if limits.min_lift_to_weight is not None:
+            groups.append(("min_lift_to_weight", mean_lift / weight
+                           / limits.min_lift_to_weight, 1.0, np.inf))
+        return groups
+
+    def _register_groups(self, groups: list[Group]) -> ca.MX:
+        """Number the rows of each named group, keep their bounds; g."""
+        self.groups: list[ConstraintGroup] = []
+        rows = 0
+        for name, expression, lower, upper in groups:
+            count = expression.shape[0]
+            self.groups.append(ConstraintGroup(
+                name, rows, rows + count, np.broadcast_to(lower, count).astype(float),
+                np.broadcast_to(upper, count).astype(float)))
+            rows += count
         self.lbg = np.concatenate([grp.lower for grp in self.groups])
         self.ubg = np.concatenate([grp.upper for grp in self.groups])
+        return ca.vertcat(*(expression for _, expression, _, _ in groups))
 
     def _derived(self, derived: ca.MX, name: str, default=None):
         index = self._derived_index.get(name)
