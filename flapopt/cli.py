@@ -17,7 +17,7 @@ import typer
 import flapopt
 from flapopt import interrupts
 from flapopt.config import load_device, validate
-from flapopt.device import Device, in_display_unit, quantity_units
+from flapopt.device import Device
 from flapopt.publish import Destination, OutputError, destination
 from flapopt.results import SolverError, to_json, write_failure, write_result
 from flapopt.schema import ConfigError
@@ -116,14 +116,14 @@ def show(
     if as_json:
         typer.echo(to_json({**device.parameters, **derived}).rstrip())
         return
-    units = quantity_units(device)
+    space = device.parameter_space
     typer.echo(f"{device.config.name}: {device.config.description}")
     typer.echo(f"model {device.kind.name}: {device.kind.description}")
     for title, values in (("parameters", device.parameters), ("derived", derived)):
         typer.echo(f"\n{title}:")
         width = max(len(k) for k in values)
         for key, value in values.items():
-            shown, unit = in_display_unit(units, key, value)
+            shown, unit = space.display(key, value)
             typer.echo(f"  {key:<{width}}  {shown:.6g} {unit}".rstrip())
 
 

@@ -20,8 +20,8 @@ from pydantic import BaseModel
 from flapopt.components.materials import LIBRARY
 from flapopt.devices.registry import DeviceKind, kind_of
 from flapopt.mathops import Scalar
+from flapopt.parameters import DRIVE_UNITS, ParameterSpace
 from flapopt.schema import UnitTag
-from flapopt.units import ureg
 
 
 def _unit_tag(info: Any) -> UnitTag | None:
@@ -112,6 +112,14 @@ class Device:
         return {k: float(v) for k, v in self.kind.derive(self.config, self.parameters).items()}
 
     @property
+    def parameter_space(self) -> ParameterSpace:
+        """The device's parameters in parameter-vector order with the units of every
+        parameter, derived quantity and drive setting."""
+        return ParameterSpace(tuple(self.parameters), self.parameters,
+                              {**self.parameter_units, **self.kind.derived_units,
+                               **DRIVE_UNITS})
+
+    @property
     def kind(self) -> DeviceKind:
         """The device kind of the config (its `model` key)."""
         return kind_of(self.config)
@@ -121,24 +129,3 @@ def derive(cfg: BaseModel, p: Mapping[str, Scalar]) -> dict[str, Scalar]:
     """Derived quantities of a device config from its parameters (floats or CasADi
     symbols), by its kind."""
     return kind_of(cfg).derive(cfg, p)
-
-
-#: the drive settings that are design variables besides the device's parameters
-DRIVE_UNITS: dict[str, tuple[str, str]] = {"drive.frequency": ("Hz", "Hz"),
-                                           "drive.dc": ("V", "V"), "drive.ac": ("V", "V")}
-
-
-def quantity_units(device: Device) -> dict[str, tuple[str, str]]:
-    """SI and display units of every parameter, derived quantity and drive setting of a
-    device, by name."""
-    return {**device.parameter_units, **device.kind.derived_units, **DRIVE_UNITS}
-
-
-def in_display_unit(units: dict[str, tuple[str, str]], name: str, value: float
-                    ) -> tuple[float, str]:
-    """A SI value of a named quantity in the unit it is usually written in (value, unit);
-    unchanged (with its SI unit, or '') when it has no other."""
-    si, display = units.get(name, ("", ""))
-    if not si or not display or si == display:
-        return value, si
-    return float(ureg.Quantity(value, si).to(display).magnitude), display

@@ -28,7 +28,7 @@ from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.console import say
-from flapopt.device import DRIVE_UNITS, Device, in_display_unit, quantity_units
+from flapopt.device import Device
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
@@ -120,16 +120,15 @@ def design_variables(settings: Settings, device: Device, source: str) -> list[De
             raise ConfigError(f"{field}.path: {item.path!r} appears twice")
         seen.add(item.path)
         if item.path in DRIVE_VARIABLES:
-            unit = DRIVE_UNITS[item.path][0]
             default = drive_values[item.path]
         elif item.path in device.parameters:
-            unit = device.parameter_units[item.path][0]
             default = device.parameters[item.path]
         else:
             close = difflib.get_close_matches(item.path, [*device.parameters, *DRIVE_VARIABLES])
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise ConfigError(f"{field}.path: {item.path!r} is not a parameter of device "
                               f"{device.config.name} nor a drive setting{hint}")
+        unit = device.parameter_space.si_unit(item.path)
         lower = _parse(item.lower, unit, f"{field}.lower")
         upper = _parse(item.upper, unit, f"{field}.upper")
         if not lower < upper:
@@ -222,7 +221,7 @@ def limits_of(settings: Settings, device: Device, variables: list[DesignVariable
 # -- run --------------------------------------------------------------------------------
 
 def _display(device: Device, name: str, value: float) -> tuple[float, str]:
-    return in_display_unit(quantity_units(device), name, value)
+    return device.parameter_space.display(name, value)
 
 
 def _orbit_report(orbit: PeriodicOrbit) -> dict:
