@@ -46,6 +46,12 @@ class StaticSolver:
              "error_on_fail": False},
         )
 
+    @property
+    def rootfinder(self) -> ca.Function:
+        """The Newton rootfinder (scaled coordinates from a guess, [V, p]): CasADi
+        differentiates it with respect to [V, p] by the implicit function theorem."""
+        return self._rootfinder
+
     def solve(self, voltage: float, p: np.ndarray, guess: np.ndarray) -> StaticPoint:
         """Equilibrium at one DC voltage from an initial guess q (SI)."""
         scale = self.model.coordinate_scales
