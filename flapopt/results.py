@@ -72,15 +72,17 @@ def provenance(resolved: dict[str, Any]) -> dict[str, str]:
 
 @dataclass
 class Result:
-    """What a problem kind produces: its summary, its tables (CSV files: header and rows)
-    and figures (PNG files), by file name, and `failure` when the run could not produce
-    the result it was asked for (then everything is published as diagnostics into
-    `<destination>.failed/` and the run exits 1). Written by `write_result` only."""
+    """What a problem kind produces: its summary, its tables (CSV files: header and rows),
+    texts (e.g. a device file) and figures (PNG files), by file name, and `failure` when
+    the run could not produce the result it was asked for (then everything is published
+    as diagnostics into `<destination>.failed/` and the run exits 1). Written by
+    `write_result` only."""
 
     summary: dict[str, Any]
     tables: dict[str, tuple[Sequence[str], Iterable[Sequence[Any]]]] = field(
         default_factory=dict)
     figures: dict[str, Any] = field(default_factory=dict)
+    texts: dict[str, str] = field(default_factory=dict)
     failure: str | None = None
 
     def table(self, name: str, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
@@ -88,6 +90,9 @@ class Result:
 
     def figure(self, name: str, figure: Any) -> None:
         self.figures[name] = figure
+
+    def text(self, name: str, content: str) -> None:
+        self.texts[name] = content
 
     def failed(self, message: str) -> Result:
         """Mark the result as a failure with its reason; returns itself."""
@@ -105,6 +110,8 @@ def write_result(destination: Path | publish.Destination, resolved_config: dict[
         out.write_summary(result.summary)
         for name, (header, rows) in result.tables.items():
             out.write_csv(name, header, rows)
+        for name, content in result.texts.items():
+            out.write_text(name, content)
         for name, figure in result.figures.items():
             out.save_figure(name, figure)
             plots.close(figure)

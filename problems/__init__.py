@@ -16,6 +16,7 @@ if __name__ != "flapopt.problems":  # pragma: no cover - a guard against a secon
 from typing import Protocol, runtime_checkable  # noqa: E402
 
 from flapopt.problems import (  # noqa: E402
+    calibrate,
     freqresp,
     optimize,
     periodic,
@@ -44,4 +45,4 @@ class ProblemKind(Protocol):
 
 KINDS: dict[str, ProblemKind] = {
     "static": static, "freqresp": freqresp, "periodic": periodic, "simulate": simulate,
-    "optimize": optimize, "tbeam_energy": tbeam_energy}
+    "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate}

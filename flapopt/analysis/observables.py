@@ -188,9 +188,9 @@ class LinearObservables:
         return magnitude, phase
 
     def resonance(self, output: str, p: np.ndarray, q0: np.ndarray, near: float,
-                  span: float = 0.3) -> Observation:
-        """The frequency of the peak of |H_y(f)| nearest `near` (searched within
-        `near` x (1 -+ span)) [Hz]."""
+                  span: float = 3.0) -> Observation:
+        """The frequency of the highest peak of |H_y(f)| within near / span .. near x span
+        (log-spaced search, refined to the root of d ln|H|^2 / df) [Hz]."""
         f, h_re, h_im = self._response_squared(output)
 
         def build():
@@ -200,11 +200,14 @@ class LinearObservables:
                                [h_re**2 + h_im**2, slope, ca.jacobian(slope, f),
                                 ca.gradient(slope, self._p)])
         peak = self._function(f"peak_{output}", build)
-        grid = np.linspace(near * (1 - span), near * (1 + span), 301)
-        values = [float(peak(q0, p, g)[0]) for g in grid]
-        start = grid[int(np.argmax(values))]
-        root = scipy.optimize.newton(lambda g: float(peak(q0, p, g)[1]), start,
-                                     fprime=lambda g: float(peak(q0, p, g)[2]), tol=1e-10)
+        grid = np.geomspace(near / span, near * span, 601)
+        values = np.array([float(peak(q0, p, g)[0]) for g in grid])
+        k = int(np.argmax(values))
+        if k in (0, len(grid) - 1):
+            raise ValueError(f"|H_{output}| has no peak between {grid[0]:.4g} and "
+                             f"{grid[-1]:.4g} Hz")
+        root = scipy.optimize.brentq(lambda g: float(peak(q0, p, g)[1]), grid[k - 1],
+                                     grid[k + 1], xtol=1e-12, rtol=1e-14)
         _, _, curvature, d_p = peak(q0, p, root)
         return Observation(float(root), -np.asarray(d_p, dtype=float).ravel()
                            / float(curvature))

@@ -150,25 +150,20 @@ class Calibration:
             np.zeros(0)
         _, _, vt = np.linalg.svd(jacobian)
         largest = max(singular_values.max(initial=0.0), 1e-300)
-        tiny = (singular_values < IDENTIFIABLE * largest) | (singular_values < 1.0)
-        weak = [dict(zip((fp.name for fp in self.parameters), map(float, vt[k]), strict=True))
-                for k in np.flatnonzero(tiny)]
-        rank_deficient = len(singular_values) < len(self.parameters)
-        if rank_deficient:      # more parameters than rows: the rest of the null space
-            weak += [dict(zip((fp.name for fp in self.parameters), map(float, vt[k]),
-                              strict=True)) for k in range(len(singular_values),
-                                                           len(self.parameters))]
+        degenerate = np.r_[singular_values < IDENTIFIABLE * largest,
+                           np.ones(len(self.parameters) - len(singular_values), dtype=bool)]
+        wide = np.r_[singular_values < 1.0,
+                     np.ones(len(self.parameters) - len(singular_values), dtype=bool)]
+        names = [fp.name for fp in self.parameters]
+        weak = [dict(zip(names, map(float, vt[k]), strict=True)) for k in np.flatnonzero(wide)]
         covariance = np.linalg.pinv(jacobian.T @ jacobian)
         scaled = dof > 0
         if scaled:
             covariance = covariance * chi_square / dof
         slopes = np.array([fp.slope(p[fp.index]) for fp in self.parameters])
         std = np.sqrt(np.clip(np.diag(covariance), 0.0, None)) * np.abs(slopes)
-        if weak:        # a direction the data do not fix has no finite standard error
-            for combination in weak:
-                for name, weight in combination.items():
-                    if abs(weight) > 1e-3:
-                        std[[fp.name for fp in self.parameters].index(name)] = math.inf
+        for k in np.flatnonzero(degenerate):  # a direction the data do not see at all
+            std[np.abs(vt[k]) > 1e-3] = math.inf
         diagonal = np.sqrt(np.clip(np.diag(covariance), 1e-300, None))
         correlation = covariance / np.outer(diagonal, diagonal)
         values = {fp.name: float(p[fp.index]) for fp in self.parameters}

@@ -1,0 +1,351 @@
+"""Calibration of a device to measurements: the parameters a study names are fitted by
+weighted least squares (`flapopt.optimize.calibration`) to measured static gains, modes,
+resonances, anti-resonances and Bode values of the linear model
+(`flapopt.analysis.observables`, exact gradients). Writes the fitted values with their
+standard errors, the correlations, what the data cannot identify, the residuals before and
+after, a figure, and the calibrated device as a device file that every command loads.
+
+A measurement with `role: check` is predicted and reported but not fitted (e.g. a number
+that is nearly the ratio of two others, such as LF07's amplification)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+import yaml
+from flapopt.problems.settings import VoltageAny
+from pydantic import Field, model_validator
+
+from flapopt import plots
+from flapopt.analysis.observables import LinearObservables, Observation
+from flapopt.config import read_yaml, with_overrides
+from flapopt.console import say
+from flapopt.models import bind
+from flapopt.models.common import AirModel, Kinematics
+from flapopt.optimize.calibration import Calibration, FitParameter, Measurement
+from flapopt.results import Result
+from flapopt.schema import ConfigError, StrictModel
+from flapopt.units import UnitError, parse_quantity, to_si, ureg
+
+NEEDS_DEVICE = True
+
+#: SI unit of what each measurement kind observes ('output' when it depends on the output)
+KIND_UNITS = {"static_flap_gain": "rad/V", "static_actuator_gain": "m/V",
+              "static_gain": "output/V", "amplification": "rad/m",
+              "mode_frequency": "Hz", "resonance": "Hz", "antiresonance": "Hz",
+              "bode_magnitude": "output/V", "bode_phase": "rad"}
+OUTPUT_SI = {"phi": "rad", "psi": "rad", "psi_A": "rad", "psi_B": "rad", "x": "m",
+             "tbeam_tip": "m"}
+
+
+class Prior(StrictModel):
+    value: str
+    sigma: str
+
+
+class FitSetting(StrictModel):
+    """A parameter to fit: config path, bounds (with units), transform, optional start
+    (default: the device's value) and prior."""
+
+    path: str
+    lower: str
+    upper: str
+    transform: Literal["linear", "log"] = "linear"
+    initial: str | None = None
+    prior: Prior | None = None
+
+
+class MeasurementSetting(StrictModel):
+    """A measured number: its kind, environment, value and standard deviation (with
+    units), and what it observes (`output`, `coordinate`, `frequency`)."""
+
+    name: str
+    kind: Literal[tuple(KIND_UNITS)]  # type: ignore[valid-type]
+    environment: Literal["air", "vacuum"] = "air"
+    value: str
+    sigma: str
+    output: str = "phi"
+    coordinate: str = "phi"
+    frequency: str | None = None
+    role: Literal["fit", "check"] = "fit"
+
+
+class Multistart(StrictModel):
+    starts: int = Field(0, ge=0, le=200)
+    seed: int = 0
+
+
+class Settings(StrictModel):
+    """The linear model the measurements are compared with: `kinematics`, `air_model` (in
+    air, by default the tuned damping of the linear model), the DC voltage of the
+    equilibrium it is linearised at."""
+
+    kinematics: Kinematics = "exact"
+    air_model: AirModel = "tuned_damping"
+    dc_voltage: VoltageAny = 0.0
+    parameters: list[FitSetting] = Field(min_length=1, max_length=50)
+    measurements: list[MeasurementSetting] = Field(min_length=1, max_length=500)
+    multistart: Multistart = Multistart()
+
+    @model_validator(mode="after")
+    def _unique(self) -> Settings:
+        for label, names in (("parameters", [p.path for p in self.parameters]),
+                             ("measurements", [m.name for m in self.measurements])):
+            repeated = sorted({n for n in names if names.count(n) > 1})
+            if repeated:
+                raise ValueError(f"{label}: {repeated[0]!r} appears twice")
+        return self
+
+
+# -- validation against the device -----------------------------------------------------
+
+def _unit_of(measurement: MeasurementSetting) -> str:
+    unit = KIND_UNITS[measurement.kind]
+    if unit.startswith("output"):
+        unit = unit.replace("output", OUTPUT_SI.get(measurement.output, "1"))
+    return unit
+
+
+def _actuator_output(model_outputs) -> str:
+    return "x" if "x" in model_outputs else "tbeam_tip"
+
+
+def _si(text: str, unit: str, field: str, positive: bool = False) -> float:
+    try:
+        value = to_si(text, unit, f"a value in {unit}", f"1 {unit}")
+    except UnitError as err:
+        raise ConfigError(f"{field}: {err}") from None
+    if positive and not value > 0:
+        raise ConfigError(f"{field}: expected a positive value, got {text!r}")
+    return value
+
+
+def fit_parameters(study) -> list[FitParameter]:
+    """The SI fit parameters of the settings; errors name the field."""
+    s, device, source = study.settings, study.device, str(study.path)
+    space = device.parameter_space
+    out = []
+    for i, item in enumerate(s.parameters):
+        field = f"{source}: settings.parameters.{i}"
+        if item.path not in device.parameters:
+            raise ConfigError(f"{field}.path: {item.path!r} is not a parameter of device "
+                              f"{device.config.name}")
+        unit = space.si_unit(item.path)
+        lower = _si(item.lower, unit, f"{field}.lower")
+        upper = _si(item.upper, unit, f"{field}.upper")
+        initial = (device.parameters[item.path] if item.initial is None
+                   else _si(item.initial, unit, f"{field}.initial"))
+        if not lower < upper:
+            raise ConfigError(f"{field}.upper: expected upper > lower")
+        if not lower <= initial <= upper:
+            raise ConfigError(f"{field}: the start {initial:g} lies outside the bounds")
+        if item.transform == "log" and not lower > 0:
+            raise ConfigError(f"{field}.lower: a log transform needs lower > 0")
+        prior = None if item.prior is None else (
+            _si(item.prior.value, unit, f"{field}.prior.value"),
+            _si(item.prior.sigma, unit, f"{field}.prior.sigma", positive=True))
+        out.append(FitParameter(item.path, device.parameter_space.index(item.path), lower,
+                                upper, initial, item.transform == "log", prior))
+    return out
+
+
+def check(study) -> None:
+    s, device, source = study.settings, study.device, str(study.path)
+    fit_parameters(study)
+    for i, m in enumerate(s.measurements):
+        field = f"{source}: settings.measurements.{i}"
+        try:
+            model = bind(device, m.environment, s.kinematics, air_model=s.air_model).model
+        except ConfigError as err:
+            raise ConfigError(f"{field}.environment: {err}") from None
+        unit = _unit_of(m)
+        _si(m.value, unit, f"{field}.value")
+        _si(m.sigma, unit, f"{field}.sigma", positive=True)
+        if m.kind in ("static_gain", "resonance", "antiresonance", "bode_magnitude",
+                      "bode_phase") and m.output not in model.output_names:
+            raise ConfigError(f"{field}.output: model {device.kind.name!r} has no output "
+                              f"{m.output!r}; it has {list(model.output_names)}")
+        if m.kind == "mode_frequency" and m.coordinate not in model.coordinates:
+            raise ConfigError(f"{field}.coordinate: model {device.kind.name!r} has no "
+                              f"coordinate {m.coordinate!r}; it has {list(model.coordinates)}")
+        if m.kind in ("bode_magnitude", "bode_phase") and m.frequency is None:
+            raise ConfigError(f"{field}.frequency: required by kind {m.kind!r}")
+        if m.frequency is not None:
+            _si(m.frequency, "Hz", f"{field}.frequency", positive=True)
+
+
+# -- the run ------------------------------------------------------------------------------
+
+def _observer(study, m: MeasurementSetting, cache: dict):
+    """observe(p) -> Observation of one measurement."""
+    s = study.settings
+    if m.environment not in cache:
+        bound = bind(study.device, m.environment, s.kinematics, air_model=s.air_model)
+        cache[m.environment] = (bound.model, LinearObservables(bound.model, s.dc_voltage))
+    model, observables = cache[m.environment]
+    measured = _si(m.value, _unit_of(m), m.name)
+
+    def reference(p):
+        return np.asarray(model.reference_coordinates(p), dtype=float).ravel()
+
+    actuator = _actuator_output(model.output_names)
+    frequency = None if m.frequency is None else _si(m.frequency, "Hz", m.name)
+    kinds = {
+        "static_flap_gain": lambda p: observables.static_gain("phi", p, reference(p)),
+        "static_actuator_gain": lambda p: observables.static_gain(actuator, p, reference(p)),
+        "static_gain": lambda p: observables.static_gain(m.output, p, reference(p)),
+        "amplification": lambda p: observables.gain_ratio("phi", actuator, p, reference(p)),
+        "mode_frequency": lambda p: observables.natural_frequency(m.coordinate, p,
+                                                                  reference(p)),
+        "resonance": lambda p: observables.resonance(m.output, p, reference(p), measured),
+        "antiresonance": lambda p: observables.zero_frequency(m.output, p, reference(p),
+                                                              measured),
+        "bode_magnitude": lambda p: observables.response(m.output, frequency, p,
+                                                         reference(p))[0],
+        "bode_phase": lambda p: observables.response(m.output, frequency, p,
+                                                     reference(p))[1],
+    }
+    return kinds[m.kind], model
+
+
+def _in_unit(value: float, m: MeasurementSetting) -> tuple[float, str]:
+    """A SI value in the unit the measurement was given in."""
+    _, unit = parse_quantity(m.value)
+    if unit is None:
+        return value, ""
+    return float(ureg.Quantity(value, _unit_of(m)).to(unit).magnitude), f"{unit:~}"
+
+
+def run(study) -> Result:
+    s, device = study.settings, study.device
+    parameters = fit_parameters(study)
+    cache: dict = {}
+    measurements, checks = [], []
+    for m in s.measurements:
+        observe, model = _observer(study, m, cache)
+        record = Measurement(m.name, _si(m.value, _unit_of(m), m.name),
+                             _si(m.sigma, _unit_of(m), m.name),
+                             lambda p, f=observe: _pair(f(p)))
+        (measurements if m.role == "fit" else checks).append((m, record))
+    say(f"fitting {len(parameters)} parameters to {len(measurements)} measurements"
+        + (f" ({len(checks)} more as checks)" if checks else ""))
+    p_base = model.parameter_vector(device.parameters)
+    calibration = Calibration(parameters, [r for _, r in measurements], p_base)
+    rng = np.random.default_rng(s.multistart.seed)
+    starts = [{fp.name: fp.from_u(rng.uniform(fp.to_u(fp.lower), fp.to_u(fp.upper)))
+               for fp in parameters} for _ in range(s.multistart.starts)]
+    fit = calibration.fit(starts)
+    say(f"least squares: {fit.status} chi-square {fit.chi_square:.4g} with "
+        f"{fit.degrees_of_freedom} degrees of freedom")
+    initial_p = p_base.copy()
+    for fp in parameters:
+        initial_p[fp.index] = fp.initial
+
+    rows = []
+    for m, record in (*measurements, *checks):
+        before = record.observe(initial_p)[0]
+        after = record.observe(fit.p)[0]
+        measured, unit = _in_unit(record.measured, m)
+        rows.append({"name": m.name, "kind": m.kind, "role": m.role,
+                     "environment": m.environment, "unit": unit, "measured": measured,
+                     "sigma": _in_unit(record.sigma, m)[0],
+                     "uncalibrated": _in_unit(before, m)[0],
+                     "calibrated": _in_unit(after, m)[0],
+                     "normalised_residual_before": (before - record.measured) / record.sigma,
+                     "normalised_residual": (after - record.measured) / record.sigma})
+    names = [fp.name for fp in parameters]
+    summary = {
+        "study": study.name, "device": device.config.name, "problem": "calibrate",
+        "model": model.name, "kinematics": s.kinematics, "air_model": s.air_model,
+        "parameters": {fp.name: {"value": fit.values[fp.name],
+                                 "std_error": fit.std_errors[fp.name],
+                                 "initial": fp.initial, "lower": fp.lower,
+                                 "upper": fp.upper, "at_bound": fit.at_bound[fp.name],
+                                 "unit": device.parameter_space.si_unit(fp.name)}
+                       for fp in parameters},
+        "measurements": rows,
+        "chi_square": fit.chi_square,
+        "degrees_of_freedom": fit.degrees_of_freedom,
+        "reduced_chi_square": (fit.chi_square / fit.degrees_of_freedom
+                               if fit.degrees_of_freedom > 0 else None),
+        "standard_errors": ("scaled by the reduced chi-square" if fit.scaled else
+                            "unscaled: no more measurements than parameters"),
+        "correlation": {"parameters": names, "matrix": fit.correlation.tolist()},
+        "singular_values": fit.singular_values.tolist(),
+        "unidentifiable": fit.unidentifiable,
+        "solver_status": fit.status, "success": fit.success,
+        "calibrated_device": "calibrated_device.yaml",
+    }
+    result = Result(summary)
+    result.table("measurements.csv", list(rows[0]), [list(r.values()) for r in rows])
+    result.table("parameters.csv", ["path", "unit", "initial", "value", "std_error",
+                                    "lower", "upper", "at_bound"],
+                 [[fp.name, device.parameter_space.si_unit(fp.name), fp.initial,
+                   fit.values[fp.name], fit.std_errors[fp.name], fp.lower, fp.upper,
+                   fit.at_bound[fp.name]] for fp in parameters])
+    result.text("calibrated_device.yaml", calibrated_device(study, fit))
+    result.figure("calibration.png", _figure(study, rows))
+    if not fit.success:
+        return result.failed(f"the least-squares fit did not converge ({fit.status})")
+    return result
+
+
+def _pair(observation: Observation) -> tuple[float, np.ndarray]:
+    return observation.value, observation.gradient
+
+
+def calibrated_device(study, fit) -> str:
+    """The device file with the fitted values (in their usual units) in place."""
+    space = study.device.parameter_space
+    data = with_overrides(read_yaml(study.device_path), study.device_overrides)
+    fitted = {}
+    for name, value in fit.values.items():
+        shown, unit = space.display(name, value)
+        fitted[name] = f"{shown:.10g} {unit}".strip()
+    data = with_overrides(data, fitted)
+    data["description"] = (f"{data.get('description', '')} (calibrated by study "
+                           f"{study.name})").strip()
+    header = [f"# {study.device.config.name} calibrated by flapopt study {study.name}:",
+              "# fitted values (standard error), everything else as in the original file",
+              *(f"#   {name} = {fitted[name]} (+- {space.display(name, error)[0]:.3g})"
+                for name, error in fit.std_errors.items()),
+              f"# chi-square {fit.chi_square:.4g}, {fit.degrees_of_freedom} degrees of "
+              "freedom"]
+    return "\n".join(header) + "\n" + yaml.safe_dump(data, sort_keys=False)
+
+
+def _figure(study, rows: list[dict]):
+    fig, (ax,) = plots.figure(1, height=3.0)
+    positions = np.arange(len(rows))
+    ax.barh(positions + 0.2, [r["normalised_residual_before"] for r in rows], height=0.4,
+            color="0.7", label="uncalibrated")
+    ax.barh(positions - 0.2, [r["normalised_residual"] for r in rows], height=0.4,
+            color="tab:blue", label="calibrated")
+    ax.set_yticks(positions, [f"{r['name']}{' (check)' if r['role'] == 'check' else ''}"
+                              for r in rows])
+    ax.axvline(0.0, color="k", lw=0.8)
+    for bound in (-1.0, 1.0):
+        ax.axvline(bound, color="0.5", lw=0.6, ls=":")
+    ax.set_xlabel("(model - measured) / sigma")
+    plots.finish(fig, f"{study.device.config.name}: measurements before and after "
+                      "calibration")
+    return fig
+
+
+def headline(summary: dict) -> list[str]:
+    lines = [f"chi-square {summary['chi_square']:.4g}, {summary['degrees_of_freedom']} "
+             f"degrees of freedom ({summary['standard_errors']})"]
+    for name, entry in summary["parameters"].items():
+        bound = " AT BOUND" if entry["at_bound"] else ""
+        lines.append(f"{name} = {entry['value']:.5g} +- {entry['std_error']:.2g} "
+                     f"{entry['unit']}{bound}")
+    for r in summary["measurements"]:
+        role = ", check" if r["role"] == "check" else ""
+        lines.append(f"{r['name']}: measured {r['measured']:.4g} {r['unit']}, model "
+                     f"{r['uncalibrated']:.4g} -> {r['calibrated']:.4g} "
+                     f"({r['normalised_residual']:+.2f} sigma{role})")
+    for combination in summary["unidentifiable"]:
+        text = " + ".join(f"{w:.2f} {n}" for n, w in combination.items() if abs(w) > 1e-3)
+        lines.append(f"not identifiable from these data: {text}")
+    return lines

@@ -1,0 +1,89 @@
+"""The calibrate problem kind: bad settings exit 2 naming the field; a run on data made by
+the model writes its summary, figure and a calibrated device file every command loads."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from flapopt.cli import app
+
+from .conftest import DEVICES
+
+runner = CliRunner()
+
+
+def _study(tmp_path, **changes):
+    study = {"name": "cal", "device": str(DEVICES / "lf07.yaml"), "problem": "calibrate",
+             "settings": {
+                 "parameters": [{"path": "wing.mass_properties.inertia_yy",
+                                 "lower": "0.9 g*mm^2", "upper": "3.6 g*mm^2",
+                                 "transform": "log", "initial": "2.4 g*mm^2"}],
+                 "measurements": [{"name": "flap mode", "kind": "mode_frequency",
+                                   "environment": "vacuum", "value": "34.98707925 Hz",
+                                   "sigma": "0.5 Hz"},
+                                  {"name": "flap gain", "kind": "static_flap_gain",
+                                   "value": "18.96 deg/kV", "sigma": "1 deg/kV"}]}}
+    for key, value in changes.items():
+        study["settings"][key] = value
+    path = tmp_path / "cal.yaml"
+    path.write_text(yaml.safe_dump(study))
+    return path
+
+
+BAD = {
+    "unknown_path": ({"parameters": [{"path": "wing.colour", "lower": "1", "upper": "2"}]},
+                     "settings.parameters.0.path"),
+    "no_such_output": ({"measurements": [{"name": "pitch", "kind": "static_gain",
+                                          "output": "psi", "value": "1 deg/kV",
+                                          "sigma": "1 deg/kV"}]},
+                       "settings.measurements.0.output"),
+    "sigma_not_positive": ({"measurements": [{"name": "m", "kind": "mode_frequency",
+                                              "value": "35 Hz", "sigma": "0 Hz"}]},
+                           "settings.measurements.0.sigma"),
+    "wrong_unit": ({"measurements": [{"name": "m", "kind": "mode_frequency",
+                                      "value": "35 um", "sigma": "1 Hz"}]},
+                   "settings.measurements.0.value"),
+    "unknown_kind": ({"measurements": [{"name": "m", "kind": "colour", "value": "1",
+                                        "sigma": "1"}]}, "settings.measurements.0.kind"),
+    "bounds_reversed": ({"parameters": [{"path": "wing.mass_properties.inertia_yy",
+                                         "lower": "3 g*mm^2", "upper": "1 g*mm^2"}]},
+                        "settings.parameters.0.upper"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_settings_exit_2_naming_the_field(tmp_path, case):
+    changes, field = BAD[case]
+    result = runner.invoke(app, ["run", str(_study(tmp_path, **changes)), "--out",
+                                 str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    assert field in result.output
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_run_recovers_the_inertia_and_writes_a_loadable_device(tmp_path):
+    """The vacuum flap mode of the nominal LF07 (34.987 Hz) fixes J_w: started at 2.4 g
+    mm^2, the fit returns 1.80 g mm^2; the static gain (independent of J_w) is a second
+    measurement, so there is one degree of freedom."""
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["run", str(_study(tmp_path)), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    fitted = summary["parameters"]["wing.mass_properties.inertia_yy"]
+    assert fitted["value"] == pytest.approx(1.80e-9, rel=1e-4)
+    assert fitted["std_error"] > 0 and not fitted["at_bound"]
+    assert summary["degrees_of_freedom"] == 1
+    mode = next(m for m in summary["measurements"] if m["name"] == "flap mode")
+    assert mode["calibrated"] == pytest.approx(34.98707925, rel=1e-6)
+    assert mode["uncalibrated"] < mode["measured"]         # heavier wing at the start
+    assert {"calibration.png", "measurements.csv", "parameters.csv",
+            "calibrated_device.yaml"} <= {p.name for p in out.iterdir()}
+    device = out / "calibrated_device.yaml"
+    shown = runner.invoke(app, ["show", str(device), "--json"])
+    assert shown.exit_code == 0, shown.output
+    assert json.loads(shown.output)["wing.mass_properties.inertia_yy"] == pytest.approx(
+        1.80e-9, rel=1e-4)
