@@ -39,9 +39,12 @@ OUTPUT_SI = {"phi": "rad", "psi": "rad", "psi_A": "rad", "psi_B": "rad", "x": "m
              "tbeam_tip": "m"}
 
 
+Value = str | float      # a quantity with its unit, or a number for a dimensionless one
+
+
 class Prior(StrictModel):
-    value: str
-    sigma: str
+    value: Value
+    sigma: Value
 
 
 class FitSetting(StrictModel):
@@ -49,10 +52,10 @@ class FitSetting(StrictModel):
     (default: the device's value) and prior."""
 
     path: str
-    lower: str
-    upper: str
+    lower: Value
+    upper: Value
     transform: Literal["linear", "log"] = "linear"
-    initial: str | None = None
+    initial: Value | None = None
     prior: Prior | None = None
 
 
@@ -111,7 +114,7 @@ def _actuator_output(model_outputs) -> str:
     return "x" if "x" in model_outputs else "tbeam_tip"
 
 
-def _si(text: str, unit: str, field: str, positive: bool = False) -> float:
+def _si(text: Value, unit: str, field: str, positive: bool = False) -> float:
     try:
         value = to_si(text, unit, f"a value in {unit}", f"1 {unit}")
     except UnitError as err:

@@ -108,12 +108,16 @@ class LinearObservables:
     def natural_frequency(self, coordinate: str, p: np.ndarray, q0: np.ndarray
                           ) -> Observation:
         """The undamped natural frequency [Hz] of the mode whose shape `coordinate`
-        dominates (largest |v_i| sqrt(M_ii) of the mass-normalised mode)."""
-        M, _, K, _, _, _ = self.matrices(p, q0)
+        dominates (largest |v_i| sqrt(M_ii) of the mass-normalised mode, relative to its
+        largest entry); among modes it dominates equally, the one the voltage excites most
+        (|v^T B|), i.e. the one a measured response shows."""
+        M, _, K, B, _, _ = self.matrices(p, q0)
         eigenvalues, vectors = scipy.linalg.eigh(K, M)
         index = self.model.coordinates.index(coordinate)
         weight = np.abs(vectors) * np.sqrt(np.diag(M))[:, None]
-        mode = int(np.argmax(weight[index] / weight.max(axis=0)))
+        dominance = np.round(weight[index] / weight.max(axis=0), 6)
+        excitation = np.abs(vectors.T @ B)
+        mode = max(range(len(eigenvalues)), key=lambda k: (dominance[k], excitation[k]))
         lam, v = float(eigenvalues[mode]), vectors[:, mode]
         sensitivity = self._scalar("rayleigh", self._rayleigh_expression, p, q0, (v, lam))
         frequency = math.sqrt(max(lam, 0.0)) / (2 * math.pi)

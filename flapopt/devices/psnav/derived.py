@@ -11,7 +11,9 @@ They are estimated here from the geometry and masses of Table 2.3.1:
     + R^2 / 12); the product J_phi_psi = m_a R_cg,x R_cg,y (exact for a uniform plate);
   - the wing rod (m_R, length L_rod) pivots about its middle: m_R L_rod^2 / 12;
   - aerofoils A and B sit on either side of O, so flapping moves them in opposite
-    directions: J_phi_psi,B = -J_phi_psi,A with psi measured in the same sense.
+    directions: J_phi_psi,B = -J_phi_psi,A with psi measured in the same sense;
+  - `inertia_scale` (flap, pitch; 1 by default) multiplies J_phi and J_psi, and J_phi_psi by
+    sqrt(flap x pitch): what a calibration to the measured resonances fits.
 Stiffnesses: k_phi = k_T L_G^2 (2.4) with the T-beam stiffness of Table 2.3.1's formula;
 k_psi = k_flex + m_a g R_cg,y (2.5), the whole aerofoil hanging below its hinge (2.5
 writes the frame mass m_F); k_flex = E w t^3 / (12 L_flex) (Table 2.3.1; its L_flex =
@@ -99,7 +101,11 @@ def derive_clapping(cfg, p: Mapping[str, Scalar]) -> dict[str, Scalar]:
                                              else span / math.sqrt(3)),
     })
     rod = p["lever.rod_mass"] * p["lever.rod_length"] ** 2 / 12
-    out["flap.inertia"] = rod + 2 * out["aerofoil.flap_inertia"]
+    flap_scale, pitch_scale = p["inertia_scale.flap"], p["inertia_scale.pitch"]
+    out["flap.inertia"] = flap_scale * (rod + 2 * out["aerofoil.flap_inertia"])
+    out["aerofoil.pitch_inertia"] = pitch_scale * out["aerofoil.pitch_inertia"]
+    out["aerofoil.product_of_inertia"] = (flap_scale * pitch_scale) ** 0.5 * out[
+        "aerofoil.product_of_inertia"]
     out["mass.wing_set"] = 2 * mass + p["lever.rod_mass"]
     out["mass.total"] = out["mass.wing_set"] + p["payload_mass"]
     out["weight"] = out["mass.total"] * p["environment.gravity"]

@@ -100,6 +100,16 @@ class ClappingDamping(StrictModel):
     pitch: RotaryDamping
 
 
+class InertiaScale(StrictModel):
+    """Factors on the estimated inertias (the dissertation's CAD values are not given):
+    `flap` on J_phi (rod and aerofoils about O), `pitch` on J_psi; the product of inertia
+    J_phi_psi scales with sqrt(flap x pitch), keeping the coupling coefficient
+    J_phi_psi / sqrt(J_phi J_psi) of the estimate."""
+
+    flap: PositiveNumber = 1.0
+    pitch: PositiveNumber = 1.0
+
+
 class ClappingDeviceConfig(DeviceBase):
     """A clapping-wing device: T-beam, lever, two aerofoils on membrane hinges."""
 
@@ -109,6 +119,7 @@ class ClappingDeviceConfig(DeviceBase):
     aerofoil: Aerofoil
     aerodynamics: QuasiSteadyCoefficients = QuasiSteadyCoefficients()
     damping: ClappingDamping
+    inertia_scale: InertiaScale = InertiaScale()
 
     @model_validator(mode="after")
     def _known_materials(self) -> ClappingDeviceConfig:
