@@ -22,6 +22,9 @@ from pydantic import model_validator
 from flapopt import plots
 from flapopt.analysis.linear import Linearizer, LinearSystem
 from flapopt.analysis.statics import StaticSolver
+from flapopt.config import load_device
+from flapopt.console import say
+from flapopt.device import Device
 from flapopt.models import ModelError, bind, build_model
 from flapopt.models.common import AirModel, Kinematics, air_model_record
 from flapopt.results import Result, SolverError
@@ -47,7 +50,9 @@ class Settings(StrictModel):
     adds nonlinear steady states over frequency (the settings of a `periodic` study) to
     the same study, e.g. the thrust of a clapping wing against frequency. `locked` holds
     coordinates at their equilibrium in the linear analysis (e.g. `[psi]`: the flap mode
-    of a flap-pitch device with its pitch locked)."""
+    of a flap-pitch device with its pitch locked). `compare` names other device files
+    (relative to the study file, e.g. a calibrated device) analysed with the same settings
+    and set beside the device's results and the measured values."""
 
     environments: list[Literal["air", "vacuum"]] = ["air", "vacuum"]
     frequency: FrequencyRange
@@ -56,6 +61,7 @@ class Settings(StrictModel):
     kinematics: Kinematics = "exact"
     air_model: AirModel = "tuned_damping"
     locked: list[str] = []
+    compare: dict[str, str] = {}
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
     periodic: periodic_kind.Settings | None = None
     reference: Reference = Reference()
@@ -66,6 +72,7 @@ NEEDS_DEVICE = True
 
 def check(study) -> None:
     s = study.settings
+    compared_devices(study)
     for env in s.environments:
         try:
             model = build_model(study.device, env, s.kinematics, air_model=s.air_model)
@@ -91,10 +98,20 @@ _LABELS = {"phi": "flap Phi/V", "psi": "pitch Psi/V", "psi_A": "pitch Psi_A/V",
            "psi_B": "pitch Psi_B/V", "x": "actuator X/V"}
 
 
-def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
+def compared_devices(study) -> dict[str, Device]:
+    """The devices of `compare`, loaded; errors name the entry."""
+    out = {}
+    for name, path in study.settings.compare.items():
+        try:
+            out[name] = Device.from_config(load_device(study.path.parent / path))
+        except ConfigError as err:
+            raise ConfigError(f"{study.path}: settings.compare.{name}: {err}") from None
+    return out
+
+
+def analyse(study, device: Device, environment: str) -> tuple[LinearSystem, np.ndarray]:
     """Linear system at the static equilibrium for one environment, and frequencies."""
     s = study.settings
-    device = study.device
     bound = bind(device, environment, s.kinematics, air_model=s.air_model)
     model, p = bound.model, bound.p
     solver = StaticSolver(model)
@@ -107,19 +124,15 @@ def analyse(study, environment: str) -> tuple[LinearSystem, np.ndarray]:
     return system.with_locked([model.coordinates.index(c) for c in s.locked]), frequencies
 
 
-def run(study) -> Result:
+def _analysis(study, device: Device) -> tuple[dict, dict, np.ndarray]:
+    """Per environment: the summary entry (modes, resonance, zero, damping, measured
+    values beside) and the responses by output; the frequencies."""
     s = study.settings
-    summary: dict = {"study": study.name, "device": study.device.config.name,
-                     "problem": "freqresp", "amplitude_V": s.amplitude,
-                     "dc_voltage_V": s.dc_voltage, "kinematics": s.kinematics,
-                     "locked": s.locked}
-    responses: dict[str, dict[str, np.ndarray]] = {}
-    frequencies = None
+    entries, responses, frequencies = {}, {}, None
     for env in s.environments:
-        system, frequencies = analyse(study, env)
+        system, frequencies = analyse(study, device, env)
         modes, shapes = system.natural_frequencies()
-        coordinates = build_model(study.device, env, s.kinematics,
-                                  air_model=s.air_model).coordinates
+        coordinates = build_model(device, env, s.kinematics, air_model=s.air_model).coordinates
         names = sorted((c for c in coordinates if c not in s.locked), key=lambda n: n != "phi")
         responses[env] = {n: system.output_response(frequencies, n) for n in names}
         entry = {
@@ -135,19 +148,38 @@ def run(study) -> Result:
         if s.reference.resonances_hz:
             entry["reference_resonances"] = _nearest_modes(entry["modes_hz"],
                                                            s.reference.resonances_hz)
-        summary[env] = entry
+        entries[env] = entry
+    return entries, responses, frequencies
+
+
+def run(study) -> Result:
+    s = study.settings
+    summary: dict = {"study": study.name, "device": study.device.config.name,
+                     "problem": "freqresp", "amplitude_V": s.amplitude,
+                     "dc_voltage_V": s.dc_voltage, "kinematics": s.kinematics,
+                     "locked": s.locked}
+    entries, own, frequencies = _analysis(study, study.device)
+    summary.update(entries)
+    responses = {"": own}
+    for name, device in compared_devices(study).items():
+        say(f"compared device {name}: {device.config.name}")
+        entries, responses[name], _ = _analysis(study, device)
+        summary.setdefault("compare", {})[name] = {"device": device.config.name,
+                                                   "file": s.compare[name], **entries}
     swept = _steady_states(study, summary) if s.periodic is not None else None
 
     result = Result(summary)
     header, columns = ["frequency_hz"], [frequencies]
-    for env, by_name in responses.items():
-        for name, h in by_name.items():
-            unit, factor = _UNITS[name]
-            header += [f"{env}_{name}_magnitude_{unit.replace('/', '_per_')}",
-                       f"{env}_{name}_phase_deg"]
-            columns += [np.abs(h) * factor, np.degrees(np.unwrap(np.angle(h)))]
+    for device_name, by_env in responses.items():
+        prefix = f"{device_name}_" if device_name else ""
+        for env, by_name in by_env.items():
+            for name, h in by_name.items():
+                unit, factor = _UNITS[name]
+                header += [f"{prefix}{env}_{name}_magnitude_{unit.replace('/', '_per_')}",
+                           f"{prefix}{env}_{name}_phase_deg"]
+                columns += [np.abs(h) * factor, np.degrees(np.unwrap(np.angle(h)))]
     result.table("freqresp.csv", header, np.column_stack(columns).tolist())
-    for name in next(iter(responses.values())):
+    for name in next(iter(own.values())):
         result.figure(f"bode_{name}.png", _bode(study, frequencies, responses, name))
     if swept is not None:
         points = swept.points
@@ -221,14 +253,22 @@ def _damping_ratios(system: LinearSystem) -> list[float]:
 
 
 def _bode(study, frequencies, responses, name):
+    """Magnitude and phase of one output per environment, for the device (its colours)
+    and each compared device (one colour each, the environments' line styles)."""
     unit, factor = _UNITS[name]
     label = _LABELS[name]
     fig, (ax_mag, ax_phase) = plots.figure(2)
-    for env, by_name in responses.items():
-        h = by_name[name]
-        style = {"color": plots.COLORS[env], "ls": plots.LINESTYLES[env], "label": env}
-        ax_mag.semilogy(frequencies, np.abs(h) * factor, **style)
-        ax_phase.plot(frequencies, np.degrees(np.unwrap(np.angle(h))), **style)
+    others = iter(("tab:red", "tab:purple", "tab:brown", "tab:olive"))
+    for device_name, by_env in responses.items():
+        color = next(others) if device_name else None
+        for env, by_name in by_env.items():
+            h = by_name[name]
+            style = {"color": color or plots.COLORS[env], "ls": plots.LINESTYLES[env],
+                     "label": f"{device_name + ', ' if device_name else ''}{env}"}
+            ax_mag.semilogy(frequencies, np.abs(h) * factor, **style)
+            ax_phase.plot(frequencies, np.degrees(np.unwrap(np.angle(h))), **style)
+    for reference in study.settings.reference.resonances_hz:
+        ax_mag.axvline(reference, color="0.5", lw=0.8, ls=":")
     ax_mag.set_ylabel(f"|{label}| ({unit})")
     ax_phase.set_ylabel("phase (deg)")
     ax_phase.set_xlabel("frequency (Hz)")
@@ -240,12 +280,19 @@ def headline(summary: dict) -> list[str]:
     """Lines for the terminal: modes and resonance per environment, steady-state peaks
     and the comparison with measured values."""
     lines = []
-    for env in ("air", "vacuum"):
-        if env in summary:
-            modes = ", ".join(f"{f:.2f}" for f in summary[env]["modes_hz"])
-            lines.append(f"{env}: modes {modes} Hz, resonance "
-                         f"{summary[env]['resonance_hz']:.2f} Hz")
-            for ref in summary[env].get("reference_resonances", []):
+    devices = [("", summary), *((f"{name}: ", entry)
+                                for name, entry in summary.get("compare", {}).items())]
+    for label, entries in devices:
+        for env in ("air", "vacuum"):
+            if env not in entries:
+                continue
+            entry = entries[env]
+            modes = ", ".join(f"{f:.2f}" for f in entry["modes_hz"])
+            zero = entry.get("actuator_zero_hz")
+            lines.append(f"{label}{env}: modes {modes} Hz, resonance "
+                         f"{entry['resonance_hz']:.2f} Hz"
+                         + (f", actuator zero {zero:.2f} Hz" if zero else ""))
+            for ref in entry.get("reference_resonances", []):
                 lines.append(f"  measured {ref['reference_hz']:g} Hz: nearest mode "
                              f"{ref['model_hz']:.2f} Hz (x{ref['model_over_reference']:.2f})")
     block = summary.get("periodic")

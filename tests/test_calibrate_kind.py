@@ -87,3 +87,26 @@ def test_a_run_recovers_the_inertia_and_writes_a_loadable_device(tmp_path):
     assert shown.exit_code == 0, shown.output
     assert json.loads(shown.output)["wing.mass_properties.inertia_yy"] == pytest.approx(
         1.80e-9, rel=1e-4)
+
+
+def test_freqresp_compares_other_devices_side_by_side(tmp_path):
+    """A compared device that is the device itself reproduces its results exactly."""
+    study = tmp_path / "fr.yaml"
+    study.write_text(yaml.safe_dump({
+        "name": "fr", "device": str(DEVICES / "lf07.yaml"), "problem": "freqresp",
+        "settings": {"frequency": {"start": "10 Hz", "stop": "100 Hz", "points": 91},
+                     "compare": {"same": str(DEVICES / "lf07.yaml")}}}))
+    result = runner.invoke(app, ["run", str(study), "--out", str(tmp_path / "fr")])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "fr" / "summary.json").read_text())
+    for env in ("air", "vacuum"):
+        assert summary["compare"]["same"][env] == summary[env]
+    header = (tmp_path / "fr" / "freqresp.csv").read_text().splitlines()[0]
+    assert "same_air_phi_magnitude_deg_per_V" in header
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({
+        "name": "fr", "device": str(DEVICES / "lf07.yaml"), "problem": "freqresp",
+        "settings": {"frequency": {"start": "10 Hz", "stop": "100 Hz"},
+                     "compare": {"missing": "nowhere.yaml"}}}))
+    result = runner.invoke(app, ["run", str(bad), "--out", str(tmp_path / "bad")])
+    assert result.exit_code == 2 and "settings.compare.missing" in result.output
