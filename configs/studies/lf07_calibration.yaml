@@ -5,8 +5,10 @@
 #    microscope; +-50 um is the assumed placement error);
 #  - the wing's CAD inertia J_w (1.80 g mm^2): a factor 0.5-2 (the CAD model's density and
 #    the glue are unknown);
-#  - the thickness of hinge A within the SUEX thin-region tolerance: 32.43 +- 3 um (+-10 %,
-#    the dose-controlled thin region; assumed).
+#  - not fitted: the hinge thicknesses. Fitting hinge A's within its tolerance (32.43 +- 3
+#    um, assumed) as well gives the same chi-square (2.064): it goes to its bound and
+#    forms, with x_ref, a combination these data cannot identify (the study reports such
+#    combinations); so it stays at Table 3.4.2's value.
 # Sigmas: 5 % of each measured value (the five numbers agree with one another only to
 # about 5 % under any linear two-coordinate model). The amplification 0.244 deg/um is
 # nearly the ratio of the two gains (7.3 / 31.24 = 0.234): a check, not fitted.
@@ -20,7 +22,6 @@ settings:
   parameters:
     - {path: transmission.actuator_reference_position, lower: 50 um, upper: 150 um}
     - {path: wing.mass_properties.inertia_yy, lower: 0.9 g*mm^2, upper: 3.6 g*mm^2, transform: log}
-    - {path: flexures.A.thickness, lower: 29.43 um, upper: 35.43 um}
   measurements:
     - {name: flap gain, kind: static_flap_gain, environment: air, value: 7.3 deg/kV, sigma: 0.365 deg/kV}
     - {name: actuator gain, kind: static_actuator_gain, environment: air, value: 31.24 um/kV, sigma: 1.562 um/kV}

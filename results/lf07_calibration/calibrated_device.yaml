@@ -1,9 +1,8 @@
 # LF07 calibrated by flapopt study lf07_calibration:
 # fitted values (standard error), everything else as in the original file
-#   transmission.actuator_reference_position = 0.05069425715 mm (+- 31.3)
-#   wing.mass_properties.inertia_yy = 1277.488708 mg*mm^2 (+- 712)
-#   flexures.A.thickness = 29.43 um (+- 1.6e+04)
-# chi-square 2.064, 1 degrees of freedom
+#   transmission.actuator_reference_position = 0.05716178479 mm (+- 0.00251)
+#   wing.mass_properties.inertia_yy = 1277.344897 mg*mm^2 (+- 103)
+# chi-square 2.064, 2 degrees of freedom
 name: LF07
 description: SUEX slider-rocker LionFly prototype 07, flap only (Chapter 3) (calibrated
   by study lf07_calibration)
@@ -39,7 +38,7 @@ transmission:
   vertical_offset: 0.10 mm
   coupler_stiffness: 17.50 N/mm
   reference: flat
-  actuator_reference_position: 0.05069425715 mm
+  actuator_reference_position: 0.05716178479 mm
 flexures:
   O:
     length: 670 um
@@ -47,7 +46,7 @@ flexures:
     width: 5.6 mm
   A:
     length: 670 um
-    thickness: 29.43 um
+    thickness: 32.43 um
     width: 2.3 mm
   B:
     length: 275 um
@@ -57,7 +56,7 @@ wing:
   mass_properties:
     kind: given
     mass: 18.70 mg
-    inertia_yy: 1277.488708 mg*mm^2
+    inertia_yy: 1277.344897 mg*mm^2
   added_inertia:
     inertia_yy: 0.12 g*mm^2
 damping:
