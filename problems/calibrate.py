@@ -1,9 +1,11 @@
 """Calibration of a device to measurements: the parameters a study names are fitted by
 weighted least squares (`flapopt.optimize.calibration`) to measured static gains, modes,
 resonances, anti-resonances and Bode values of the linear model
-(`flapopt.analysis.observables`, exact gradients). Writes the fitted values with their
-standard errors, the correlations, what the data cannot identify, the residuals before and
-after, a figure, and the calibrated device as a device file that every command loads.
+(`flapopt.analysis.observables`, exact gradients) and the amplitude, relative phase and
+mean lift of periodic steady states (`flapopt.analysis.orbit_observables`, adjoint).
+Writes the fitted values with their standard errors, the correlations, what the data
+cannot identify, the residuals before and after, a figure, and the calibrated device as a
+device file that every command loads.
 
 A measurement with `role: check` is predicted and reported but not fitted (e.g. a number
 that is nearly the ratio of two others, such as LF07's amplification)."""
@@ -14,17 +16,20 @@ from typing import Literal
 
 import numpy as np
 import yaml
-from flapopt.problems.settings import VoltageAny
+from flapopt.problems.periodic import MeshSettings
+from flapopt.problems.settings import DriveSetting, VoltageAny, check_drives
 from pydantic import Field, model_validator
 
 from flapopt import plots
 from flapopt.analysis.observables import LinearObservables, Observation
+from flapopt.analysis.orbit_observables import OrbitObservables
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.config import read_yaml, with_overrides
 from flapopt.console import say
 from flapopt.models import bind
 from flapopt.models.common import AirModel, Kinematics
 from flapopt.optimize.calibration import Calibration, FitParameter, Measurement
-from flapopt.results import Result
+from flapopt.results import Result, SolverError
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, parse_quantity, to_si, ureg
 
@@ -34,7 +39,9 @@ NEEDS_DEVICE = True
 KIND_UNITS = {"static_flap_gain": "rad/V", "static_actuator_gain": "m/V",
               "static_gain": "output/V", "amplification": "rad/m",
               "mode_frequency": "Hz", "resonance": "Hz", "antiresonance": "Hz",
-              "bode_magnitude": "output/V", "bode_phase": "rad"}
+              "bode_magnitude": "output/V", "bode_phase": "rad",
+              "orbit_amplitude": "coordinate", "orbit_phase": "rad", "orbit_mean_lift": "N"}
+ORBIT_KINDS = ("orbit_amplitude", "orbit_phase", "orbit_mean_lift")
 OUTPUT_SI = {"phi": "rad", "psi": "rad", "psi_A": "rad", "psi_B": "rad", "x": "m",
              "tbeam_tip": "m"}
 
@@ -71,6 +78,7 @@ class MeasurementSetting(StrictModel):
     output: str = "phi"
     coordinate: str = "phi"
     frequency: str | None = None
+    drive: DriveSetting | None = None
     role: Literal["fit", "check"] = "fit"
 
 
@@ -80,12 +88,16 @@ class Multistart(StrictModel):
 
 
 class Settings(StrictModel):
-    """The linear model the measurements are compared with: `kinematics`, `air_model` (in
-    air, by default the tuned damping of the linear model), the DC voltage of the
-    equilibrium it is linearised at."""
+    """The models the measurements are compared with: `kinematics`; for the linear kinds
+    `air_model` (in air, by default the tuned damping of the linear model) and the DC
+    voltage of the equilibrium they are linearised at; for the orbit kinds (periodic
+    steady state at a `drive` and `frequency`, collocation on `mesh`) `orbit_air_model`
+    (by default the quasi-steady aerodynamics with the vacuum damping)."""
 
     kinematics: Kinematics = "exact"
     air_model: AirModel = "tuned_damping"
+    orbit_air_model: AirModel = "quasi_steady"
+    mesh: MeshSettings = MeshSettings()
     dc_voltage: VoltageAny = 0.0
     parameters: list[FitSetting] = Field(min_length=1, max_length=50)
     measurements: list[MeasurementSetting] = Field(min_length=1, max_length=500)
@@ -105,6 +117,8 @@ class Settings(StrictModel):
 
 def _unit_of(measurement: MeasurementSetting) -> str:
     unit = KIND_UNITS[measurement.kind]
+    if unit == "coordinate":
+        return OUTPUT_SI.get(measurement.coordinate, "1")
     if unit.startswith("output"):
         unit = unit.replace("output", OUTPUT_SI.get(measurement.output, "1"))
     return unit
@@ -172,17 +186,59 @@ def check(study) -> None:
         if m.kind == "mode_frequency" and m.coordinate not in model.coordinates:
             raise ConfigError(f"{field}.coordinate: model {device.kind.name!r} has no "
                               f"coordinate {m.coordinate!r}; it has {list(model.coordinates)}")
-        if m.kind in ("bode_magnitude", "bode_phase") and m.frequency is None:
+        if m.kind in ("bode_magnitude", "bode_phase", *ORBIT_KINDS) and m.frequency is None:
             raise ConfigError(f"{field}.frequency: required by kind {m.kind!r}")
+        if m.kind in ORBIT_KINDS:
+            if m.drive is None:
+                raise ConfigError(f"{field}.drive: required by kind {m.kind!r}")
+            check_drives([m.drive], device, field)
+            orbit_model = bind(device, m.environment, s.kinematics,
+                               air_model=s.orbit_air_model).model
+            needed = {"orbit_amplitude": m.coordinate, "orbit_phase": "psi",
+                      "orbit_mean_lift": "lift"}[m.kind]
+            if needed not in orbit_model.output_names:
+                raise ConfigError(f"{field}.kind: model {device.kind.name!r} has no "
+                                  f"{needed!r} for {m.kind!r}")
         if m.frequency is not None:
             _si(m.frequency, "Hz", f"{field}.frequency", positive=True)
 
 
 # -- the run ------------------------------------------------------------------------------
 
+def _orbit_observer(study, m: MeasurementSetting, cache: dict):
+    """observe(p) -> Observation of one orbit measurement: the periodic steady state at the
+    measurement's drive and frequency, warm-started from its last solution."""
+    s = study.settings
+    key = ("orbit", m.environment)
+    if key not in cache:
+        bound = bind(study.device, m.environment, s.kinematics, air_model=s.orbit_air_model)
+        solver = PeriodicOrbitSolver(bound.model, s.mesh.mesh())
+        cache[key] = (bound.model, solver, OrbitObservables(solver))
+    model, solver, observables = cache[key]
+    drive = Drive(_si(m.frequency, "Hz", m.name), m.drive.dc, m.drive.ac)
+    name = {"orbit_amplitude": f"amplitude:{m.coordinate}", "orbit_phase": "phase",
+            "orbit_mean_lift": "mean:lift"}[m.kind]
+    last: list = []
+
+    def observe(p: np.ndarray) -> Observation:
+        rest = np.asarray(model.reference_coordinates(p), dtype=float).ravel()
+        orbit = solver.solve(drive, p, last[0]) if last else None
+        if orbit is None or not orbit.converged:
+            orbit = solver.solve_from_rest(drive, p, rest)
+        if not orbit.converged:
+            raise SolverError(f"{m.name}: no periodic orbit at {drive.frequency:g} Hz "
+                              f"({orbit.status})")
+        last[:] = [orbit.z]
+        return observables.observe(orbit, name)
+
+    return observe, model
+
+
 def _observer(study, m: MeasurementSetting, cache: dict):
     """observe(p) -> Observation of one measurement."""
     s = study.settings
+    if m.kind in ORBIT_KINDS:
+        return _orbit_observer(study, m, cache)
     if m.environment not in cache:
         bound = bind(study.device, m.environment, s.kinematics, air_model=s.air_model)
         cache[m.environment] = (bound.model, LinearObservables(bound.model, s.dc_voltage))

@@ -110,3 +110,51 @@ def test_freqresp_compares_other_devices_side_by_side(tmp_path):
                      "compare": {"missing": "nowhere.yaml"}}}))
     result = runner.invoke(app, ["run", str(bad), "--out", str(tmp_path / "bad")])
     assert result.exit_code == 2 and "settings.compare.missing" in result.output
+
+
+def test_orbit_measurements_recover_the_pitch_hinge_and_the_force_coefficient(tmp_path):
+    """Flap and pitch amplitudes, phase and mean lift of the LF1203 orbit at 75/75 V,
+    37 Hz, computed here by the model at t_psi = 25.74 um and C_N = 3.4, are fitted from a
+    start at 30 um and 4.0."""
+    from flapopt.analysis.collocation import CollocationMesh
+    from flapopt.analysis.orbit_observables import OrbitObservables
+    from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+    from flapopt.config import load_device
+    from flapopt.device import Device
+    from flapopt.models import bind
+
+    bound = bind(Device.from_config(load_device(DEVICES / "lf1203.yaml")), "air",
+                 "linearised")
+    solver = PeriodicOrbitSolver(bound.model, CollocationMesh(30, 4))
+    orbit = solver.solve_from_rest(Drive(37.0, 75.0, 75.0), bound.p, bound.reference)
+    observe = OrbitObservables(solver).observe
+    deg = 180 / 3.141592653589793
+    drive = {"dc": "75 V", "ac": "75 V"}
+    measured = [
+        {"name": "flap", "kind": "orbit_amplitude", "coordinate": "phi",
+         "value": f"{observe(orbit, 'amplitude:phi').value * deg!r} deg", "sigma": "0.5 deg"},
+        {"name": "pitch", "kind": "orbit_amplitude", "coordinate": "psi",
+         "value": f"{observe(orbit, 'amplitude:psi').value * deg!r} deg", "sigma": "0.5 deg"},
+        {"name": "phase", "kind": "orbit_phase",
+         "value": f"{observe(orbit, 'phase').value * deg!r} deg", "sigma": "1 deg"},
+        {"name": "lift", "kind": "orbit_mean_lift",
+         "value": f"{observe(orbit, 'mean:lift').value!r} N", "sigma": "1 uN"}]
+    study = tmp_path / "orbit.yaml"
+    study.write_text(yaml.safe_dump({
+        "name": "orbit", "device": str(DEVICES / "lf1203.yaml"), "problem": "calibrate",
+        "settings": {"kinematics": "linearised", "mesh": {"intervals": 30, "degree": 4},
+                     "parameters": [
+                         {"path": "wing.pitch_hinge.thickness", "lower": "15 um",
+                          "upper": "40 um", "initial": "30 um"},
+                         {"path": "aerodynamics.normal_force_coefficient", "lower": 2,
+                          "upper": 5, "initial": 4}],
+                     "measurements": [{**m, "drive": drive, "frequency": "37 Hz"}
+                                      for m in measured]}}))
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["run", str(study), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    parameters = json.loads((out / "summary.json").read_text())["parameters"]
+    assert parameters["wing.pitch_hinge.thickness"]["value"] == pytest.approx(25.74e-6,
+                                                                             rel=1e-6)
+    assert parameters["aerodynamics.normal_force_coefficient"]["value"] == pytest.approx(
+        3.4, rel=1e-6)

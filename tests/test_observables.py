@@ -87,3 +87,41 @@ def test_a_mode_is_picked_by_its_shape_not_its_index(lf1203):
         pytest.approx(modes[0], rel=1e-10)
     assert observables.natural_frequency("psi", bound.p, bound.reference).value == \
         pytest.approx(modes[1], rel=1e-10)
+
+
+@pytest.fixture(scope="module")
+def lf1203_orbit(lf1203):
+    from flapopt.analysis.collocation import CollocationMesh
+    from flapopt.analysis.orbit_observables import OrbitObservables
+    from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+
+    bound = bind(lf1203, "air", "linearised")
+    solver = PeriodicOrbitSolver(bound.model, CollocationMesh(30, 4))
+    drive = Drive(37.0, 75.0, 75.0)
+    orbit = solver.solve_from_rest(drive, bound.p, bound.reference)
+    assert orbit.converged
+    return bound, solver, OrbitObservables(solver), orbit
+
+
+@pytest.mark.parametrize("name", ["amplitude:phi", "amplitude:psi", "phase", "mean:lift"])
+def test_orbit_observables_equal_the_report_and_their_gradients_central_differences(
+        lf1203_orbit, name):
+    from flapopt.analysis.orbit_report import orbit_samples, report
+
+    bound, solver, observables, orbit = lf1203_orbit
+    result = report(bound.model, orbit.drive, bound.p, *orbit_samples(orbit))
+    expected = {"amplitude:phi": np.radians(result["phi_amplitude_deg"]),
+                "amplitude:psi": np.radians(result["psi_amplitude_deg"]),
+                "phase": np.radians(result["phase_deg"]),
+                "mean:lift": result["mean_lift_uN"] * 1e-6}[name]
+    observed = observables.observe(orbit, name)
+    assert observed.value == pytest.approx(expected, rel=1e-12)
+    for parameter in ("wing.pitch_hinge.thickness", "damping.flap.vacuum",
+                      "aerodynamics.normal_force_coefficient"):
+        i = bound.model.parameter_names.index(parameter)
+
+        def value(p):
+            return observables.observe(solver.solve(orbit.drive, p, orbit.z), name).value
+
+        assert observed.gradient[i] == pytest.approx(
+            _central_difference(value, bound.p, i, relative=1e-5), rel=1e-5), parameter
