@@ -110,6 +110,8 @@ class Settings(StrictModel):
             repeated = sorted({n for n in names if names.count(n) > 1})
             if repeated:
                 raise ValueError(f"{label}: {repeated[0]!r} appears twice")
+        if all(m.role == "check" for m in self.measurements):
+            raise ValueError("measurements: at least one needs role: fit")
         return self
 
 
