@@ -30,7 +30,7 @@ from flapopt.models import bind
 from flapopt.models.common import AirModel, Kinematics
 from flapopt.optimize.calibration import Calibration, FitParameter, Measurement
 from flapopt.results import Result, SolverError
-from flapopt.schema import ConfigError, StrictModel
+from flapopt.schema import ConfigError, FieldError, StrictModel
 from flapopt.units import UnitError, parse_quantity, to_si, ureg
 
 NEEDS_DEVICE = True
@@ -109,9 +109,9 @@ class Settings(StrictModel):
                              ("measurements", [m.name for m in self.measurements])):
             repeated = sorted({n for n in names if names.count(n) > 1})
             if repeated:
-                raise ValueError(f"{label}: {repeated[0]!r} appears twice")
+                raise FieldError(label, f"{repeated[0]!r} appears twice")
         if all(m.role == "check" for m in self.measurements):
-            raise ValueError("measurements: at least one needs role: fit")
+            raise FieldError("measurements", "at least one needs role: fit")
         return self
 
 
