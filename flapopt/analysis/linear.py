@@ -100,7 +100,8 @@ class Linearizer:
         q, qd, V, p = (model.symbols[k] for k in ("q", "qd", "V", "p"))
         residual = model.potential_gradient(q, p) - model.generalized_force(q, qd, V, p)
         outputs = model.outputs(q, qd, V, p)
-        self._matrices = ca.Function(
+        #: (q, q', V, p) -> M, C, K, B, output Jacobian: callable on symbols too
+        self.matrices = ca.Function(
             "linearise", [q, qd, V, p],
             [model.mass_matrix(q, p), ca.jacobian(residual, qd), ca.jacobian(residual, q),
              -ca.jacobian(residual, V), ca.jacobian(outputs, q)],
@@ -108,7 +109,7 @@ class Linearizer:
 
     def at(self, q_eq: np.ndarray, voltage: float, p: np.ndarray) -> LinearSystem:
         zero = np.zeros(self.model.n)
-        M, C, K, B, Y = (np.asarray(m) for m in self._matrices(q_eq, zero, voltage, p))
+        M, C, K, B, Y = (np.asarray(m) for m in self.matrices(q_eq, zero, voltage, p))
         return LinearSystem(M=M, C=C, K=K, B=B.ravel(), q_eq=np.asarray(q_eq, dtype=float),
                             voltage=float(voltage), output_names=self.model.output_names,
                             output_jacobian=Y)

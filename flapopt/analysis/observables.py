@@ -27,6 +27,7 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
+from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
 from flapopt.models import Model
 
@@ -51,14 +52,7 @@ class LinearObservables:
         statics = StaticSolver(model)
         scale = ca.DM(model.coordinate_scales)
         q_eq = scale * statics.rootfinder(q0 / scale, ca.vertcat(dc_voltage, p))
-        q, qd, V = (model.symbols[k] for k in ("q", "qd", "V"))
-        ps = model.symbols["p"]
-        residual = model.potential_gradient(q, ps) - model.generalized_force(q, qd, V, ps)
-        zero = ca.DM.zeros(n)
-        matrices = ca.Function("matrices", [q, qd, V, ps], [
-            model.mass_matrix(q, ps), ca.jacobian(residual, qd), ca.jacobian(residual, q),
-            -ca.jacobian(residual, V), ca.jacobian(model.outputs(q, qd, V, ps), q)])
-        M, C, K, B, Y = matrices(q_eq, zero, dc_voltage, p)
+        M, C, K, B, Y = Linearizer(model).matrices(q_eq, ca.DM.zeros(n), dc_voltage, p)
         self._system = ca.Function("system", [q0, p], [M, C, K, B, Y, q_eq])
         self._p, self._q0 = p, q0
         self._M, self._C, self._K, self._B, self._Y = M, C, K, B, Y

@@ -21,7 +21,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 
 from flapopt.analysis.observables import Observation
-from flapopt.analysis.periodic import PeriodicOrbit, PeriodicOrbitSolver, state_scale
+from flapopt.analysis.periodic import PeriodicOrbit, PeriodicOrbitSolver, states_on_mesh
 
 
 class OrbitObservables:
@@ -30,16 +30,12 @@ class OrbitObservables:
     def __init__(self, solver: PeriodicOrbitSolver):
         self.solver = solver
         model, mesh = solver.model, solver.mesh
-        n = model.n
         w = ca.SX.sym("w", solver.size)
         theta = ca.SX.sym("theta", 3 + len(model.parameter_names))
         frequency, dc, ac, p = theta[0], theta[1], theta[2], theta[3:]
-        Z = ca.reshape(w, 2 * n, mesh.size)
-        s = state_scale(model)
         columns = mesh.collocation_columns.tolist()
         tau = ca.DM(mesh.times[columns]).T
-        q = ca.mtimes(ca.DM(np.diag(s[:n])), Z[:n, columns])
-        qd = ca.mtimes(ca.DM(np.diag(s[n:])), Z[n:, columns]) * frequency
+        q, qd = states_on_mesh(model, w, frequency, columns)
         voltage = dc + ac * ca.sin(2 * math.pi * tau)
         outputs = model.outputs_c.map(len(columns))(q, qd, voltage, p,
                                                     model.derived_parameters(p))

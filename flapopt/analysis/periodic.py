@@ -93,6 +93,18 @@ def scale(model: Model, states: np.ndarray, period: float) -> np.ndarray:
     return tau_states / state_scale(model)[:, None]
 
 
+def states_on_mesh(model: Model, w: ca.SX | ca.MX, frequency: ca.SX | ca.MX,
+                   columns: list[int]) -> tuple[ca.SX | ca.MX, ca.SX | ca.MX]:
+    """Physical coordinates and rates (n x len(columns)) at mesh nodes `columns`, from the
+    scaled collocation unknowns w of an orbit at `frequency` (symbolic)."""
+    n = model.n
+    Z = ca.reshape(w, 2 * n, -1)[:, columns]
+    s = state_scale(model)
+    q = ca.mtimes(ca.DM(np.diag(s[:n])), Z[:n, :])
+    qd = ca.mtimes(ca.DM(np.diag(s[n:])), Z[n:, :]) * frequency
+    return q, qd
+
+
 def rest_state(model: Model, q: np.ndarray, frequency: float) -> np.ndarray:
     """Scaled state z of the model at rest at coordinates q (zero velocity)."""
     return scale(model, np.concatenate([q, np.zeros(model.n)])[:, None], 1.0 / frequency).ravel()

@@ -44,7 +44,7 @@ import numpy as np
 
 from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, state_scale
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, states_on_mesh
 from flapopt.models import Model
 from flapopt.optimize.constraints import (
     ConstraintProvider,
@@ -195,11 +195,8 @@ class DesignProblem:
         """The coordinates (n x mesh points) and the model's outputs by name over the
         mesh, from the scaled collocation unknowns."""
         model, mesh = self.model, self.mesh
-        n, size = model.n, mesh.size
-        Z = ca.reshape(w, 2 * n, size)
-        s = state_scale(model)
-        q = ca.mtimes(ca.DM(np.diag(s[:n])), Z[:n, :])
-        qd = ca.mtimes(ca.DM(np.diag(s[n:])), Z[n:, :]) * drive[0]
+        size = mesh.size
+        q, qd = states_on_mesh(model, w, drive[0], list(range(size)))
         voltage = drive[1] + drive[2] * ca.sin(2 * np.pi * ca.DM(mesh.times).T)
         Y = model.outputs_c.map(size)(q, qd, voltage, p, derived)
         return q, {name: Y[i, :] for i, name in enumerate(model.output_names)}
