@@ -25,6 +25,7 @@ from tqdm import tqdm
 
 from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
+from flapopt.analysis.continuation import FrequencyGrid
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.console import say
@@ -368,8 +369,8 @@ def _compare(window: FrequencyRange, optimizer: DesignOptimizer, initial_values:
     curves = {}
     for name, values in (("initial", initial_values), ("optimal", solution.values)):
         p, drive = optimizer.parameters_of(values), optimizer.drive_of(values)
-        branch = sweep_drive(optimizer.solver, window, "arclength", drive.dc, drive.ac, p,
-                             optimizer.rest_of(p))
+        grid = FrequencyGrid(window.start, window.stop, window.points)
+        branch = sweep_drive(optimizer.solver, optimizer.bound_of(p), drive.dc, drive.ac, grid)
         curves[name] = [[o.drive.frequency, r["phi_pp_deg"], r["mean_lift_uN"]]
                         for o in branch.orbits if o.converged
                         for r in (_orbit_report(o),)]

@@ -22,7 +22,7 @@ from tqdm import tqdm
 
 from flapopt import plots, publish
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.continuation import Branch, frequency_branch
+from flapopt.analysis.continuation import Branch, FrequencyGrid, frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import (
     CLOSURE_TOLERANCE,
@@ -34,7 +34,7 @@ from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.console import say
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
-from flapopt.models import Model, build_model
+from flapopt.models import BoundModel, Model, build_model
 from flapopt.models.common import Kinematics, air_model_record
 from flapopt.results import Result
 from flapopt.schema import ConfigError, StrictModel
@@ -175,10 +175,10 @@ class OrbitEvaluator:
                 "closure_error": closure, **status}
 
 
-def sweep_drive(solver: PeriodicOrbitSolver, fr: FrequencyRange, continuation: str,
-                dc: float, ac: float, p: np.ndarray, rest: np.ndarray,
-                max_points: int | None = None) -> Branch:
-    """One drive's branch of orbits over a frequency range, with a progress bar."""
+def sweep_drive(solver: PeriodicOrbitSolver, bound: BoundModel, dc: float, ac: float,
+                grid: FrequencyGrid) -> Branch:
+    """One drive's branch of orbits over a frequency grid, with a progress bar."""
+    fr = grid
     label = f"{dc:g} VDC / {ac:g} VAC"
     with tqdm(total=round(fr.stop - fr.start, 6), unit="Hz", desc=label, leave=False,
               bar_format="{desc}: {bar} {n:.1f}/{total:.1f} Hz [{elapsed}]") as bar:
@@ -188,8 +188,7 @@ def sweep_drive(solver: PeriodicOrbitSolver, fr: FrequencyRange, continuation: s
             reached.append(min(max(reached[-1], orbit.drive.frequency), fr.stop))
             bar.update(reached[-1] - reached[-2])
 
-        return frequency_branch(solver, fr.start, fr.stop, fr.points, dc, ac, p, rest,
-                                continuation, progress, max_points)
+        return frequency_branch(solver, bound, dc, ac, grid, progress)
 
 
 def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> PeriodicOrbit:
@@ -223,7 +222,9 @@ def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
     """Sweep every drive of the settings over frequency for one device, printing a line
     per drive; orbits at the trace frequency are kept."""
     bound = s.bound(device, kinematics)
-    model, p, rest = bound.model, bound.p, bound.reference
+    model = bound.model
+    grid = FrequencyGrid(s.frequency.start, s.frequency.stop, s.frequency.points,
+                         s.continuation, s.max_points)
     mesh = s.mesh.mesh()
     say(f"building collocation equations ({mesh.intervals} x degree {mesh.degree} "
           f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)")
@@ -231,8 +232,7 @@ def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
     evaluator = OrbitEvaluator(solver, s.floquet, s.closure_tolerance)
     points, folds, traces, branches = [], [], {}, []
     for drive in s.drives:
-        branch = sweep_drive(solver, s.frequency, s.continuation, drive.dc, drive.ac, p, rest,
-                             s.max_points)
+        branch = sweep_drive(solver, bound, drive.dc, drive.ac, grid)
         drive_points = [evaluator.point(o) for o in branch.orbits]
         points += drive_points
         folds += [{"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac, "frequency_hz": f}

@@ -13,14 +13,14 @@ import scipy.optimize
 import yaml
 
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.continuation import frequency_branch
+from flapopt.analysis.continuation import FrequencyGrid, frequency_branch
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.analysis.statics import StaticSolver
 from flapopt.config import load_device
 from flapopt.device import Device
-from flapopt.models import build_model
+from flapopt.models import BoundModel, build_model
 from flapopt.optimize.constraints import Limits
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.nlp import DesignProblem
@@ -113,7 +113,8 @@ def _harmonic_balance_folds(ac: float) -> list[float]:
 def test_hardening_folds_by_harmonic_balance_and_the_unstable_middle_branch(tmp_path):
     ac = 0.07                         # peak about 0.32 rad: 3/4 k3 A^2 = 0.23 k
     solver, p = _solver(_device(tmp_path, cubic=K3))
-    branch = frequency_branch(solver, 22.0, 34.0, 61, 0.0, ac, p, np.zeros(1))
+    branch = frequency_branch(solver, BoundModel(solver.model, p, np.zeros(1)), 0.0, ac,
+                              FrequencyGrid(22.0, 34.0, 61))
     assert branch.complete, branch.stop_reason
     assert len(branch.folds_hz) == 2
     expected = _harmonic_balance_folds(ac)
@@ -150,7 +151,8 @@ def test_a_branch_that_runs_out_of_the_range_is_followed_from_the_other_end(tmp_
     it leaves the range by half its width and follows a second one from the stop
     frequency back, so the range is covered with no orbit far outside it."""
     solver, p = _solver(_device(tmp_path, cubic=-1.5e-4))
-    branch = frequency_branch(solver, 22.0, 34.0, 61, 0.0, 0.1, p, np.zeros(1))
+    branch = frequency_branch(solver, BoundModel(solver.model, p, np.zeros(1)), 0.0, 0.1,
+                              FrequencyGrid(22.0, 34.0, 61))
     frequencies = [o.drive.frequency for o in branch.orbits if o.converged]
     assert branch.complete, branch.stop_reason
     assert 22.0 - 6.0 - 0.5 <= min(frequencies) < 22.0 - 6.0      # left the range, stopped

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.continuation import frequency_branch, natural_sweep
+from flapopt.analysis.continuation import FrequencyGrid, frequency_branch, natural_sweep
 from flapopt.analysis.orbit_report import cycle_samples, orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver, rest_guess
-from flapopt.models import build_model
+from flapopt.models import bind, build_model
 
 from .oscillator import DAMPING, GAIN, MASS, STIFFNESS, oscillator
 
@@ -168,11 +168,9 @@ def test_exact_kinematics_branch_passes_both_folds_without_jumping(lf1203):
     at 35.22 and 34.92 Hz. The corrector must not run off from the middle branch to the
     upper one near the lower fold (it did, with steps of a 61-point grid: the branch then
     turned back to 0 Hz): the branch passes both folds once and ends at 45 Hz."""
-    model = build_model(lf1203, "air", "exact")
-    p = model.parameter_vector(lf1203.parameters)
-    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
-    branch = frequency_branch(solver, 30.0, 45.0, 61, 75.0, 25.0, p,
-                              rest_guess(model, lf1203.parameters))
+    bound = bind(lf1203, "air", "exact")
+    solver = PeriodicOrbitSolver(bound.model, CollocationMesh(20, 4))
+    branch = frequency_branch(solver, bound, 75.0, 25.0, FrequencyGrid(30.0, 45.0, 61))
     frequencies = [o.drive.frequency for o in branch.orbits if o.converged]
     assert branch.complete, branch.stop_reason
     assert min(frequencies) >= 30.0 and frequencies[-1] == 45.0

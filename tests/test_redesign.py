@@ -11,13 +11,12 @@ import numpy as np
 import pytest
 
 from flapopt.analysis.collocation import CollocationMesh
-from flapopt.analysis.continuation import frequency_branch
+from flapopt.analysis.continuation import FrequencyGrid, frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import PeriodicOrbitSolver
-from flapopt.analysis.statics import rest_guess
 from flapopt.config import load_device, load_device_with_overrides
 from flapopt.device import Device
-from flapopt.models import build_model
+from flapopt.models import bind
 
 from .conftest import DEVICES
 
@@ -30,15 +29,13 @@ QUOTED_PEAK_LIFT_N = 1250e-6
 def lift_curve(device: Device, start: float, stop: float, points: int,
                mesh: CollocationMesh | None = None) -> np.ndarray:
     """Columns: frequency [Hz], flap peak-to-peak [deg], mean lift [N] at 0 / 300 V."""
-    model = build_model(device, "air", "linearised")
-    p = model.parameter_vector(device.parameters)
-    solver = PeriodicOrbitSolver(model, mesh)
-    branch = frequency_branch(solver, start, stop, points, 0.0, 300.0, p,
-                              rest_guess(model, device.parameters))
+    bound = bind(device, "air", "linearised")
+    solver = PeriodicOrbitSolver(bound.model, mesh)
+    branch = frequency_branch(solver, bound, 0.0, 300.0, FrequencyGrid(start, stop, points))
     rows = []
     for orbit in branch.orbits:
         assert orbit.converged, orbit.status
-        r = report(model, orbit.drive, p, *orbit_samples(orbit))
+        r = report(bound.model, orbit.drive, bound.p, *orbit_samples(orbit))
         rows.append((orbit.drive.frequency, r["phi_pp_deg"], r["mean_lift_uN"] * 1e-6))
     return np.array(rows)
 

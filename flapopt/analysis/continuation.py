@@ -23,6 +23,7 @@ from flapopt.analysis.periodic import (
     PeriodicOrbit,
     PeriodicOrbitSolver,
 )
+from flapopt.models import BoundModel
 
 Progress = Callable[[PeriodicOrbit], None]
 
@@ -224,16 +225,29 @@ class ArclengthContinuation:
         return branch
 
 
-def frequency_branch(solver: PeriodicOrbitSolver, start: float, stop: float, points: int,
-                     dc: float, ac: float, p: np.ndarray, rest: np.ndarray,
-                     method: str = "arclength", progress: Progress | None = None,
-                     max_points: int | None = None) -> Branch:
-    """Orbits from `start` to `stop` Hz for one drive: natural continuation at `points`
-    equally spaced frequencies, or pseudo-arclength continuation from the orbit at `start`
-    with steps of at most one grid spacing and at most `max_points` orbits (default
-    ORBITS_PER_GRID_POINT per grid point). Where the branch from `start` turns back at a
-    fold and leaves the range (by more than half its width, or towards 0 Hz), a second
-    branch is followed from `stop` towards `start`, and the range counts as covered."""
+@dataclass(frozen=True)
+class FrequencyGrid:
+    """A sweep from `start` to `stop` Hz on `points` grid points: natural continuation
+    solves at them; arclength continuation steps at most one grid spacing in frequency and
+    follows at most `max_points` orbits (default ORBITS_PER_GRID_POINT per grid point)."""
+
+    start: float
+    stop: float
+    points: int
+    method: str = "arclength"
+    max_points: int | None = None
+
+
+def frequency_branch(solver: PeriodicOrbitSolver, bound: BoundModel, dc: float, ac: float,
+                     grid: FrequencyGrid, progress: Progress | None = None) -> Branch:
+    """Orbits over a frequency grid for one drive (V_DC, V_AC) of a bound model (its
+    parameter vector and reference configuration): natural continuation on the grid, or
+    pseudo-arclength continuation from the orbit at `grid.start`. Where the branch from
+    the start turns back at a fold and leaves the range (by more than half its width, or
+    towards 0 Hz), a second branch is followed from the stop towards the start, and the
+    range counts as covered."""
+    start, stop, points, method = grid.start, grid.stop, grid.points, grid.method
+    p, rest = bound.p, bound.reference
     if method == "natural":
         return natural_sweep(solver, np.linspace(start, stop, points), dc, ac, p, rest,
                              progress)
@@ -247,7 +261,8 @@ def frequency_branch(solver: PeriodicOrbitSolver, start: float, stop: float, poi
     span = abs(stop - start)
     window = (max(min(start, stop) - 0.5 * span, 1e-3 * span), max(start, stop) + 0.5 * span)
     options = {"step": 0.5, "max_step": 1.0, "min_step": 1e-3, "progress": progress,
-               "max_points": max_points or ORBITS_PER_GRID_POINT * points, "window": window}
+               "max_points": grid.max_points or ORBITS_PER_GRID_POINT * points,
+               "window": window}
     branch = continuation.sweep(first, stop, **options)
     if not branch.left_window:
         return branch

@@ -9,10 +9,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flapopt.analysis.continuation import frequency_branch
+from flapopt.analysis.continuation import FrequencyGrid, frequency_branch
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbit
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
+from flapopt.models import BoundModel
 from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 
@@ -57,9 +58,10 @@ class DesignOptimizer:
         return Drive(values.get("drive.frequency", self.drive.frequency),
                      values.get("drive.dc", self.drive.dc), values.get("drive.ac", self.drive.ac))
 
-    def rest_of(self, p: np.ndarray) -> np.ndarray:
-        """A starting point for the static equilibrium of the model at parameters p."""
-        return np.asarray(self.model.reference_coordinates(p), dtype=float).ravel()
+    def bound_of(self, p: np.ndarray) -> BoundModel:
+        """The model with parameters p and its reference configuration."""
+        return BoundModel(self.model, p,
+                          np.asarray(self.model.reference_coordinates(p), dtype=float).ravel())
 
     # -- start ------------------------------------------------------------------------
 
@@ -69,11 +71,11 @@ class DesignOptimizer:
         arclength sweep over `window` (start, stop, points); otherwise the orbit at the
         design's frequency. None if no orbit converges."""
         p, drive = self.parameters_of(values), self.drive_of(values)
-        rest = self.rest_of(p)
+        bound = self.bound_of(p)
         values = dict(values)
         if "drive.frequency" in values and window is not None:
-            branch = frequency_branch(self.solver, window[0], window[1], window[2], drive.dc,
-                                      drive.ac, p, rest)
+            branch = frequency_branch(self.solver, bound, drive.dc, drive.ac,
+                                      FrequencyGrid(*window))
             candidates = []
             for orbit in branch.orbits:
                 if orbit.converged:
@@ -86,7 +88,7 @@ class DesignOptimizer:
             objective, orbit, x0, values = max(candidates, key=lambda c: c[0])
             sweep = [(c[1].drive.frequency, c[0]) for c in candidates]
             return Start(values, orbit, x0, objective, sweep)
-        orbit = self.solver.solve_from_rest(drive, p, rest)
+        orbit = self.solver.solve_from_rest(drive, p, bound.reference)
         if not orbit.converged:
             return None
         x0 = self.problem.initial_x(values, orbit.z)
