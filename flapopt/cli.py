@@ -15,15 +15,12 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 import flapopt
-from flapopt import interrupts
-from flapopt.config import load_device, validate
-from flapopt.device import Device
-from flapopt.publish import Destination, OutputError, destination
-from flapopt.results import SolverError, to_json, write_failure, write_result
-from flapopt.schema import ConfigError
-from flapopt.units import excerpt
 
+# The physics, units and solvers are imported by the commands that need them, so that
+# `flapopt --version` and `--help` start at once.
 if TYPE_CHECKING:
+    from flapopt.device import Device
+    from flapopt.publish import Destination
     from flapopt.study import Study
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -49,6 +46,10 @@ def main_options(
 
 
 def _device(path: Path) -> Device:
+    from flapopt.config import load_device
+    from flapopt.device import Device
+    from flapopt.schema import ConfigError
+
     try:
         return Device.from_config(load_device(path))
     except ConfigError as err:
@@ -56,6 +57,8 @@ def _device(path: Path) -> Device:
 
 
 def _destination(path: Path) -> Destination:
+    from flapopt.publish import OutputError, destination
+
     try:
         return destination(path)
     except OutputError as err:
@@ -65,6 +68,9 @@ def _destination(path: Path) -> Destination:
 def voltage_range(text: str) -> dict[str, str]:
     """'START:STOP:STEP' in volts as the `voltage` settings of the static kind; ConfigError
     naming --voltage."""
+    from flapopt.schema import ConfigError
+    from flapopt.units import excerpt
+
     parts = text.split(":")
     if len(parts) != 3 or not all(part.strip() for part in parts):
         raise ConfigError(f"--voltage: expected START:STOP:STEP such as -150:150:5, "
@@ -76,7 +82,11 @@ def voltage_range(text: str) -> dict[str, str]:
 def _execute(study: Study, out: Path | None) -> None:
     """Check the destination, run the study's problem kind with signals recorded, publish
     its result, print its headline; map failures to exit codes."""
+    from flapopt import interrupts
     from flapopt.problems import KINDS
+    from flapopt.publish import OutputError
+    from flapopt.results import SolverError, write_failure, write_result
+    from flapopt.schema import ConfigError
 
     kind = KINDS[study.problem]
     target = _destination(out or Path("results") / study.name)
@@ -111,6 +121,8 @@ def show(
     as_json: Annotated[bool, typer.Option("--json", help="one JSON object, SI values")] = False,
 ) -> None:
     """Print a device's resolved parameters and derived quantities."""
+    from flapopt.results import to_json
+
     device = _device(config)
     derived = device.derived()
     if as_json:
@@ -135,7 +147,9 @@ def static(
     out: Annotated[Path | None, typer.Option(help="output folder")] = None,
 ) -> None:
     """Nonlinear static equilibrium over a voltage range (eqs. 3.21 / 4.9)."""
+    from flapopt.config import validate
     from flapopt.problems import static as static_kind
+    from flapopt.schema import ConfigError
     from flapopt.study import device_study
 
     device = _device(config)
@@ -158,6 +172,7 @@ def run(
 ) -> None:
     """Run a study: writes summary.json, CSV, PNG and the resolved config."""
     from flapopt.problems import KINDS
+    from flapopt.schema import ConfigError
     from flapopt.study import load_study
 
     try:
