@@ -23,9 +23,18 @@ import re
 
 import pint
 
-# pint caches its parsed definitions in the user's cache folder (pint's own): the registry
-# then builds in 17 ms instead of 140 ms
-ureg = pint.UnitRegistry(cache_folder=":auto:")
+
+def _registry() -> pint.UnitRegistry:
+    """pint's registry, with its parsed definitions cached in the user's cache folder
+    (pint's own; it then builds in 17 ms instead of 140 ms) where that folder is
+    writable, without the cache otherwise."""
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except OSError:
+        return pint.UnitRegistry()
+
+
+ureg = _registry()
 
 #: longest quantity text accepted
 MAX_QUANTITY_LENGTH = 100
