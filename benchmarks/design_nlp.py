@@ -19,6 +19,7 @@ iterations, orbit solves, the two optima and the ratio. Run:
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -80,7 +81,7 @@ class Nested:
         return [{"type": "ineq", "fun": below_upper}, {"type": "ineq", "fun": above_lower}]
 
 
-def compare(study_path: Path, start_index: int | None = None) -> None:
+def compare(study_path: Path, timings: dict, start_index: int | None = None) -> None:
     """Both methods from the study's initial design (or from its multi-start point
     `start_index`, drawn as the study's multi-start draws it)."""
     study = load_study(study_path, KINDS)
@@ -138,14 +139,28 @@ def compare(study_path: Path, start_index: int | None = None) -> None:
               f"{nested_values[v.name]:14.6g}")
     difference = abs(nested_objective - simultaneous.objective) / simultaneous.objective
     print(f"    relative difference of the optima: {difference:.2e}")
+    timings[study.name] = {"simultaneous": t_simultaneous, "nested": t_nested,
+                           "nlp_build": nlp_build, "collocation_build": solver_build,
+                           "relative_difference": difference}
     print(f"    ratio nested / simultaneous: {t_nested / t_simultaneous:.1f}x (solve only), "
           f"{(t_nested + solver_build) / (t_simultaneous + nlp_build + solver_build):.1f}x "
           "(including each method's one-off builds)")
 
 
 def main() -> None:
-    compare(STUDIES / "max_lift_per_weight_suex.yaml")
-    compare(STUDIES / "max_lift_per_weight.yaml", start_index=1)
+    timings: dict[str, dict[str, float]] = {}
+    compare(STUDIES / "max_lift_per_weight_suex.yaml", timings)
+    compare(STUDIES / "max_lift_per_weight.yaml", timings, start_index=1)
+    ratios = {}
+    for name, t in timings.items():
+        ratios[f"{name}_solve"] = t["nested"] / t["simultaneous"]
+        ratios[f"{name}_with_builds"] = (t["nested"] + t["collocation_build"]) / (
+            t["simultaneous"] + t["nlp_build"] + t["collocation_build"])
+    print(json.dumps({"benchmark": "design_nlp", "ratios": ratios,
+                      "seconds": {f"{name}_{key}": value for name, t in timings.items()
+                                  for key, value in t.items() if key != "relative_difference"},
+                      "relative_difference": {name: t["relative_difference"]
+                                              for name, t in timings.items()}}))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ Newton iterations per point and the largest mean-lift difference. Run:
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -98,6 +99,12 @@ def main() -> None:
     print(f"ratio (b)/(a): {wall_b / wall_a:.0f}x sweep only, "
           f"{wall_b / (wall_a + build):.0f}x including the build")
     print(f"largest mean-lift difference: {100 * difference.max():.4f} %")
+    print(json.dumps({"benchmark": "periodic_sweep",
+                      "ratios": {"solve_ivp_over_collocation": wall_b / wall_a,
+                                 "solve_ivp_over_collocation_with_build":
+                                     wall_b / (wall_a + build)},
+                      "seconds": {"collocation": wall_a, "collocation_build": build,
+                                  "solve_ivp": wall_b}}))
 
 
 if __name__ == "__main__":
