@@ -16,7 +16,7 @@ from typing import Literal
 
 import numpy as np
 import yaml
-from flapopt.problems.periodic import MeshSettings
+from flapopt.problems.periodic import MeshSettings, check_mesh
 from flapopt.problems.settings import DriveSetting, VoltageAny, check_drives
 from pydantic import Field, model_validator
 
@@ -194,8 +194,12 @@ def check(study) -> None:
             if m.drive is None:
                 raise ConfigError(f"{field}.drive: required by kind {m.kind!r}")
             check_drives([m.drive], device, field)
-            orbit_model = bind(device, m.environment, s.kinematics,
-                               air_model=s.orbit_air_model).model
+            try:
+                orbit_model = bind(device, m.environment, s.kinematics,
+                                   air_model=s.orbit_air_model).model
+            except ConfigError as err:
+                raise ConfigError(f"{field}: orbit_air_model: {err}") from None
+            check_mesh(s.mesh, device, f"{source}: settings.mesh")
             needed = {"orbit_amplitude": m.coordinate, "orbit_phase": "psi",
                       "orbit_mean_lift": "lift"}[m.kind]
             if needed not in orbit_model.output_names:
