@@ -73,7 +73,8 @@ def provenance(resolved: dict[str, Any]) -> dict[str, str]:
 @dataclass
 class Result:
     """What a problem kind produces: its summary, its tables (CSV files: header and rows),
-    texts (e.g. a device file) and figures (PNG files), by file name, and `failure` when
+    texts (e.g. a device file), datasets (NetCDF files) and figures (PNG files), by file
+    name, and `failure` when
     the run could not produce the result it was asked for (then everything is published
     as diagnostics into `<destination>.failed/` and the run exits 1). Written by
     `write_result` only."""
@@ -83,6 +84,7 @@ class Result:
         default_factory=dict)
     figures: dict[str, Any] = field(default_factory=dict)
     texts: dict[str, str] = field(default_factory=dict)
+    datasets: dict[str, Any] = field(default_factory=dict)
     failure: str | None = None
 
     def table(self, name: str, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
@@ -93,6 +95,10 @@ class Result:
 
     def text(self, name: str, content: str) -> None:
         self.texts[name] = content
+
+    def dataset(self, name: str, dataset: Any) -> None:
+        """An xarray Dataset, written as NetCDF (e.g. a sweep's grid of outputs)."""
+        self.datasets[name] = dataset
 
     def failed(self, message: str) -> Result:
         """Mark the result as a failure with its reason; returns itself."""
@@ -112,6 +118,8 @@ def write_result(destination: Path | publish.Destination, resolved_config: dict[
             out.write_csv(name, header, rows)
         for name, content in result.texts.items():
             out.write_text(name, content)
+        for name, dataset in result.datasets.items():
+            out.write_netcdf(name, dataset)
         for name, figure in result.figures.items():
             out.save_figure(name, figure)
             plots.close(figure)
@@ -211,6 +219,9 @@ class ResultWriter:
             writer.writerow(header)
             for row in rows:
                 writer.writerow([_csv_cell(v) for v in row])
+
+    def write_netcdf(self, name: str, dataset: Any) -> None:
+        dataset.to_netcdf(self.path(name))
 
     def save_figure(self, name: str, figure) -> None:
         figure.savefig(self.path(name), dpi=130, bbox_inches="tight")

@@ -22,6 +22,7 @@ from flapopt.problems import (  # noqa: E402
     periodic,
     simulate,
     static,
+    sweep,
     tbeam_energy,
 )
 
@@ -45,4 +46,5 @@ class ProblemKind(Protocol):
 
 KINDS: dict[str, ProblemKind] = {
     "static": static, "freqresp": freqresp, "periodic": periodic, "simulate": simulate,
-    "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate}
+    "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate,
+    "sweep": sweep}

@@ -80,14 +80,16 @@ class Settings(ModelOptions):
     stepped, at most one grid spacing apart in frequency, at most `max_points` orbits per
     drive: by default ORBITS_PER_GRID_POINT per grid point); `natural` solves exactly at
     the grid frequencies, each warm-started from the last converged point. Every orbit is
-    re-integrated in time over one period; one whose closure error (|z(T) - z(0)| over the
+    re-integrated in time over one period (a single `frequency: 37 Hz` solves the one
+    orbit of each drive there, from the linear steady state with a homotopy in the AC
+    amplitude if needed, and traces it); one whose closure error (|z(T) - z(0)| over the
     largest swing of a scaled state) exceeds `closure_tolerance` is not converged. `variants`
     name what-ifs of the device (see `Variant`); `reference` gives quoted values of the
     headline numbers (e.g. from the dissertation), which the summary sets beside the
     model's."""
 
     drives: Annotated[list[DriveSetting], Field(min_length=1, max_length=100)]
-    frequency: FrequencyRange
+    frequency: FrequencyRange | Frequency
     continuation: Literal["arclength", "natural"] = "arclength"
     max_points: Annotated[int, Field(ge=2, le=100_000)] | None = None
     mesh: MeshSettings = MeshSettings()
@@ -102,6 +104,9 @@ class Settings(ModelOptions):
     @classmethod
     def _trace_in_range(cls, f: float | None, info: ValidationInfo) -> float | None:
         span = info.data.get("frequency")
+        if f is not None and isinstance(span, float):
+            raise ValueError("a trace is for a frequency range; a single frequency's orbit "
+                             "is traced anyway")
         if f is not None and span is not None and not span.start <= f <= span.stop:
             raise ValueError("expected a frequency within frequency.start..frequency.stop")
         return f
@@ -285,8 +290,64 @@ def _peak_line(label: str, peak: dict) -> str:
             f" lift/weight {peak['lift_to_weight']:.3f}")
 
 
+def single_frequency(study) -> Result:
+    """The orbit of every drive at the study's one frequency, with its trace."""
+    s, device = study.settings, study.device
+    bound = s.bound(device)
+    model = bound.model
+    solver = PeriodicOrbitSolver(model, s.mesh.mesh(), tolerance=s.tolerance)
+    evaluator = OrbitEvaluator(solver, s.floquet, s.closure_tolerance)
+    weight = device.derived().get("weight")
+    points, traces = [], {}
+    for drive in s.drives:
+        orbit = solver.solve_from_rest(Drive(s.frequency, drive.dc, drive.ac), bound.p,
+                                       bound.reference)
+        point = evaluator.point(orbit)
+        if point["converged"] and weight and point.get("mean_lift_uN") is not None:
+            point["lift_to_weight"] = point["mean_lift_uN"] * 1e-6 / weight
+        points.append(point)
+        say(f"{drive.dc:g} VDC / {drive.ac:g} VAC at {s.frequency:g} Hz: "
+            + (f"flap {point['phi_pp_deg']:.2f} deg p-p" if point["converged"]
+               else f"no orbit ({point['solver_status']})"))
+        if point["converged"]:
+            traces[(drive.dc, drive.ac)] = orbit
+    summary = {
+        "study": study.name, "device": device.config.name, "problem": "periodic",
+        "model": model.name, **air_model_record(s.environment, s.air_model),
+        "frequency_hz": s.frequency,
+        "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
+                 "scheme": s.mesh.scheme},
+        "closure_tolerance": s.closure_tolerance, "complete": True,
+        "converged_points": sum(pt["converged"] for pt in points),
+        "failed_points": sum(not pt["converged"] for pt in points),
+        "phase_convention": PHASE_CONVENTION, "points": points}
+    result = Result(summary)
+    columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                 if not isinstance(v, dict | list)))
+    result.table("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
+    if not traces:
+        return result.failed(f"no periodic orbit converged at {s.frequency:g} Hz (see "
+                             "summary.json for each drive's status)")
+    _add_traces(result, study, model, traces)
+    return result
+
+
+PHASE_CONVENTION = ("angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign); "
+                    "positive when pitch lags flap")
+
+
+def _add_traces(result: Result, study, model: Model, traces: dict) -> None:
+    for (dc, ac), orbit in traces.items():
+        _, dense = orbit_samples(orbit, dense_per_interval=8)
+        header, rows = time_series(model, dense, orbit.drive, orbit.p)
+        result.table(f"trace_{dc:g}VDC_{ac:g}VAC.csv", header, rows.tolist())
+    result.figure("trace.png", _trace_figure(study, model, traces))
+
+
 def run(study) -> Result:
     s = study.settings
+    if isinstance(s.frequency, float):
+        return single_frequency(study)
     device = study.device
     base = sweep_device(device, s, s.kinematics)
     model, points, folds, traces = base.model, base.points, base.folds, base.traces
@@ -312,8 +373,7 @@ def run(study) -> Result:
         "branches": base.branches,
         "converged_points": sum(pt["converged"] for pt in points),
         "failed_points": sum(not pt["converged"] for pt in points),
-        "phase_convention": "angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign); "
-                            "positive when pitch lags flap",
+        "phase_convention": PHASE_CONVENTION,
         **lift_peak(points, device.derived()["weight"]),
         "points": points, "folds": folds,
         "traces": [base.evaluator.point(o) for o in traces.values()],
@@ -335,13 +395,8 @@ def run(study) -> Result:
         return result.failed(f"no periodic orbit converged ({len(points)} tried; see "
                              "summary.json for each point's status)")
     result.figure("sweep.png", sweep_figure(study, points, folds))
-    for (dc, ac), orbit in traces.items():
-        _, dense = orbit_samples(orbit, dense_per_interval=8)
-        header, rows = time_series(model, dense, orbit.drive, orbit.p)
-        name = f"trace_{dc:g}VDC_{ac:g}VAC"
-        result.table(f"{name}.csv", header, rows.tolist())
     if traces:
-        result.figure("trace.png", _trace_figure(study, model, traces))
+        _add_traces(result, study, model, traces)
     if variants:
         rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
                  pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]

@@ -1,15 +1,19 @@
-"""What a measurement observes of a periodic orbit, with its exact gradient with respect to
-the parameter vector p, by the adjoint of the collocation equations.
+"""What a measurement or a study observes of a periodic orbit, with its exact gradient
+with respect to the drive and the parameter vector p, by the implicit function theorem on
+the collocation equations (`analysis.implicit`).
 
-The observables are those of `orbit_report` on the collocation quadrature: the first-
-harmonic amplitude |c_1| of a coordinate, c_1 = 2 sum_j w_j y(tau_j) e^(-2 pi i tau_j);
-the relative phase angle(c_1,phi) - angle(-c_1,psi) (the dissertation's convention); the
-mean of an output (e.g. lift), sum_j w_j y(tau_j).
+The observables are those of `orbit_report`, on the same samples:
+- on the collocation quadrature: `mean:<output>` = sum_j w_j y(tau_j); the first-harmonic
+  amplitude `amplitude:<coordinate>` = |c_1|, c_1 = 2 sum_j w_j y(tau_j) e^(-2 pi i tau_j);
+  the relative `phase` angle(c_1,phi) - angle(-c_1,psi) (the dissertation's convention);
+- on the dense samples of the collocation polynomials (8 per piece): `pp:<output>` the
+  peak-to-peak max - min, `peak:<output>` the maximum and `peak_abs:<output>` the largest
+  |y|. An extreme is differentiated at the sample where it is attained (the derivative
+  of the sampled extreme, exact wherever the extreme sample does not switch);
+- `derived:<name>`, a derived quantity of p (e.g. `derived:weight`).
 
-With the orbit's unknowns w solving r(w, theta) = 0 (theta = [f, V_DC, V_AC, p]), an
-observable y(w, theta) has dy/dp = dy/dp|_w - lambda^T dr/dp with J^T lambda = (dy/dw)^T,
-J = dr/dw the converged (sparse) Jacobian: one linear solve per observable (adjoint),
-whatever the number of parameters."""
+With the orbit's unknowns w solving r(w, theta) = 0 (theta = [f, V_DC, V_AC, p]), all
+requested observables of an orbit share one factorisation of the converged Jacobian."""
 
 from __future__ import annotations
 
@@ -17,11 +21,14 @@ import math
 
 import casadi as ca
 import numpy as np
-import scipy.sparse
-import scipy.sparse.linalg
 
+from flapopt.analysis.implicit import implicit_gradients
 from flapopt.analysis.observables import Observation
 from flapopt.analysis.periodic import PeriodicOrbit, PeriodicOrbitSolver, states_on_mesh
+
+#: dense samples per collocation piece, as `orbit_report.orbit_samples`
+DENSE_PER_INTERVAL = 8
+EXTREMES = ("pp", "peak", "peak_abs")
 
 
 class OrbitObservables:
@@ -29,9 +36,26 @@ class OrbitObservables:
 
     def __init__(self, solver: PeriodicOrbitSolver):
         self.solver = solver
-        model, mesh = solver.model, solver.mesh
+        model = solver.model
         w = ca.SX.sym("w", solver.size)
         theta = ca.SX.sym("theta", 3 + len(model.parameter_names))
+        quantities, self._smooth = self._quadrature_observables(w, theta)
+        self._evaluate = ca.Function("orbit_observables", [w, theta], [
+            quantities, ca.jacobian(quantities, w), ca.jacobian(quantities, theta)])
+        dense = self._dense_outputs(w, theta)
+        selection = ca.SX.sym("selection", *dense.shape)
+        selected = ca.sum1(ca.sum2(selection * dense))
+        self._dense = ca.Function("orbit_dense_outputs", [w, theta], [dense])
+        self._selected = ca.Function("orbit_selected", [w, theta, selection], [
+            selected, ca.jacobian(selected, w), ca.jacobian(selected, theta)])
+        residual = solver.residual(w, theta)
+        self._residual_theta = ca.Function("orbit_residual_theta", [w, theta],
+                                           [ca.jacobian(residual, theta)])
+        self.names = self._smooth + [f"{kind}:{name}" for name in model.output_names
+                                     for kind in EXTREMES]
+
+    def _quadrature_observables(self, w: ca.SX, theta: ca.SX) -> tuple[ca.SX, list[str]]:
+        model, mesh = self.solver.model, self.solver.mesh
         frequency, dc, ac, p = theta[0], theta[1], theta[2], theta[3:]
         columns = mesh.collocation_columns.tolist()
         tau = ca.DM(mesh.times[columns]).T
@@ -41,45 +65,94 @@ class OrbitObservables:
                                                     model.derived_parameters(p))
         weights = ca.DM(mesh.weights)
         cosine, sine = ca.cos(2 * math.pi * tau).T, ca.sin(2 * math.pi * tau).T
-        values, self.names = [], []
+        values, names = [], []
         for i, name in enumerate(model.output_names):
             y = outputs[i, :]
             values.append(ca.mtimes(y, weights))
-            self.names.append(f"mean:{name}")
+            names.append(f"mean:{name}")
             if name in model.coordinates:
                 re = 2 * ca.mtimes(y, weights * cosine)
                 im = -2 * ca.mtimes(y, weights * sine)
                 values.append(ca.sqrt(re**2 + im**2))
-                self.names.append(f"amplitude:{name}")
+                names.append(f"amplitude:{name}")
                 values += [re, im]
-                self.names += [f"re:{name}", f"im:{name}"]
+                names += [f"re:{name}", f"im:{name}"]
         if "phi" in model.coordinates and "psi" in model.coordinates:
-            re_phi, im_phi = values[self.names.index("re:phi")], values[self.names.index("im:phi")]
-            re_psi, im_psi = values[self.names.index("re:psi")], values[self.names.index("im:psi")]
+            re_phi, im_phi = values[names.index("re:phi")], values[names.index("im:phi")]
+            re_psi, im_psi = values[names.index("re:psi")], values[names.index("im:psi")]
             # angle(c_phi) - angle(-c_psi) = angle(c_phi conj(-c_psi)), in (-pi, pi]
             values.append(ca.atan2(im_phi * (-re_psi) - re_phi * (-im_psi),
                                    re_phi * (-re_psi) + im_phi * (-im_psi)))
-            self.names.append("phase")
-        quantities = ca.vertcat(*values)
-        residual = solver.residual(w, theta)
-        self._evaluate = ca.Function("orbit_observables", [w, theta], [
-            quantities, ca.jacobian(quantities, w), ca.jacobian(quantities, theta)])
-        self._residual_theta = ca.Function("orbit_residual_theta", [w, theta],
-                                           [ca.jacobian(residual, theta)])
+            names.append("phase")
+        derived = model.derived_parameters(p)
+        for i, name in enumerate(model.derived_names):
+            values.append(derived[i])
+            names.append(f"derived:{name}")
+        return ca.vertcat(*values), names
+
+    def _dense_outputs(self, w: ca.SX, theta: ca.SX) -> ca.SX:
+        """Every output (rows) at the dense samples (columns)."""
+        model, mesh = self.solver.model, self.solver.mesh
+        n = model.n
+        frequency, dc, ac, p = theta[0], theta[1], theta[2], theta[3:]
+        q_all, qd_all = states_on_mesh(model, w, frequency, list(range(mesh.size)))
+        interpolation = ca.sparsify(ca.DM(mesh.interpolation_matrix(DENSE_PER_INTERVAL).T))
+        states = ca.mtimes(ca.vertcat(q_all, qd_all), interpolation)
+        tau = ca.DM(mesh.sample_times(DENSE_PER_INTERVAL)).T
+        voltage = dc + ac * ca.sin(2 * math.pi * tau)
+        return model.outputs_c.map(tau.shape[1])(states[:n, :], states[n:, :], voltage, p,
+                                                 model.derived_parameters(p))
+
+    def observe_many(self, orbit: PeriodicOrbit, names: list[str]) -> dict[str, Observation]:
+        """Observables by name at a converged orbit, each with its gradient with respect
+        to theta = [f, V_DC, V_AC, p] (one factorisation for all)."""
+        unknown = [name for name in names if name not in self.names]
+        if unknown:
+            raise KeyError(f"no orbit observable {unknown[0]!r}; the model has {self.names}")
+        theta = orbit.drive.theta(orbit.p)
+        values, rows_w, rows_theta = [], [], []
+        smooth = [name for name in names if name in self._smooth]
+        if smooth:
+            q, q_w, q_theta = self._evaluate(orbit.z, theta)
+            index = [self._smooth.index(name) for name in smooth]
+            values += [float(q[k]) for k in index]
+            rows_w.append(np.asarray(q_w[index, :].full()))
+            rows_theta.append(np.asarray(q_theta[index, :].full()))
+        extremes = [name for name in names if name not in self._smooth]
+        if extremes:
+            dense = np.asarray(self._dense(orbit.z, theta).full())
+            for name in extremes:
+                value, y_w, y_theta = self._selected(orbit.z, theta,
+                                                     self._selection(dense, name))
+                values.append(float(value))
+                rows_w.append(np.asarray(y_w.full()))
+                rows_theta.append(np.asarray(y_theta.full()))
+        J, _ = self.solver.jacobians(orbit)
+        residual_theta = self._residual_theta(orbit.z, theta).sparse()
+        gradients = implicit_gradients(J, residual_theta, np.vstack(rows_w),
+                                       np.vstack(rows_theta))
+        order = smooth + extremes
+        return {name: Observation(values[order.index(name)], gradients[order.index(name)])
+                for name in names}
+
+    def _selection(self, dense: np.ndarray, name: str) -> np.ndarray:
+        """The weights on the dense outputs whose sum is the extreme `name`."""
+        kind, output = name.split(":", 1)
+        row = self.solver.model.output_names.index(output)
+        values = dense[row]
+        weights = np.zeros_like(dense)
+        if kind == "pp":
+            weights[row, int(np.argmax(values))] += 1.0
+            weights[row, int(np.argmin(values))] -= 1.0
+        elif kind == "peak":
+            weights[row, int(np.argmax(values))] = 1.0
+        else:
+            k = int(np.argmax(np.abs(values)))
+            weights[row, k] = math.copysign(1.0, values[k])
+        return weights
 
     def observe(self, orbit: PeriodicOrbit, name: str) -> Observation:
         """An observable by name ('amplitude:phi', 'phase', 'mean:lift') at a converged
         orbit, with its gradient with respect to p."""
-        if name not in self.names:
-            raise KeyError(f"no orbit observable {name!r}; the model has {self.names}")
-        k = self.names.index(name)
-        theta = orbit.drive.theta(orbit.p)
-        values, d_w, d_theta = self._evaluate(orbit.z, theta)
-        J, _ = self.solver.jacobians(orbit)
-        row = np.asarray(d_w[k, :].full(), dtype=float).ravel()
-        adjoint = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(J.T)).solve(row)
-        r_theta = self._residual_theta(orbit.z, theta)
-        r_theta = scipy.sparse.csc_matrix(r_theta.tocsc()) if hasattr(r_theta, "tocsc") \
-            else np.asarray(r_theta)
-        gradient = np.asarray(d_theta[k, :].full(), dtype=float).ravel() - r_theta.T @ adjoint
-        return Observation(float(values[k]), np.asarray(gradient, dtype=float).ravel()[3:])
+        observed = self.observe_many(orbit, [name])[name]
+        return Observation(observed.value, observed.gradient[3:])

@@ -94,6 +94,8 @@ class DesignSolution:
     lam_g: np.ndarray = field(repr=False)
     lam_x: np.ndarray = field(repr=False)
     parameters: np.ndarray = field(repr=False)
+    nlp_result: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    nlp_inputs: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
 
 class DesignProblem:
@@ -168,6 +170,7 @@ class DesignProblem:
                    "ipopt.max_iter": 500, "ipopt.mu_strategy": "adaptive",
                    "ipopt.linear_solver": "mumps", "expand": True,
                    "show_eval_warnings": False, **(ipopt or {})}
+        self._reverse: dict[int, ca.Function] = {}
         self.nlp = ca.nlpsol("design", "ipopt",
                              {"x": x, "p": parameters, "f": -objective_value / objective_scale,
                               "g": g}, options)
@@ -291,7 +294,9 @@ class DesignProblem:
         for k, v in enumerate(self.variables):
             lbx[k], ubx[k] = v.nlp_bounds
         start = time.perf_counter()
-        result = self.nlp(x0=x0, p=parameters, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        inputs = {"x0": x0, "p": parameters, "lbx": lbx, "ubx": ubx, "lbg": self.lbg,
+                  "ubg": self.ubg}
+        result = self.nlp(**inputs)
         interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
         wall = time.perf_counter() - start
         stats = self.nlp.stats()
@@ -308,7 +313,27 @@ class DesignProblem:
             success=bool(stats["success"]), iterations=int(stats["iter_count"]),
             wall_time_s=wall,
             active_constraints=self._active(x, g, lam_g, lam_x, scale),
-            x=x, lam_g=lam_g, lam_x=lam_x, parameters=parameters)
+            x=x, lam_g=lam_g, lam_x=lam_x, parameters=parameters,
+            nlp_result={k: np.asarray(v).ravel() for k, v in result.items()},
+            nlp_inputs=inputs)
+
+    def parametric_sensitivities(self, solution: DesignSolution, seeds: np.ndarray
+                                 ) -> np.ndarray:
+        """(seeds @ dx*/dP): the derivative of the optimal decision vector x* with respect
+        to the NLP parameters P = [p_base, drive, objective scale], contracted with rows
+        of `seeds` (k x len(x)), by CasADi's reverse derivative of the IPOPT solution (the
+        KKT system at the optimum with its active set, no re-solve)."""
+        seeds = np.atleast_2d(np.asarray(seeds, dtype=float))
+        k = seeds.shape[0]
+        if k not in self._reverse:
+            self._reverse[k] = self.nlp.reverse(k)
+        args = {**solution.nlp_inputs, "lam_x0": solution.lam_x, "lam_g0": solution.lam_g}
+        for name in self.nlp.name_out():
+            args[f"out_{name}"] = solution.nlp_result[name]
+            args[f"adj_{name}"] = np.zeros((solution.nlp_result[name].size, k))
+        args["adj_x"] = seeds.T
+        adjoint = self._reverse[k](**args)["adj_p"]
+        return np.asarray(adjoint, dtype=float).reshape(-1, k).T
 
     def stationarity(self, solution: DesignSolution) -> float:
         """inf-norm of the gradient of the Lagrangian of the scaled NLP at a solution,

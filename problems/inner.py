@@ -1,0 +1,117 @@
+"""The inner analysis of a sweep, sensitivity or tolerance study: any problem kind that
+can evaluate one design point (`POINT_KINDS`), with that kind's own settings, and the
+device and drive at a point's coordinates."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from flapopt.problems import orbit_point
+
+from flapopt.config import validate
+from flapopt.device import Device
+from flapopt.optimize.sweep import PointAnalysis
+from flapopt.parameters import DRIVE_UNITS
+from flapopt.schema import ConfigError, StrictModel
+from flapopt.units import UnitError, excerpt, to_si
+
+Value = str | float | int
+
+
+class InnerAnalysis(StrictModel):
+    """`problem:` one of POINT_KINDS and its `settings:` as in a study of that kind."""
+
+    problem: str
+    settings: dict[str, Any] = {}
+
+
+def point_kinds() -> dict[str, type]:
+    """Problem kinds that evaluate one design point -> their PointAnalysis class."""
+    from flapopt.problems import linear_point, optimum_point
+
+    return {"periodic": orbit_point.OrbitPoint, "static": linear_point.StaticPoint,
+            "freqresp": linear_point.FrequencyResponsePoint,
+            "optimize": optimum_point.OptimumPoint}
+
+
+def inner_study(study, analysis: InnerAnalysis, field: str):
+    """The study of the inner analysis (same device and path), its settings validated by
+    its kind and checked against the device; errors name `field`."""
+    from flapopt.problems import KINDS
+
+    kinds = point_kinds()
+    if analysis.problem not in kinds:
+        raise ConfigError(f"{study.path}: {field}.problem: {excerpt(analysis.problem)} cannot "
+                          f"be evaluated point by point; expected one of {sorted(kinds)}")
+    kind = KINDS[analysis.problem]
+    try:
+        settings = validate(kind.Settings, analysis.settings, str(study.path))
+    except ConfigError as err:
+        prefix = f"{study.path}: "
+        raise ConfigError(f"{prefix}{field}.settings.{str(err).removeprefix(prefix)}") from None
+    inner = dataclasses.replace(study, problem=analysis.problem, settings=settings)
+    try:
+        kind.check(inner)
+    except ConfigError as err:
+        message = str(err).replace("settings.", f"{field}.settings.", 1)
+        raise ConfigError(message) from None
+    return inner
+
+
+def point_analysis(inner, field: str) -> PointAnalysis:
+    """The PointAnalysis of an inner study; ConfigError naming `field` if its settings
+    describe more than one point."""
+    try:
+        return point_kinds()[inner.problem](inner)
+    except ValueError as err:
+        raise ConfigError(f"{inner.path}: {field}.settings: {err}") from None
+
+
+def path_unit(path: str, device: Device, field: str) -> str | None:
+    """The SI unit of a path that can be set per point: a drive setting or a numeric
+    device parameter; None for another config entry (values taken as written)."""
+    if path in DRIVE_UNITS:
+        return DRIVE_UNITS[path][0]
+    if path in device.parameters:
+        return device.parameter_units.get(path, ("", ""))[0]
+    if path.startswith("drive."):
+        raise ConfigError(f"{field}: unknown drive setting {excerpt(path)}; expected one of "
+                          f"{sorted(DRIVE_UNITS)}")
+    return None
+
+
+def si_value(value: Value, unit: str, field: str) -> float:
+    """A value of a path with its unit, in SI."""
+    try:
+        return to_si(value, unit, f"a value in {unit or 'no unit'}", f"1 {unit}".strip())
+    except UnitError as err:
+        raise ConfigError(f"{field}: {err}") from None
+
+
+def device_point(study, field: str):
+    """The function from a point's coordinates to (device, drive settings): drive.*
+    coordinates go to the drive, the rest replace device config entries (a numeric
+    parameter in SI, with its unit) and the device is validated again, so a design the
+    schema refuses is a failed point with the schema's reason."""
+    units = study.device.parameter_units
+
+    def device_at(coords: dict[str, Any]) -> tuple[Device, dict[str, float]]:
+        drive = {k: v for k, v in coords.items() if k in DRIVE_UNITS}
+        overrides = {}
+        for path, value in coords.items():
+            if path in DRIVE_UNITS:
+                continue
+            if path in study.device.parameters:
+                unit = units.get(path, ("", ""))[0]
+                overrides[path] = f"{value!r} {unit}".strip() if unit else value
+            else:
+                overrides[path] = value
+        if not overrides:
+            return study.device, drive
+        try:
+            return study.device_with(overrides, f"{study.path}: {field}"), drive
+        except ConfigError as err:
+            raise ValueError(str(err).split(": ", 1)[-1]) from None
+
+    return device_at

@@ -1,0 +1,123 @@
+"""A design optimisation as a sweep point: the remaining design variables re-optimised at
+each point (e.g. the best lift-to-weight as a function of wing span), warm-started from the
+neighbour's optimum, verified as in the optimize kind, with the parametric sensitivities
+of the optimum.
+
+The sensitivity of an output h(x*, P) of the optimum to an NLP parameter P (the device's
+parameters that are not design variables, and the fixed drive settings) is
+dh/dP = dh/dP|_x + dh/dx dx*/dP, where dx*/dP solves the KKT system at the optimum with
+its active set (CasADi's derivative of the IPOPT solution,
+`DesignProblem.parametric_sensitivities`). For the objective this equals the envelope
+theorem's dL/dP at the multipliers."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+from flapopt.device import Device
+from flapopt.models import Model
+from flapopt.optimize.design import DRIVE_VARIABLES
+from flapopt.optimize.nlp import DesignProblem
+from flapopt.optimize.optimizer import DesignOptimizer, Start
+from flapopt.optimize.sweep import PointOutcome, gradient_table
+from flapopt.parameters import DRIVE_UNITS
+
+
+class OptimumPoint:
+    """The PointAnalysis of an optimize study."""
+
+    def __init__(self, study):
+        from flapopt.problems import optimize as optimize_kind
+
+        s = study.settings
+        if s.multistart.starts:
+            raise ValueError("multistart is not run point by point (each point starts from "
+                             "its neighbour's optimum); set multistart.starts: 0")
+        self.settings = s
+        self.kind = optimize_kind
+        self.variables = optimize_kind.design_variables(s, study.device, str(study.path))
+        self.limits = optimize_kind.limits_of(s, study.device, self.variables)
+        window = optimize_kind.start_window(s, self.variables)
+        self.window = None if window is None else (window.start, window.stop, window.points)
+        self._units = study.device.parameter_units
+        self._built: dict[int, tuple] = {}
+
+    def outputs(self) -> dict[str, str]:
+        out = {"lift_to_weight": "1", "mean_lift_uN": "uN", "weight_uN": "uN",
+               "frequency_hz": "Hz", "mean_input_power_uW": "uW"}
+        for v in self.variables:
+            out[f"design.{v.name}"] = self._unit(v.name)
+        return out
+
+    def _unit(self, name: str) -> str:
+        return (DRIVE_UNITS.get(name) or self._units.get(name, ("1", "")))[0] or "1"
+
+    def sensitivity_paths(self, device: Device) -> list[str]:
+        chosen = {v.name for v in self.variables}
+        return [name for name in (*device.parameter_space.names, *DRIVE_VARIABLES)
+                if name not in chosen]
+
+    def _tools(self, device: Device, model: Model) -> tuple[DesignProblem, ca.Function]:
+        if id(model) not in self._built:
+            solver = PeriodicOrbitSolver(model, self.settings.mesh.mesh())
+            problem = DesignProblem(model, self.variables, self.settings.objective,
+                                    self.limits, solver=solver,
+                                    ipopt={"ipopt.tol": self.settings.tolerance},
+                                    providers=device.kind.constraints)
+            x = ca.MX.sym("x", problem.n_design + problem.n_orbit + 2)
+            parameters = ca.MX.sym("P", len(model.parameter_names) + 4)
+            _, lift, weight, power, _, drive, _ = problem.evaluate(x, parameters)
+            h = ca.vertcat(lift / weight, lift * 1e6, weight * 1e6, drive[0], power * 1e6,
+                           *(v.from_nlp(x[k]) for k, v in enumerate(self.variables)))
+            outputs = ca.Function("optimum_outputs", [x, parameters], [
+                h, ca.jacobian(h, x), ca.jacobian(h, parameters)])
+            self._built[id(model)] = (model, problem, outputs)
+        return self._built[id(model)][1:]
+
+    def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
+                 wanted: Sequence[str]) -> PointOutcome:
+        s = self.settings
+        bound = s.bound(device)
+        problem, outputs_function = self._tools(device, bound.model)
+        base = {"drive.frequency": s.frequency, "drive.dc": s.drive.dc,
+                "drive.ac": s.drive.ac, **drive}
+        optimizer = DesignOptimizer(problem, bound.p, Drive(base["drive.frequency"],
+                                                            base["drive.dc"], base["drive.ac"]))
+        start = None
+        if warm is not None and len(warm) == problem.n_design + problem.n_orbit + 2:
+            start = Start(problem.values_of(warm), None, np.asarray(warm), float("nan"), [])
+        else:
+            initial = {v.name: base.get(v.name, v.initial) if v.is_drive else v.initial
+                       for v in self.variables}
+            initial = {k: min(max(value, v.lower), v.upper)
+                       for (k, value), v in zip(initial.items(), self.variables, strict=True)}
+            start = optimizer.start(initial, self.window)
+            if start is None:
+                return PointOutcome(False, "no periodic orbit converged at the start design",
+                                    {})
+        solution = optimizer.solve(start)
+        verification, _ = optimizer.verify(solution)
+        details = {"solver_status": solution.status, "iterations": solution.iterations,
+                   "verified": verification["verified"],
+                   "active_constraints": [a["constraint"] for a in solution.active_constraints]}
+        if not (solution.success and verification["verified"]):
+            return PointOutcome(False, f"IPOPT: {solution.status}; verification "
+                                f"{'passed' if verification['verified'] else 'failed'}", {},
+                                details=details)
+        values, h_x, h_p = (np.asarray(v, dtype=float) for v in
+                            outputs_function(solution.x, solution.parameters))
+        names = list(self.outputs())
+        outputs = dict(zip(names, values.ravel().tolist(), strict=True))
+        sensitivities = {}
+        if wanted:
+            total = h_p + problem.parametric_sensitivities(solution, h_x)
+            parameter_names = [*bound.model.parameter_names, *DRIVE_VARIABLES, "scale"]
+            sensitivities = {name: gradient_table(total[k], parameter_names, wanted)
+                             for k, name in enumerate(names)}
+        return PointOutcome(True, solution.status, outputs, sensitivities, details=details,
+                            warm=solution.x)

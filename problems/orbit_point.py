@@ -1,0 +1,138 @@
+"""One periodic steady state as a sweep point: the orbit of a periodic study at its single
+frequency and drive, its report, and the exact sensitivities of its outputs to the device
+parameters and drive settings (adjoint of the collocation equations,
+`analysis.orbit_observables`).
+
+A point is ok when Newton converged and the orbit re-integrated in time closes within the
+study's closure tolerance. Near a fold of the branch the collocation Jacobian is nearly
+singular (it is singular exactly when a Floquet multiplier equals 1, the saddle-node);
+a point with a multiplier within FOLD_MARGIN of +1 is flagged `near_fold` and its
+sensitivities are not reported."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from flapopt.analysis.orbit_observables import OrbitObservables
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+from flapopt.device import Device
+from flapopt.models import Model
+from flapopt.optimize.sweep import PointOutcome, finite_or_none, gradient_table
+from flapopt.parameters import DRIVE_UNITS
+
+#: a Floquet multiplier closer than this to +1 marks a point near a fold
+FOLD_MARGIN = 1e-3
+
+DEG = math.degrees(1.0)
+
+
+def orbit_outputs(model: Model) -> dict[str, tuple[str, str | None, float]]:
+    """Output name -> (unit, orbit observable it is, factor from SI); an observable of
+    None has no sensitivity (Floquet, closure). lift_to_weight is mean lift over the
+    derived weight."""
+    outputs: dict[str, tuple[str, str | None, float]] = {}
+    for name in model.coordinates:
+        if name in ("phi", "psi"):
+            outputs[f"{name}_pp_deg"] = ("deg", f"pp:{name}", DEG)
+    if "psi" in model.coordinates and "phi" in model.coordinates:
+        outputs["phase_deg"] = ("deg", "phase", DEG)
+    if "lift" in model.output_names:
+        outputs["mean_lift_uN"] = ("uN", "mean:lift", 1e6)
+        outputs["peak_lift_uN"] = ("uN", "peak:lift", 1e6)
+        if "weight" in model.derived_names:
+            outputs["lift_to_weight"] = ("1", "lift_to_weight", 1.0)
+    outputs["mean_input_power_uW"] = ("uW", "mean:input_power", 1e6)
+    for name in model.output_names:
+        if name.endswith(".bending_ratio"):
+            hinge = name.removesuffix(".bending_ratio")
+            outputs[f"peak_bending_ratio.{hinge}"] = ("1", f"peak_abs:{name}", 1.0)
+    outputs["floquet_max_abs"] = ("1", None, 1.0)
+    outputs["closure_error"] = ("1", None, 1.0)
+    return outputs
+
+
+class OrbitPoint:
+    """The PointAnalysis of a periodic study with one frequency and one drive."""
+
+    def __init__(self, study):
+        from flapopt.problems.periodic import OrbitEvaluator
+
+        self.settings = s = study.settings
+        self.device = study.device
+        self.base_drive = {"drive.frequency": s.frequency, "drive.dc": s.drives[0].dc,
+                           "drive.ac": s.drives[0].ac}
+        self._evaluator_type = OrbitEvaluator
+        self._built: dict[int, tuple] = {}
+        self._outputs = orbit_outputs(s.bound(self.device).model)
+
+    def outputs(self) -> dict[str, str]:
+        return {name: unit for name, (unit, _, _) in self._outputs.items()}
+
+    def sensitivity_paths(self, device: Device) -> list[str]:
+        return [*device.parameter_space.names, *DRIVE_UNITS]
+
+    def _tools(self, model: Model) -> tuple:
+        if id(model) not in self._built:
+            s = self.settings
+            solver = PeriodicOrbitSolver(model, s.mesh.mesh(), tolerance=s.tolerance)
+            self._built[id(model)] = (model, solver, self._evaluator_type(
+                solver, s.floquet, s.closure_tolerance), OrbitObservables(solver))
+        return self._built[id(model)][1:]
+
+    def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
+                 wanted: Sequence[str]) -> PointOutcome:
+        bound = self.settings.bound(device)
+        solver, evaluator, observables = self._tools(bound.model)
+        values = {**self.base_drive, **drive}
+        orbit_drive = Drive(values["drive.frequency"], values["drive.dc"], values["drive.ac"])
+        if warm is not None and len(warm) == solver.size:
+            orbit = solver.solve(orbit_drive, bound.p, warm)
+        else:
+            orbit = solver.solve_from_rest(orbit_drive, bound.p, bound.reference)
+        point = evaluator.point(orbit)
+        details = {k: point.get(k) for k in ("solver_status", "iterations", "residual",
+                                              "verified", "stable")}
+        if not (point["converged"] and point["verified"]):
+            return PointOutcome(False, str(point["solver_status"]), {}, details=details)
+        outputs = {name: self._reported(point, name) for name in self._outputs}
+        if "lift_to_weight" in outputs:
+            outputs["lift_to_weight"] = point["mean_lift_uN"] * 1e-6 / device.derived()["weight"]
+        multipliers = np.array([complex(*m) for m in point["floquet_multipliers"]])
+        flags = []
+        if np.min(np.abs(multipliers - 1.0)) < FOLD_MARGIN:
+            flags.append("near_fold")
+        sensitivities = {}
+        if wanted and not flags:
+            sensitivities = self._sensitivities(observables, orbit, device, wanted)
+        return PointOutcome(True, str(point["solver_status"]), outputs, sensitivities, flags,
+                            details, warm=orbit.z)
+
+    def _reported(self, point: dict, name: str) -> float | None:
+        if name.startswith("peak_bending_ratio."):
+            return finite_or_none(point["peak_bending_ratio"][name.split(".", 1)[1]])
+        return finite_or_none(point.get(name))
+
+    def _sensitivities(self, observables: OrbitObservables, orbit, device: Device,
+                       wanted: Sequence[str]) -> dict[str, dict[str, float | None]]:
+        names = [*DRIVE_UNITS, *device.parameter_space.names]   # theta = [f, dc, ac, p]
+        observed_names = sorted({obs for _, obs, _ in self._outputs.values()
+                                 if obs is not None and obs != "lift_to_weight"}
+                                | ({"mean:lift", "derived:weight"}
+                                   if "lift_to_weight" in self._outputs else set()))
+        observed = observables.observe_many(orbit, observed_names)
+        table = {}
+        for name, (_, obs, factor) in self._outputs.items():
+            if obs is None:
+                continue
+            if obs == "lift_to_weight":
+                lift, weight = observed["mean:lift"], observed["derived:weight"]
+                gradient = (lift.gradient * weight.value - lift.value * weight.gradient) \
+                    / weight.value**2
+            else:
+                gradient = observed[obs].gradient
+            table[name] = gradient_table(gradient, names, wanted, factor)
+        return table

@@ -1,0 +1,315 @@
+"""Sweeps: any inner analysis that evaluates one design point (periodic at one frequency,
+static, freqresp, optimize) over a full grid of config paths and drive settings, each
+point warm-started from its grid neighbour, with the exact sensitivities of the outputs
+to the parameters named at every point (`flapopt.optimize.sweep`).
+
+Writes summary.json (`points`: coords in SI, outputs, sensitivities in the output's unit
+per SI unit of the parameter, status), sweep.csv (tidy, one row per point), sweep.nc (an
+xarray Dataset with one dimension per axis, units as attributes) and sweep.png (lines
+over one axis; filled contours over two, failed points hatched, the best point marked)."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import numpy as np
+from flapopt.problems.inner import (
+    InnerAnalysis,
+    Value,
+    device_point,
+    inner_study,
+    path_unit,
+    point_analysis,
+    si_value,
+)
+from pydantic import Field, model_validator
+from tqdm import tqdm
+
+from flapopt import publish, sweep_figures
+from flapopt.console import say
+from flapopt.optimize.sweep import MAX_POINTS, Axis, SerialExecutor, grid_plan, spaced
+from flapopt.optimize.sweep_output import grid_dataset, point_entry, tidy_table
+from flapopt.parameters import DRIVE_UNITS
+from flapopt.results import Result
+from flapopt.schema import ConfigError, FieldError, StrictModel
+from flapopt.units import excerpt
+
+NEEDS_DEVICE = True
+
+
+class AxisSetting(StrictModel):
+    """One axis: a path and either its `values` (with units) or `start`, `stop`, `num`
+    and `spacing` (linear or log)."""
+
+    path: str
+    values: Annotated[list[Value], Field(min_length=1, max_length=MAX_POINTS)] | None = None
+    start: Value | None = None
+    stop: Value | None = None
+    num: Annotated[int, Field(ge=1, le=MAX_POINTS)] | None = None
+    spacing: Literal["linear", "log"] = "linear"
+
+    @model_validator(mode="after")
+    def _one_form(self) -> AxisSetting:
+        ranged = (self.start, self.stop, self.num)
+        if self.values is None and None in ranged:
+            raise ValueError("expected `values`, or `start`, `stop` and `num`")
+        if self.values is not None and any(v is not None for v in ranged):
+            raise ValueError("expected either `values` or `start`/`stop`/`num`, not both")
+        return self
+
+
+class ExecutorSetting(StrictModel):
+    kind: Literal["serial"] = "serial"
+
+
+class BestSetting(StrictModel):
+    """Which output ranks the points (default: the first output), and in which sense."""
+
+    output: str | None = None
+    sense: Literal["max", "min"] = "max"
+
+
+class Settings(StrictModel):
+    over: Annotated[list[AxisSetting], Field(min_length=1, max_length=6)]
+    analysis: InnerAnalysis
+    outputs: list[str] | None = None
+    sensitivities: list[str] | Literal["all"] = []
+    executor: ExecutorSetting = ExecutorSetting()
+    best: BestSetting = BestSetting()
+
+    @model_validator(mode="after")
+    def _distinct_axes(self) -> Settings:
+        paths = [axis.path for axis in self.over]
+        repeated = sorted({p for p in paths if paths.count(p) > 1})
+        if repeated:
+            raise FieldError("over", f"{repeated[0]!r} appears twice")
+        return self
+
+
+def axes_of(study) -> list[Axis]:
+    """The axes with their values in SI; errors name the axis."""
+    axes, total = [], 1
+    for i, setting in enumerate(study.settings.over):
+        field = f"{study.path}: settings.over.{i}"
+        unit = path_unit(setting.path, study.device, f"{field}.path")
+        if unit is None:
+            if setting.values is None:
+                raise ConfigError(f"{field}: {setting.path!r} is not a numeric parameter of "
+                                  "the device; give its `values`")
+            values = tuple(setting.values)
+        elif setting.values is not None:
+            values = tuple(si_value(v, unit, f"{field}.values.{k}")
+                           for k, v in enumerate(setting.values))
+        else:
+            start = si_value(setting.start, unit, f"{field}.start")
+            stop = si_value(setting.stop, unit, f"{field}.stop")
+            if setting.spacing == "log" and not (start > 0 and stop > 0):
+                raise ConfigError(f"{field}: log spacing needs positive start and stop")
+            values = spaced(start, stop, setting.num, setting.spacing)
+        total *= len(values)
+        axes.append(Axis(setting.path, values, unit or ""))
+    if total > MAX_POINTS:
+        raise ConfigError(f"{study.path}: settings.over: {total} points; at most {MAX_POINTS}")
+    return axes
+
+
+def wanted_sensitivities(study, analysis, field: str) -> list[str]:
+    """The parameters to take sensitivities to: the named ones (each must be one the
+    inner analysis can differentiate by), or every one for `all`."""
+    available = analysis.sensitivity_paths(study.device)
+    requested = study.settings.sensitivities
+    if requested == "all":
+        return list(available)
+    for k, path in enumerate(requested):
+        if path not in available:
+            raise ConfigError(f"{study.path}: {field}.{k}: no sensitivity to {excerpt(path)}: "
+                              "expected a numeric device parameter or drive setting that "
+                              "the inner analysis does not choose itself")
+    return list(requested)
+
+
+def chosen_outputs(study, analysis, field: str) -> dict[str, str]:
+    available = analysis.outputs()
+    names = study.settings.outputs or list(available)
+    for k, name in enumerate(names):
+        if name not in available:
+            raise ConfigError(f"{study.path}: {field}.{k}: the inner analysis reports no "
+                              f"{excerpt(name)}; expected one of {list(available)}")
+    return {name: available[name] for name in names}
+
+
+def _check_drive_axes(study, axes: list[Axis], inner) -> None:
+    """A swept AC or DC voltage stays within the rating with the other drive setting."""
+    from flapopt.problems.settings import check_rated_voltage
+
+    swept = {a.path: a.values for a in axes if a.path in ("drive.dc", "drive.ac")}
+    if not swept:
+        return
+    drive = getattr(inner.settings, "drive", None) or inner.settings.drives[0]
+    dc = max(abs(v) for v in swept.get("drive.dc", (drive.dc,)))
+    ac = max(abs(v) for v in swept.get("drive.ac", (drive.ac,)))
+    check_rated_voltage(dc + ac, study.device, f"{study.path}: settings.over: |dc| + |ac|")
+
+
+def prepared(study):
+    """(inner study, point analysis, axes, outputs, sensitivities), checked."""
+    inner = inner_study(study, study.settings.analysis, "settings.analysis")
+    analysis = point_analysis(inner, "settings.analysis")
+    axes = axes_of(study)
+    _check_drive_axes(study, axes, inner)
+    outputs = chosen_outputs(study, analysis, "settings.outputs")
+    wanted = wanted_sensitivities(study, analysis, "settings.sensitivities")
+    best = study.settings.best.output
+    if best is not None and best not in outputs:
+        raise ConfigError(f"{study.path}: settings.best.output: {excerpt(best)} is not one "
+                          f"of the outputs {list(outputs)}")
+    return inner, analysis, axes, outputs, wanted
+
+
+def check(study) -> None:
+    prepared(study)
+
+
+def run(study) -> Result:
+    s = study.settings
+    inner, analysis, axes, outputs, wanted = prepared(study)
+    plan = grid_plan(axes)
+    executor = SerialExecutor()
+    shape = " x ".join(f"{len(a.values)} {a.path}" for a in axes)
+    say(f"sweep of {inner.problem} over {shape} ({len(plan)} points, {executor.kind})"
+        + (f", sensitivities to {len(wanted)} parameters" if wanted else ""))
+    device_at = device_point(study, "settings.over")
+    records = []
+    with tqdm(total=len(plan), desc="sweep", unit="point", leave=False) as bar:
+        for record in executor.run(plan, analysis, device_at, wanted):
+            records.append(record)
+            bar.update(1)
+            bar.set_postfix(failed=sum(not r.outcome.ok for r in records))
+    records.sort(key=lambda r: r.index)
+    failed = [r for r in records if not r.outcome.ok]
+    near_fold = sum("near_fold" in r.outcome.flags for r in records)
+    say(f"{len(records) - len(failed)} of {len(records)} points converged"
+        + (f", {near_fold} near a fold (no sensitivities)" if near_fold else ""))
+    units = {a.path: a.unit for a in axes} | {p: _si_unit(study, p) for p in wanted}
+    best_output = s.best.output or next(iter(outputs))
+    best = best_point(records, best_output, s.best.sense)
+    summary = {
+        "study": study.name, "device": study.device.config.name, "problem": "sweep",
+        "analysis": inner.problem,
+        "axes": [{"path": a.path, "unit": a.unit, "values": list(a.values)} for a in axes],
+        "outputs": outputs, "sensitivities_to": wanted,
+        "sensitivity_units": "output unit per SI unit of the parameter",
+        "executor": {"kind": executor.kind, "workers": executor.workers},
+        "complete": len(records) == len(plan),
+        "points_total": len(plan), "converged_points": len(records) - len(failed),
+        "failed_points": len(failed), "near_fold_points": near_fold,
+        "best": None if best is None else {"output": best_output, "sense": s.best.sense,
+                                           "coords": best.coords,
+                                           "value": best.outcome.outputs[best_output]},
+        "seconds_total": round(sum(r.seconds for r in records), 3),
+        "points": [point_entry(r) for r in records],
+    }
+    if failed:
+        publish.note(f"{len(failed)} of {len(records)} sweep points failed (see their "
+                     "status in summary.json)")
+    result = Result(summary)
+    paths = [a.path for a in axes]
+    result.table("sweep.csv", *tidy_table(records, paths, outputs, wanted, units))
+    result.dataset("sweep.nc", grid_dataset(plan, records, outputs, wanted, units, {
+        "study": study.name, "device": study.device.config.name, "analysis": inner.problem,
+        "sensitivity_units": "output unit per SI unit of the parameter"}))
+    if len(failed) == len(records):
+        return result.failed(f"no sweep point converged ({len(records)} tried; see "
+                             "summary.json for each point's status)")
+    result.figure("sweep.png", sweep_figure(study, plan, records, axes, outputs, best,
+                                            best_output))
+    return result
+
+
+def _si_unit(study, path: str) -> str:
+    return DRIVE_UNITS[path][0] if path in DRIVE_UNITS else \
+        study.device.parameter_units.get(path, ("", ""))[0]
+
+
+def best_point(records, output: str, sense: str):
+    """The converged point with the largest (or smallest) value of an output."""
+    good = [r for r in records if r.outcome.ok and r.outcome.outputs.get(output) is not None]
+    if not good:
+        return None
+    key = (lambda r: r.outcome.outputs[output]) if sense == "max" else \
+        (lambda r: -r.outcome.outputs[output])
+    return max(good, key=key)
+
+
+def _display_axis(study, axis: Axis) -> tuple[np.ndarray, str]:
+    """An axis's values in the unit its parameter is usually written in."""
+    if not axis.numeric:
+        return np.arange(len(axis.values), dtype=float), axis.path
+    space = study.device.parameter_space
+    shown = [space.display(axis.path, v) for v in axis.values]
+    unit = shown[0][1]
+    return np.array([v for v, _ in shown]), f"{axis.path} ({unit})" if unit else axis.path
+
+
+def sweep_figure(study, plan, records, axes: list[Axis], outputs: dict[str, str], best,
+                 best_output: str):
+    """Lines over the first axis (one series per value of the second, if any) for one or
+    two axes with few series; filled contours over the first two axes otherwise (further
+    axes at their first value)."""
+    shown = dict(list(outputs.items())[:4])
+    by_index = {plan.grid_index[r.index]: r for r in records}
+    shape = tuple(len(a.values) for a in axes)
+    fields = {name: np.full(shape, np.nan) for name in shown}
+    ok = np.zeros(shape, dtype=bool)
+    for index, r in by_index.items():
+        ok[index] = r.outcome.ok
+        for name in shown:
+            value = r.outcome.outputs.get(name)
+            if value is not None:
+                fields[name][index] = value
+    first = tuple(0 for _ in axes[2:])
+    fields = {k: v[(slice(None), slice(None), *first)] if v.ndim > 1 else v
+              for k, v in fields.items()}
+    ok = ok[(slice(None), slice(None), *first)] if ok.ndim > 1 else ok
+    x, x_label = _display_axis(study, axes[0])
+    title = f"{study.device.config.name}: {study.name}"
+    if len(axes) > 2:
+        title += " (" + ", ".join(f"{a.path} = {a.values[0]:g}" for a in axes[2:]) + ")"
+    best_x = None if best is None else x[list(axes[0].values).index(best.coords[axes[0].path])]
+    if len(axes) == 1:
+        return sweep_figures.sweep_lines(x, x_label, {"": fields}, outputs, title,
+                                         None if best_x is None else (best_x, best_output))
+    y, y_label = _display_axis(study, axes[1])
+    if len(axes[1].values) <= 6 or len(axes[0].values) < 3:
+        curves = {f"{axes[1].path} = {_label(y[j], y_label)}": {k: v[:, j] for k, v in
+                                                                fields.items()}
+                  for j in range(len(y))}
+        return sweep_figures.sweep_lines(x, x_label, curves, outputs, title)
+    marks = {}
+    for name in shown:
+        values = fields[name]
+        if np.isfinite(values).any():
+            i, j = np.unravel_index(np.nanargmax(values), values.shape)
+            marks[name] = (x[i], y[j])
+    return sweep_figures.sweep_contours(x, y, x_label, y_label, fields, ok, outputs, title,
+                                        marks)
+
+
+def _label(value: float, axis_label: str) -> str:
+    unit = axis_label.rsplit("(", 1)[-1].rstrip(")") if "(" in axis_label else ""
+    return f"{value:.4g} {unit}".strip()
+
+
+def headline(summary: dict) -> list[str]:
+    lines = [f"{summary['converged_points']} of {summary['points_total']} points converged"
+             + (f" ({summary['failed_points']} failed)" if summary["failed_points"] else "")]
+    best = summary.get("best")
+    if best:
+        where = ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
+                          for k, v in best["coords"].items())
+        value = best["value"]
+        lines.append(f"best {best['output']} ({best['sense']}): "
+                     f"{value:.4g} at {where}" if isinstance(value, float) and
+                     math.isfinite(value) else f"best {best['output']}: n/a")
+    return lines
