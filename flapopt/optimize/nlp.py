@@ -41,6 +41,8 @@ from typing import Literal
 
 import casadi as ca
 import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
 
 from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
@@ -170,7 +172,8 @@ class DesignProblem:
                    "ipopt.max_iter": 500, "ipopt.mu_strategy": "adaptive",
                    "ipopt.linear_solver": "mumps", "expand": True,
                    "show_eval_warnings": False, **(ipopt or {})}
-        self._reverse: dict[int, ca.Function] = {}
+        self._symbols = (x, parameters, -objective_value / objective_scale, g)
+        self._contraction: ca.Function | None = None
         self.nlp = ca.nlpsol("design", "ipopt",
                              {"x": x, "p": parameters, "f": -objective_value / objective_scale,
                               "g": g}, options)
@@ -319,21 +322,74 @@ class DesignProblem:
 
     def parametric_sensitivities(self, solution: DesignSolution, seeds: np.ndarray
                                  ) -> np.ndarray:
-        """(seeds @ dx*/dP): the derivative of the optimal decision vector x* with respect
-        to the NLP parameters P = [p_base, drive, objective scale], contracted with rows
-        of `seeds` (k x len(x)), by CasADi's reverse derivative of the IPOPT solution (the
-        KKT system at the optimum with its active set, no re-solve)."""
+        """seeds @ dx*/dP: the derivative of the optimal decision vector x* with respect to
+        the NLP parameters P = [p_base, drive, objective scale], contracted with the rows
+        of `seeds` (k x len(x)).
+
+        At a strict local optimum with its active set A (the equality rows, and the
+        inequality rows and variable bounds at their bound with a non-zero multiplier),
+        the KKT conditions grad_x L = 0, g_A = bound define x*(P); differentiating,
+            [H  A^T] [dx ]     [L_xP ]
+            [A   0 ] [dnu] = - [g_A,P],   H = d2L/dx2, L = f + lam_g^T g,
+        and, K being symmetric, seeds @ dx/dP = -d/dP (y_x^T grad_x L + y_nu^T g_A) with
+        K y = [seeds^T; 0]: one sparse factorisation for all seeds, and a reverse sweep per
+        seed for the P-part. Decision variables that neither the Hessian nor an active
+        constraint touches (the flap bounds phi_hi, phi_lo when no stroke limit binds:
+        any value between the extremes is optimal) are held fixed."""
         seeds = np.atleast_2d(np.asarray(seeds, dtype=float))
-        k = seeds.shape[0]
-        if k not in self._reverse:
-            self._reverse[k] = self.nlp.reverse(k)
-        args = {**solution.nlp_inputs, "lam_x0": solution.lam_x, "lam_g0": solution.lam_g}
-        for name in self.nlp.name_out():
-            args[f"out_{name}"] = solution.nlp_result[name]
-            args[f"adj_{name}"] = np.zeros((solution.nlp_result[name].size, k))
-        args["adj_x"] = seeds.T
-        adjoint = self._reverse[k](**args)["adj_p"]
-        return np.asarray(adjoint, dtype=float).reshape(-1, k).T
+        x, lam = solution.x, solution.lam_g
+        triu = self.nlp.get_function("nlp_hess_l")(x, solution.parameters, 1.0, lam)
+        triu = scipy.sparse.csc_matrix(triu.sparse())
+        H = (triu + triu.T - scipy.sparse.diags(triu.diagonal())).tocsc()
+        J = scipy.sparse.csr_matrix(
+            self.nlp.get_function("nlp_jac_g")(x, solution.parameters)[1].sparse())
+        active_rows, active_bounds = self._active_set(solution)
+        A = scipy.sparse.vstack([J[active_rows], scipy.sparse.eye(
+            x.size, format="csr")[active_bounds]]).tocsc()
+        touched = np.flatnonzero(np.asarray(abs(H).sum(axis=0) + abs(A).sum(axis=0))
+                                 .ravel() > 0)
+        H, A = H[touched][:, touched], A[:, touched]
+        K = scipy.sparse.bmat([[H, A.T], [A, None]], format="csc")
+        rhs = np.vstack([seeds[:, touched].T, np.zeros((A.shape[0], seeds.shape[0]))])
+        y = scipy.sparse.linalg.splu(K).solve(rhs)
+        y_x = np.zeros((x.size, seeds.shape[0]))
+        y_x[touched] = y[:touched.size]
+        y_g = np.zeros((lam.size, seeds.shape[0]))   # bounds on x do not depend on P
+        y_g[active_rows] = y[touched.size:touched.size + active_rows.size]
+        contraction = self._parameter_contraction()
+        return -np.array([np.asarray(contraction(x, solution.parameters, lam, y_x[:, k],
+                                                 y_g[:, k])).ravel()
+                          for k in range(seeds.shape[0])])
+
+    def _parameter_contraction(self) -> ca.Function:
+        """(x, P, lam_g, y_x, y_g) -> d/dP (y_x^T grad_x L + y_g^T g), built on first use."""
+        if self._contraction is None:
+            x, parameters, f, g = self._symbols
+            expanded = ca.Function("design_fg", [x, parameters], [f, g]).expand()
+            xs, ps = ca.SX.sym("x", x.shape[0]), ca.SX.sym("P", parameters.shape[0])
+            lam, y_x, y_g = (ca.SX.sym(n, k) for n, k in (("lam", g.shape[0]),
+                                                          ("y_x", x.shape[0]),
+                                                          ("y_g", g.shape[0])))
+            fs, gs = expanded(xs, ps)
+            gradient = ca.gradient(fs + ca.dot(lam, gs), xs)
+            self._contraction = ca.Function("design_parameter_contraction",
+                                            [xs, ps, lam, y_x, y_g],
+                                            [ca.gradient(ca.dot(y_x, gradient)
+                                                         + ca.dot(y_g, gs), ps)])
+        return self._contraction
+
+    def _active_set(self, solution: DesignSolution, tolerance: float = 1e-6,
+                    multiplier: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
+        """Rows of g that are equalities or at a bound with a non-zero multiplier, and
+        the decision variables at a bound with a non-zero multiplier."""
+        g = solution.nlp_result["g"]
+        at_bound = (np.abs(g - self.lbg) <= tolerance) | (np.abs(g - self.ubg) <= tolerance)
+        rows = np.flatnonzero((self.lbg == self.ubg)
+                              | (at_bound & (np.abs(solution.lam_g) > multiplier)))
+        lower, upper = solution.nlp_inputs["lbx"], solution.nlp_inputs["ubx"]
+        x = solution.x
+        bound = (np.abs(x - lower) <= tolerance) | (np.abs(x - upper) <= tolerance)
+        return rows, np.flatnonzero(bound & (np.abs(solution.lam_x) > multiplier))
 
     def stationarity(self, solution: DesignSolution) -> float:
         """inf-norm of the gradient of the Lagrangian of the scaled NLP at a solution,
