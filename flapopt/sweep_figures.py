@@ -65,15 +65,11 @@ def sweep_contours(x: np.ndarray, y: np.ndarray, x_label: str, y_label: str,
     return fig
 
 
-def tornado(labels: Sequence[str], values: Sequence[float], title: str, x_label: str):
-    """Horizontal bars of signed sensitivities, largest at the top."""
-    fig, axes = plots.figure(1, height=max(2.0, 0.28 * len(labels) + 0.8), width=7.0)
-    ax = axes[0]
+def tornado_on(ax, labels: Sequence[str], values: Sequence[float]) -> None:
+    """Horizontal bars of signed sensitivities on an axis, the first (largest) at the
+    top."""
     order = np.arange(len(labels))[::-1]
     colors = ["tab:blue" if v >= 0 else "tab:red" for v in values]
     ax.barh(order, values, color=colors)
     ax.set_yticks(order, labels, fontsize=7)
     ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlabel(x_label)
-    plots.finish(fig, title)
-    return fig

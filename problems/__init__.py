@@ -20,10 +20,12 @@ from flapopt.problems import (  # noqa: E402
     freqresp,
     optimize,
     periodic,
+    sensitivity,
     simulate,
     static,
     sweep,
     tbeam_energy,
+    tolerance,
 )
 
 from flapopt.results import Result  # noqa: E402
@@ -47,4 +49,5 @@ class ProblemKind(Protocol):
 KINDS: dict[str, ProblemKind] = {
     "static": static, "freqresp": freqresp, "periodic": periodic, "simulate": simulate,
     "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate,
-    "sweep": sweep}
+    "sweep": sweep, "sensitivity": sensitivity,
+    "tolerance": tolerance}

@@ -5,13 +5,15 @@ device and drive at a point's coordinates."""
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from collections.abc import Mapping, Sequence
+from typing import Annotated, Any
 
 from flapopt.problems import orbit_point
+from pydantic import Field
 
 from flapopt.config import validate
 from flapopt.device import Device
-from flapopt.optimize.sweep import PointAnalysis
+from flapopt.optimize.sweep import PointAnalysis, PointOutcome
 from flapopt.parameters import DRIVE_UNITS
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, excerpt, to_si
@@ -24,6 +26,10 @@ class InnerAnalysis(StrictModel):
 
     problem: str
     settings: dict[str, Any] = {}
+
+
+Analyses = InnerAnalysis | Annotated[list[InnerAnalysis], Field(min_length=1, max_length=8)]
+"""`analysis:` one inner analysis, or a list evaluated side by side at every point."""
 
 
 def point_kinds() -> dict[str, type]:
@@ -66,6 +72,65 @@ def point_analysis(inner, field: str) -> PointAnalysis:
         return point_kinds()[inner.problem](inner)
     except ValueError as err:
         raise ConfigError(f"{inner.path}: {field}.settings: {err}") from None
+
+
+class CombinedAnalysis:
+    """Several inner analyses of the same design point (e.g. a periodic orbit and the
+    linear modes) as one PointAnalysis: their outputs side by side (names must differ),
+    ok when every one is, each warm-started from its own previous solution."""
+
+    def __init__(self, analyses: Sequence[PointAnalysis], kinds: Sequence[str]):
+        self.analyses = list(analyses)
+        self.kinds = list(kinds)
+
+    def outputs(self) -> dict[str, str]:
+        merged: dict[str, str] = {}
+        for analysis in self.analyses:
+            merged.update(analysis.outputs())
+        return merged
+
+    def sensitivity_paths(self, device: Device) -> list[str]:
+        common = None
+        for analysis in self.analyses:
+            paths = analysis.sensitivity_paths(device)
+            common = paths if common is None else [p for p in common if p in paths]
+        return common or []
+
+    def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
+                 wanted: Sequence[str]) -> PointOutcome:
+        warm = warm or [None] * len(self.analyses)
+        outcomes = [a.evaluate(device, drive, w, wanted)
+                    for a, w in zip(self.analyses, warm, strict=True)]
+        failed = [(kind, o) for kind, o in zip(self.kinds, outcomes, strict=True) if not o.ok]
+        merged = PointOutcome(not failed, "; ".join(f"{k}: {o.status}" for k, o in
+                                                    zip(self.kinds, outcomes, strict=True)),
+                              {}, warm=[o.warm for o in outcomes])
+        for o in outcomes:
+            merged.outputs.update(o.outputs)
+            merged.sensitivities.update(o.sensitivities)
+            merged.flags += [f for f in o.flags if f not in merged.flags]
+            merged.details.update(o.details)
+        return merged
+
+
+def analysis_of(study, analyses: InnerAnalysis | list[InnerAnalysis], field: str
+                ) -> tuple[list, PointAnalysis]:
+    """(inner studies, their PointAnalysis) of `analysis:` (one) or a list of them;
+    output names shared by two analyses are refused."""
+    if isinstance(analyses, InnerAnalysis):
+        inner = inner_study(study, analyses, field)
+        return [inner], point_analysis(inner, field)
+    inners = [inner_study(study, a, f"{field}.{k}") for k, a in enumerate(analyses)]
+    points = [point_analysis(inner, f"{field}.{k}") for k, inner in enumerate(inners)]
+    seen: dict[str, int] = {}
+    for k, point in enumerate(points):
+        for name in point.outputs():
+            if name in seen:
+                raise ConfigError(f"{study.path}: {field}.{k}: output {name!r} is also "
+                                  f"reported by {field}.{seen[name]}; analyse them in "
+                                  "separate studies")
+            seen[name] = k
+    return inners, CombinedAnalysis(points, [inner.problem for inner in inners])
 
 
 def path_unit(path: str, device: Device, field: str) -> str | None:

@@ -33,7 +33,8 @@ DEG = math.degrees(1.0)
 def orbit_outputs(model: Model) -> dict[str, tuple[str, str | None, float]]:
     """Output name -> (unit, orbit observable it is, factor from SI); an observable of
     None has no sensitivity (Floquet, closure). lift_to_weight is mean lift over the
-    derived weight."""
+    derived weight; peak_bending_ratio the largest of the hinges' peak bending ratios
+    (its sensitivity is that of the hinge attaining it)."""
     outputs: dict[str, tuple[str, str | None, float]] = {}
     for name in model.coordinates:
         if name in ("phi", "psi"):
@@ -46,10 +47,12 @@ def orbit_outputs(model: Model) -> dict[str, tuple[str, str | None, float]]:
         if "weight" in model.derived_names:
             outputs["lift_to_weight"] = ("1", "lift_to_weight", 1.0)
     outputs["mean_input_power_uW"] = ("uW", "mean:input_power", 1e6)
-    for name in model.output_names:
-        if name.endswith(".bending_ratio"):
-            hinge = name.removesuffix(".bending_ratio")
-            outputs[f"peak_bending_ratio.{hinge}"] = ("1", f"peak_abs:{name}", 1.0)
+    hinges = [name for name in model.output_names if name.endswith(".bending_ratio")]
+    if hinges:
+        outputs["peak_bending_ratio"] = ("1", "largest_bending", 1.0)
+    for name in hinges:
+        hinge = name.removesuffix(".bending_ratio")
+        outputs[f"peak_bending_ratio.{hinge}"] = ("1", f"peak_abs:{name}", 1.0)
     outputs["floquet_max_abs"] = ("1", None, 1.0)
     outputs["closure_error"] = ("1", None, 1.0)
     return outputs
@@ -99,6 +102,8 @@ class OrbitPoint:
         if not (point["converged"] and point["verified"]):
             return PointOutcome(False, str(point["solver_status"]), {}, details=details)
         outputs = {name: self._reported(point, name) for name in self._outputs}
+        if "peak_bending_ratio" in outputs:
+            outputs["peak_bending_ratio"] = max(point["peak_bending_ratio"].values())
         if "lift_to_weight" in outputs:
             outputs["lift_to_weight"] = point["mean_lift_uN"] * 1e-6 / device.derived()["weight"]
         multipliers = np.array([complex(*m) for m in point["floquet_multipliers"]])
@@ -112,15 +117,17 @@ class OrbitPoint:
                             details, warm=orbit.z)
 
     def _reported(self, point: dict, name: str) -> float | None:
-        if name.startswith("peak_bending_ratio."):
-            return finite_or_none(point["peak_bending_ratio"][name.split(".", 1)[1]])
+        if name.startswith("peak_bending_ratio"):
+            hinge = name.partition(".")[2]
+            return finite_or_none(point["peak_bending_ratio"][hinge]) if hinge else None
         return finite_or_none(point.get(name))
 
     def _sensitivities(self, observables: OrbitObservables, orbit, device: Device,
                        wanted: Sequence[str]) -> dict[str, dict[str, float | None]]:
         names = [*DRIVE_UNITS, *device.parameter_space.names]   # theta = [f, dc, ac, p]
+        special = ("lift_to_weight", "largest_bending")
         observed_names = sorted({obs for _, obs, _ in self._outputs.values()
-                                 if obs is not None and obs != "lift_to_weight"}
+                                 if obs is not None and obs not in special}
                                 | ({"mean:lift", "derived:weight"}
                                    if "lift_to_weight" in self._outputs else set()))
         observed = observables.observe_many(orbit, observed_names)
@@ -128,7 +135,11 @@ class OrbitPoint:
         for name, (_, obs, factor) in self._outputs.items():
             if obs is None:
                 continue
-            if obs == "lift_to_weight":
+            if obs == "largest_bending":
+                hinges = [o for o in observed if o.startswith("peak_abs:")
+                          and o.endswith(".bending_ratio")]
+                gradient = observed[max(hinges, key=lambda o: observed[o].value)].gradient
+            elif obs == "lift_to_weight":
                 lift, weight = observed["mean:lift"], observed["derived:weight"]
                 gradient = (lift.gradient * weight.value - lift.value * weight.gradient) \
                     / weight.value**2

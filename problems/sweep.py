@@ -15,12 +15,11 @@ from typing import Annotated, Literal
 
 import numpy as np
 from flapopt.problems.inner import (
-    InnerAnalysis,
+    Analyses,
     Value,
+    analysis_of,
     device_point,
-    inner_study,
     path_unit,
-    point_analysis,
     si_value,
 )
 from pydantic import Field, model_validator
@@ -72,7 +71,7 @@ class BestSetting(StrictModel):
 
 class Settings(StrictModel):
     over: Annotated[list[AxisSetting], Field(min_length=1, max_length=6)]
-    analysis: InnerAnalysis
+    analysis: Analyses
     outputs: list[str] | None = None
     sensitivities: list[str] | Literal["all"] = []
     executor: ExecutorSetting = ExecutorSetting()
@@ -139,32 +138,34 @@ def chosen_outputs(study, analysis, field: str) -> dict[str, str]:
     return {name: available[name] for name in names}
 
 
-def _check_drive_axes(study, axes: list[Axis], inner) -> None:
-    """A swept AC or DC voltage stays within the rating with the other drive setting."""
+def check_drive_axes(study, axes: list[Axis], inners: list) -> None:
+    """A swept AC or DC voltage stays within the rating with the other drive setting of
+    each inner analysis that has a drive."""
     from flapopt.problems.settings import check_rated_voltage
 
     swept = {a.path: a.values for a in axes if a.path in ("drive.dc", "drive.ac")}
-    if not swept:
-        return
-    drive = getattr(inner.settings, "drive", None) or inner.settings.drives[0]
-    dc = max(abs(v) for v in swept.get("drive.dc", (drive.dc,)))
-    ac = max(abs(v) for v in swept.get("drive.ac", (drive.ac,)))
-    check_rated_voltage(dc + ac, study.device, f"{study.path}: settings.over: |dc| + |ac|")
+    for inner in inners if swept else ():
+        drive = getattr(inner.settings, "drive", None) or \
+            (getattr(inner.settings, "drives", None) or [None])[0]
+        if drive is None:
+            continue
+        dc = max(abs(v) for v in swept.get("drive.dc", (drive.dc,)))
+        ac = max(abs(v) for v in swept.get("drive.ac", (drive.ac,)))
+        check_rated_voltage(dc + ac, study.device, f"{study.path}: settings.over: |dc| + |ac|")
 
 
 def prepared(study):
-    """(inner study, point analysis, axes, outputs, sensitivities), checked."""
-    inner = inner_study(study, study.settings.analysis, "settings.analysis")
-    analysis = point_analysis(inner, "settings.analysis")
+    """(inner studies, point analysis, axes, outputs, sensitivities), checked."""
+    inners, analysis = analysis_of(study, study.settings.analysis, "settings.analysis")
     axes = axes_of(study)
-    _check_drive_axes(study, axes, inner)
+    check_drive_axes(study, axes, inners)
     outputs = chosen_outputs(study, analysis, "settings.outputs")
     wanted = wanted_sensitivities(study, analysis, "settings.sensitivities")
     best = study.settings.best.output
     if best is not None and best not in outputs:
         raise ConfigError(f"{study.path}: settings.best.output: {excerpt(best)} is not one "
                           f"of the outputs {list(outputs)}")
-    return inner, analysis, axes, outputs, wanted
+    return inners, analysis, axes, outputs, wanted
 
 
 def check(study) -> None:
@@ -173,11 +174,12 @@ def check(study) -> None:
 
 def run(study) -> Result:
     s = study.settings
-    inner, analysis, axes, outputs, wanted = prepared(study)
+    inners, analysis, axes, outputs, wanted = prepared(study)
+    problems = "+".join(inner.problem for inner in inners)
     plan = grid_plan(axes)
     executor = SerialExecutor()
     shape = " x ".join(f"{len(a.values)} {a.path}" for a in axes)
-    say(f"sweep of {inner.problem} over {shape} ({len(plan)} points, {executor.kind})"
+    say(f"sweep of {problems} over {shape} ({len(plan)} points, {executor.kind})"
         + (f", sensitivities to {len(wanted)} parameters" if wanted else ""))
     device_at = device_point(study, "settings.over")
     records = []
@@ -196,7 +198,7 @@ def run(study) -> Result:
     best = best_point(records, best_output, s.best.sense)
     summary = {
         "study": study.name, "device": study.device.config.name, "problem": "sweep",
-        "analysis": inner.problem,
+        "analysis": problems,
         "axes": [{"path": a.path, "unit": a.unit, "values": list(a.values)} for a in axes],
         "outputs": outputs, "sensitivities_to": wanted,
         "sensitivity_units": "output unit per SI unit of the parameter",
@@ -217,7 +219,7 @@ def run(study) -> Result:
     paths = [a.path for a in axes]
     result.table("sweep.csv", *tidy_table(records, paths, outputs, wanted, units))
     result.dataset("sweep.nc", grid_dataset(plan, records, outputs, wanted, units, {
-        "study": study.name, "device": study.device.config.name, "analysis": inner.problem,
+        "study": study.name, "device": study.device.config.name, "analysis": problems,
         "sensitivity_units": "output unit per SI unit of the parameter"}))
     if len(failed) == len(records):
         return result.failed(f"no sweep point converged ({len(records)} tried; see "

@@ -1,0 +1,384 @@
+"""Fabrication tolerances: how much the built devices spread, and which tolerance is to
+blame.
+
+Each toleranced parameter has a distribution about the device's value: `normal` with a
+standard deviation `sigma`, or `uniform` within +- `half_width` (a quantity with its unit,
+or a percentage of the nominal value, '5 %'). The inner analyses are evaluated at
+- `samples` Monte-Carlo devices (seeded): the distribution of every output (mean,
+  standard deviation, 5/50/95 % quantiles) and the yield, the fraction of devices that
+  meet the `spec` (bounds on outputs, in the outputs' units);
+- a Saltelli design of `sobol.samples` x (D + 2) devices (SALib): first-order and total
+  Sobol indices of each output, with 95 % confidence intervals (normal distributions as
+  such, uniform ones over their range);
+- optionally `morris.trajectories` Morris trajectories (SALib; a normal tolerance is
+  screened over +- 2 sigma): mu* and sigma of the elementary effects.
+Every sample starts from the nominal design's solution. A failed sample is counted: the
+yield is given over the devices that could be evaluated and, as a lower bound, counting
+failures as out of spec; Sobol and Morris indices are computed only when every one of
+their samples succeeded (they cannot use incomplete designs)."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import numpy as np
+from flapopt.problems.inner import (
+    Analyses,
+    Value,
+    analysis_of,
+    device_point,
+    path_unit,
+    si_value,
+)
+from pydantic import Field, model_validator
+from tqdm import tqdm
+
+from flapopt import plots, publish
+from flapopt.console import say
+from flapopt.optimize.sweep import MAX_POINTS, SerialExecutor, sample_plan
+from flapopt.optimize.sweep_output import point_entry, tidy_table
+from flapopt.results import Result
+from flapopt.schema import ConfigError, StrictModel
+from flapopt.units import excerpt
+
+NEEDS_DEVICE = True
+
+
+class ToleranceSetting(StrictModel):
+    path: str
+    distribution: Literal["normal", "uniform"] = "normal"
+    sigma: Value | None = None
+    half_width: Value | None = None
+    why: str = ""
+
+    @model_validator(mode="after")
+    def _width(self) -> ToleranceSetting:
+        needed = "sigma" if self.distribution == "normal" else "half_width"
+        other = "half_width" if needed == "sigma" else "sigma"
+        if getattr(self, needed) is None:
+            raise ValueError(f"a {self.distribution} tolerance needs `{needed}`")
+        if getattr(self, other) is not None:
+            raise ValueError(f"a {self.distribution} tolerance takes `{needed}`, not `{other}`")
+        return self
+
+
+class SpecSetting(StrictModel):
+    """An output's acceptable range, in the output's unit."""
+
+    output: str
+    min: float | None = None
+    max: float | None = None
+
+
+class SobolSetting(StrictModel):
+    samples: Annotated[int, Field(ge=0, le=8192)] = 0
+
+
+class MorrisSetting(StrictModel):
+    trajectories: Annotated[int, Field(ge=0, le=1000)] = 0
+    levels: Annotated[int, Field(ge=2, le=20)] = 4
+
+
+class Settings(StrictModel):
+    analysis: Analyses
+    tolerances: Annotated[list[ToleranceSetting], Field(min_length=1, max_length=40)]
+    samples: Annotated[int, Field(ge=0, le=MAX_POINTS)] = 200
+    seed: int = 0
+    outputs: list[str] | None = None
+    spec: list[SpecSetting] = []
+    sobol: SobolSetting = SobolSetting()
+    morris: MorrisSetting = MorrisSetting()
+
+
+def _width(setting: ToleranceSetting, nominal: float, unit: str, field: str) -> float:
+    text = setting.sigma if setting.distribution == "normal" else setting.half_width
+    if isinstance(text, str) and text.strip().endswith("%"):
+        try:
+            percent = float(text.strip()[:-1])
+        except ValueError:
+            raise ConfigError(f"{field}: expected a percentage such as '5 %', got "
+                              f"{excerpt(text)}") from None
+        width = abs(nominal) * percent / 100
+    else:
+        width = si_value(text, unit, field)
+    if not (math.isfinite(width) and width > 0):
+        raise ConfigError(f"{field}: expected a positive width, got {excerpt(text)}")
+    return width
+
+
+def prepared(study):
+    s = study.settings
+    inners, analysis = analysis_of(study, s.analysis, "settings.analysis")
+    available = analysis.outputs()
+    names = s.outputs or list(available)
+    for k, name in enumerate(names):
+        if name not in available:
+            raise ConfigError(f"{study.path}: settings.outputs.{k}: the analyses report no "
+                              f"{excerpt(name)}; expected one of {list(available)}")
+    for k, spec in enumerate(s.spec):
+        if spec.output not in names:
+            raise ConfigError(f"{study.path}: settings.spec.{k}.output: {excerpt(spec.output)}"
+                              f" is not one of the outputs {names}")
+    tolerances = []
+    for k, t in enumerate(s.tolerances):
+        field = f"{study.path}: settings.tolerances.{k}"
+        if t.path not in study.device.parameters:
+            raise ConfigError(f"{field}.path: {excerpt(t.path)} is not a numeric parameter "
+                              "of the device")
+        unit = path_unit(t.path, study.device, field) or ""
+        nominal = study.device.parameters[t.path]
+        which = "sigma" if t.distribution == "normal" else "half_width"
+        tolerances.append((t, nominal, _width(t, nominal, unit, f"{field}.{which}"), unit))
+    paths = [t.path for t, *_ in tolerances]
+    repeated = sorted({p for p in paths if paths.count(p) > 1})
+    if repeated:
+        raise ConfigError(f"{study.path}: settings.tolerances: {repeated[0]!r} appears twice")
+    return inners, analysis, {n: available[n] for n in names}, tolerances
+
+
+def check(study) -> None:
+    prepared(study)
+
+
+def salib_problem(tolerances, screening: bool = False) -> dict:
+    """The SALib problem of the tolerances (normal: [mean, sd] with 'norm'; uniform:
+    bounds; for Morris screening every one as a uniform range, normal ones +- 2 sigma)."""
+    bounds, dists = [], []
+    for t, nominal, width, _ in tolerances:
+        if t.distribution == "normal" and not screening:
+            bounds.append([nominal, width])
+            dists.append("norm")
+        else:
+            half = 2 * width if t.distribution == "normal" else width
+            bounds.append([nominal - half, nominal + half])
+            dists.append("unif")
+    return {"num_vars": len(tolerances), "names": [t.path for t, *_ in tolerances],
+            "bounds": bounds, "dists": dists}
+
+
+def monte_carlo(tolerances, samples: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    columns = []
+    for t, nominal, width, _ in tolerances:
+        columns.append(rng.normal(nominal, width, samples) if t.distribution == "normal"
+                       else rng.uniform(nominal - width, nominal + width, samples))
+    return np.column_stack(columns) if columns else np.zeros((samples, 0))
+
+
+def run(study) -> Result:
+    from SALib.analyze import morris as morris_analyze
+    from SALib.analyze import sobol as sobol_analyze
+    from SALib.sample import morris as morris_sample
+    from SALib.sample import sobol as sobol_sample
+
+    s = study.settings
+    inners, analysis, outputs, tolerances = prepared(study)
+    paths = [t.path for t, *_ in tolerances]
+    designs = {"monte_carlo": monte_carlo(tolerances, s.samples, s.seed)}
+    if s.sobol.samples:
+        designs["sobol"] = sobol_sample.sample(salib_problem(tolerances), s.sobol.samples,
+                                               calc_second_order=False, seed=s.seed)
+    if s.morris.trajectories:
+        designs["morris"] = morris_sample.sample(salib_problem(tolerances, True),
+                                                 s.morris.trajectories, s.morris.levels,
+                                                 seed=s.seed)
+    rows = [(name, row) for name, design in designs.items() for row in design]
+    nominal = {path: nominal for (_, nominal, _, _), path in zip(tolerances, paths,
+                                                                  strict=True)}
+    plan = sample_plan(nominal, [dict(zip(paths, map(float, row), strict=True))
+                                 for _, row in rows])
+    say(f"tolerances of {len(paths)} parameters: {len(plan) - 1} devices ("
+        + ", ".join(f"{len(d)} {n.replace('_', '-')}" for n, d in designs.items())
+        + f"), {'+'.join(i.problem for i in inners)} at each")
+    device_at = device_point(study, "settings.tolerances")
+    records = []
+    with tqdm(total=len(plan), desc="devices", unit="device", leave=False) as bar:
+        for record in SerialExecutor().run(plan, analysis, device_at, []):
+            records.append(record)
+            bar.update(1)
+    records.sort(key=lambda r: r.index)
+    nominal_record, sampled = records[0], records[1:]
+    if not nominal_record.outcome.ok:
+        result = Result({"study": study.name, "problem": "tolerance",
+                         "nominal": point_entry(nominal_record)})
+        return result.failed(f"the nominal design failed: {nominal_record.outcome.status}")
+    by_design: dict[str, list] = {name: [] for name in designs}
+    for (name, _), record in zip(rows, sampled, strict=True):
+        by_design[name].append(record)
+    mc = by_design["monte_carlo"]
+    values = {name: np.array([np.nan if r.outcome.outputs.get(name) is None
+                              else r.outcome.outputs[name] for r in mc]) for name in outputs}
+    failed = sum(not r.outcome.ok for r in mc)
+    summary = {
+        "study": study.name, "device": study.device.config.name, "problem": "tolerance",
+        "analysis": "+".join(i.problem for i in inners),
+        "tolerances": [{"path": t.path, "distribution": t.distribution, "nominal": n,
+                        ("sigma" if t.distribution == "normal" else "half_width"): w,
+                        "unit": u or "1", "why": t.why} for t, n, w, u in tolerances],
+        "units": outputs,
+        "nominal": {n: nominal_record.outcome.outputs.get(n) for n in outputs},
+        "monte_carlo": {"samples": len(mc), "failed": failed, "seed": s.seed,
+                        "statistics": {n: _statistics(v) for n, v in values.items()}},
+    }
+    if s.spec:
+        summary["yield"] = _yield(s.spec, values, failed, len(mc))
+    for name, analyze, problem in (("sobol", sobol_analyze, salib_problem(tolerances)),
+                                   ("morris", morris_analyze,
+                                    salib_problem(tolerances, True))):
+        if name not in designs:
+            continue
+        group = by_design[name]
+        bad = sum(not r.outcome.ok for r in group)
+        entry: dict = {"samples": len(group), "failed": bad}
+        if bad:
+            entry["indices"] = None
+            entry["note"] = f"not computed: {bad} of {len(group)} samples failed"
+            publish.note(f"{name} indices not computed: {bad} samples failed")
+        else:
+            entry["indices"] = {out: _indices(name, analyze, problem, designs[name],
+                                              np.array([r.outcome.outputs[out]
+                                                        for r in group]), s.seed)
+                                for out in outputs}
+        summary[name] = entry
+    result = Result(summary)
+    header, table = tidy_table(sampled, paths, outputs, [], {p: u for (_, _, _, u), p in
+                                                            zip(tolerances, paths,
+                                                                strict=True)})
+    result.table("samples.csv", ["design", *header], [[name, *row] for (name, _), row in
+                                                       zip(rows, table, strict=True)])
+    result.dataset("samples.nc", _samples_dataset(study, rows, sampled, paths, outputs,
+                                                  tolerances))
+    if failed == len(mc) and mc:
+        return result.failed("every Monte-Carlo device failed (see samples.csv)")
+    if mc:
+        result.figure("distributions.png", _histograms(study, values, outputs, summary, s.spec))
+    if summary.get("sobol", {}).get("indices"):
+        result.figure("sobol.png", _sobol_figure(study, summary["sobol"]["indices"], paths))
+    return result
+
+
+def _samples_dataset(study, rows, records, paths: list[str], outputs: dict[str, str],
+                     tolerances):
+    """Every sampled device along one `sample` dimension: its design (monte_carlo, sobol,
+    morris), parameter values, outputs (NaN where it failed) and status."""
+    import xarray as xr
+
+    units = {t.path: u or "1" for t, _, _, u in tolerances}
+    data = {path: ("sample", np.array([r.coords[path] for r in records]),
+                   {"units": units[path]}) for path in paths}
+    for name, unit in outputs.items():
+        data[name] = ("sample", np.array([np.nan if r.outcome.outputs.get(name) is None
+                                          else r.outcome.outputs[name] for r in records]),
+                      {"units": unit})
+    data["ok"] = ("sample", np.array([r.outcome.ok for r in records]))
+    data["status"] = ("sample", np.array([r.outcome.status for r in records], dtype=str))
+    data["design"] = ("sample", np.array([name for name, _ in rows], dtype=str))
+    return xr.Dataset(data, attrs={"study": study.name, "device": study.device.config.name})
+
+
+def _statistics(values: np.ndarray) -> dict:
+    good = values[np.isfinite(values)]
+    if not good.size:
+        return {"n": 0}
+    q5, q50, q95 = np.quantile(good, [0.05, 0.5, 0.95])
+    return {"n": int(good.size), "mean": float(good.mean()),
+            "std": float(good.std(ddof=1)) if good.size > 1 else 0.0,
+            "p5": float(q5), "p50": float(q50), "p95": float(q95),
+            "min": float(good.min()), "max": float(good.max())}
+
+
+def _yield(specs, values: dict[str, np.ndarray], failed: int, total: int) -> dict:
+    meets = np.ones(total, dtype=bool)
+    evaluated = np.ones(total, dtype=bool)
+    for spec in specs:
+        v = values[spec.output]
+        evaluated &= np.isfinite(v)
+        ok = np.isfinite(v)
+        if spec.min is not None:
+            ok &= v >= spec.min
+        if spec.max is not None:
+            ok &= v <= spec.max
+        meets &= ok
+    n = int(evaluated.sum())
+    return {"spec": [sp.model_dump() for sp in specs],
+            "of_evaluated": None if n == 0 else float(meets.sum() / n),
+            "lower_bound": float(meets.sum() / total) if total else None,
+            "evaluated": n, "failed": failed}
+
+
+def _indices(name: str, analyze, problem: dict, X: np.ndarray, Y: np.ndarray, seed: int
+             ) -> dict:
+    if name == "sobol":
+        if np.ptp(Y) == 0:
+            return {p: {"S1": 0.0, "S1_conf": 0.0, "ST": 0.0, "ST_conf": 0.0}
+                    for p in problem["names"]}
+        r = analyze.analyze(problem, Y, calc_second_order=False, seed=seed)
+        return {p: {"S1": float(r["S1"][k]), "S1_conf": float(r["S1_conf"][k]),
+                    "ST": float(r["ST"][k]), "ST_conf": float(r["ST_conf"][k])}
+                for k, p in enumerate(problem["names"])}
+    r = analyze.analyze(problem, X, Y, seed=seed)
+    return {p: {"mu_star": float(r["mu_star"][k]), "sigma": float(r["sigma"][k]),
+                "mu_star_conf": float(r["mu_star_conf"][k])}
+            for k, p in enumerate(problem["names"])}
+
+
+def _histograms(study, values: dict[str, np.ndarray], outputs: dict[str, str], summary,
+                specs):
+    shown = list(values)[:6]
+    fig, axes = plots.figure(len(shown), height=2.2, sharex=False)
+    for ax, name in zip(axes, shown, strict=True):
+        v = values[name][np.isfinite(values[name])]
+        ax.hist(v, bins=min(40, max(8, v.size // 8)), color="tab:blue", alpha=0.75)
+        nominal = summary["nominal"].get(name)
+        if nominal is not None:
+            ax.axvline(nominal, color="k", lw=1.2, label="nominal")
+        for spec in specs:
+            if spec.output == name:
+                for bound in (spec.min, spec.max):
+                    if bound is not None:
+                        ax.axvline(bound, color="tab:red", ls="--", lw=1.0, label="spec")
+        ax.set_xlabel(f"{name} ({outputs[name]})", fontsize=8)
+        ax.set_ylabel("devices", fontsize=8)
+    title = f"{study.device.config.name}: spread over fabrication tolerances"
+    if "yield" in summary and summary["yield"]["of_evaluated"] is not None:
+        title += f" (yield {100 * summary['yield']['of_evaluated']:.1f} %)"
+    plots.finish(fig, title)
+    return fig
+
+
+def _sobol_figure(study, indices: dict, paths: list[str]):
+    outputs = list(indices)[:6]
+    fig, axes = plots.figure(len(outputs), height=max(2.0, 0.3 * len(paths) + 0.8),
+                             width=7.0, sharex=False)
+    y = np.arange(len(paths))[::-1]
+    for ax, out in zip(axes, outputs, strict=True):
+        s1 = [indices[out][p]["S1"] for p in paths]
+        st = [indices[out][p]["ST"] for p in paths]
+        ax.barh(y + 0.2, st, height=0.4, color="tab:orange", label="total ST")
+        ax.barh(y - 0.2, s1, height=0.4, color="tab:blue", label="first order S1")
+        ax.set_yticks(y, paths, fontsize=7)
+        ax.set_title(out, fontsize=9)
+        ax.set_xlim(0, 1.05)
+    plots.finish(fig, f"{study.device.config.name}: Sobol indices of the tolerances")
+    return fig
+
+
+def headline(summary: dict) -> list[str]:
+    lines = []
+    stats = summary.get("monte_carlo", {}).get("statistics", {})
+    for name, st in stats.items():
+        if st.get("n"):
+            lines.append(f"{name}: {st['mean']:.4g} +- {st['std']:.3g} "
+                         f"({st['p5']:.4g} .. {st['p95']:.4g}, 90 %)")
+    if "yield" in summary:
+        y = summary["yield"]
+        lines.append(f"yield {100 * y['of_evaluated']:.1f} % of {y['evaluated']} evaluated"
+                     if y["of_evaluated"] is not None else "yield: no device evaluated")
+    sobol = summary.get("sobol", {}).get("indices")
+    if sobol:
+        for out, entries in list(sobol.items())[:3]:
+            top = max(entries, key=lambda p: entries[p]["ST"])
+            lines.append(f"{out}: largest total Sobol index {top} "
+                         f"(ST {entries[top]['ST']:.2f})")
+    return lines
