@@ -65,6 +65,15 @@ class OrbitPoint:
         from flapopt.problems.periodic import OrbitEvaluator
 
         self.settings = s = study.settings
+        if not isinstance(s.frequency, float):
+            raise ValueError("frequency: a sweep point is one orbit; give one frequency "
+                             "(e.g. 37 Hz) and sweep drive.frequency to vary it")
+        if len(s.drives) != 1:
+            raise ValueError("drives: a sweep point is one orbit; give one drive and sweep "
+                             "drive.ac / drive.dc to vary it")
+        if s.variants:
+            raise ValueError("variants: not evaluated point by point; sweep the paths "
+                             "instead")
         self.device = study.device
         self.base_drive = {"drive.frequency": s.frequency, "drive.dc": s.drives[0].dc,
                            "drive.ac": s.drives[0].ac}

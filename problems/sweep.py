@@ -210,7 +210,7 @@ def run(study) -> Result:
                                            "coords": best.coords,
                                            "value": best.outcome.outputs[best_output]},
         "seconds_total": round(sum(r.seconds for r in records), 3),
-        "points": [point_entry(r) for r in records],
+        "points": [point_entry(r, outputs) for r in records],
     }
     if failed:
         publish.note(f"{len(failed)} of {len(records)} sweep points failed (see their "

@@ -12,11 +12,15 @@ import numpy as np
 from flapopt.optimize.sweep import Plan, PointRecord
 
 
-def point_entry(record: PointRecord) -> dict[str, Any]:
-    """A point of summary.json: coordinates (SI), outputs, sensitivities, status."""
+def point_entry(record: PointRecord, outputs: Sequence[str] | None = None) -> dict[str, Any]:
+    """A point of summary.json: coordinates (SI), outputs (those named, or all),
+    sensitivities, status."""
     outcome = record.outcome
+    names = list(outcome.outputs) if outputs is None else list(outputs)
     return {"coords": record.coords, "ok": outcome.ok, "status": outcome.status,
-            "outputs": outcome.outputs, "sensitivities": outcome.sensitivities,
+            "outputs": {n: outcome.outputs[n] for n in names if n in outcome.outputs},
+            "sensitivities": {n: outcome.sensitivities[n] for n in names
+                              if n in outcome.sensitivities},
             "flags": outcome.flags, "start": record.start,
             "seconds": round(record.seconds, 4), **({"details": outcome.details}
                                                       if outcome.details else {})}
