@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
-from flapopt.parameters import DRIVE_UNITS
 from flapopt.problems import KINDS
 from flapopt.problems.inner import device_point
 from flapopt.problems.sweep import prepared
+
+from flapopt.parameters import DRIVE_UNITS
 from flapopt.study import load_study
 
 
