@@ -7,3 +7,18 @@ from __future__ import annotations
 def say(message: str) -> None:
     """One progress line of a run, flushed at once."""
     print(f"  {message}", flush=True)
+
+
+def progress(total: float, desc: str, unit: str = "point", **options):
+    """A progress bar on standard error, shown only on a terminal (a log or a pipe gets
+    the run's lines, not hundreds of bar updates), cleared when done."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit=unit, leave=False, disable=None, **options)
+
+
+def progress_over(items, desc: str, unit: str = "point"):
+    """`items` with a progress bar, as `progress`."""
+    from tqdm import tqdm
+
+    return tqdm(items, desc=desc, unit=unit, leave=False, disable=None)

@@ -21,14 +21,13 @@ from flapopt.problems.settings import (
     check_model_options,
 )
 from pydantic import Field
-from tqdm import tqdm
 
 from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.continuation import FrequencyGrid
 from flapopt.analysis.orbit_report import orbit_samples, report, time_series
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
-from flapopt.console import say
+from flapopt.console import progress, say
 from flapopt.device import Device
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
@@ -271,7 +270,7 @@ def run(study) -> Result:
           f"({solution.wall_time_s:.2f} s)")
     runs = []
     if s.multistart.starts:
-        with tqdm(total=s.multistart.starts, desc="multi-start", leave=False) as bar:
+        with progress(s.multistart.starts, "multi-start", "start") as bar:
             runs = optimizer.multistart(s.multistart.starts, s.multistart.seed, window,
                                         progress=lambda: bar.update(1))
         better = [r for _, r in runs if r is not None and r.success

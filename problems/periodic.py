@@ -18,7 +18,6 @@ from flapopt.problems.settings import (
     refuse_old_transmission_key,
 )
 from pydantic import Field, ValidationInfo, field_validator, model_validator
-from tqdm import tqdm
 
 from flapopt import plots, publish
 from flapopt.analysis.collocation import CollocationMesh
@@ -31,7 +30,7 @@ from flapopt.analysis.periodic import (
     PeriodicOrbitSolver,
 )
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
-from flapopt.console import say
+from flapopt.console import progress, say
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import BoundModel, Model, build_model
@@ -185,15 +184,15 @@ def sweep_drive(solver: PeriodicOrbitSolver, bound: BoundModel, dc: float, ac: f
     """One drive's branch of orbits over a frequency grid, with a progress bar."""
     fr = grid
     label = f"{dc:g} VDC / {ac:g} VAC"
-    with tqdm(total=round(fr.stop - fr.start, 6), unit="Hz", desc=label, leave=False,
-              bar_format="{desc}: {bar} {n:.1f}/{total:.1f} Hz [{elapsed}]") as bar:
+    with progress(round(fr.stop - fr.start, 6), label, "Hz",
+                  bar_format="{desc}: {bar} {n:.1f}/{total:.1f} Hz [{elapsed}]") as bar:
         reached = [fr.start]
 
-        def progress(orbit: PeriodicOrbit) -> None:
+        def advance(orbit: PeriodicOrbit) -> None:
             reached.append(min(max(reached[-1], orbit.drive.frequency), fr.stop))
             bar.update(reached[-1] - reached[-2])
 
-        return frequency_branch(solver, bound, dc, ac, grid, progress)
+        return frequency_branch(solver, bound, dc, ac, grid, advance)
 
 
 def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> PeriodicOrbit:

@@ -20,12 +20,12 @@ from flapopt.problems.settings import (
     check_model_options,
 )
 from pydantic import Field
-from tqdm import tqdm
 
 from flapopt.analysis.orbit_report import cycle_samples, report
 from flapopt.analysis.periodic import Drive, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver
+from flapopt.console import progress_over
 from flapopt.models.common import air_model_record
 from flapopt.results import Result
 
@@ -58,7 +58,7 @@ def run(study) -> Result:
     frequencies = np.linspace(s.frequency.start, s.frequency.stop, s.frequency.points)
     points = []
     jobs = [(d, f) for d in s.drives for f in frequencies]
-    for drive_setting, frequency in tqdm(jobs, desc="simulating", unit="point", leave=False):
+    for drive_setting, frequency in progress_over(jobs, "simulating"):
         drive = Drive(float(frequency), drive_setting.dc, drive_setting.ac)
         q0 = statics.solve(drive.dc, p, rest).q
         z0 = rest_state(model, q0, drive.frequency)

@@ -23,10 +23,9 @@ from flapopt.problems.inner import (
     si_value,
 )
 from pydantic import Field, model_validator
-from tqdm import tqdm
 
 from flapopt import publish, sweep_figures
-from flapopt.console import say
+from flapopt.console import progress, say
 from flapopt.optimize.sweep import MAX_POINTS, Axis, SerialExecutor, grid_plan, spaced
 from flapopt.optimize.sweep_output import grid_dataset, point_entry, tidy_table
 from flapopt.parameters import DRIVE_UNITS
@@ -183,7 +182,7 @@ def run(study) -> Result:
         + (f", sensitivities to {len(wanted)} parameters" if wanted else ""))
     device_at = device_point(study, "settings.over")
     records = []
-    with tqdm(total=len(plan), desc="sweep", unit="point", leave=False) as bar:
+    with progress(len(plan), "sweep") as bar:
         for record in executor.run(plan, analysis, device_at, wanted):
             records.append(record)
             bar.update(1)

@@ -10,10 +10,10 @@ from typing import Annotated, Literal
 import casadi as ca
 import numpy as np
 from pydantic import Field
-from tqdm import tqdm
 
 from flapopt import interrupts, plots
 from flapopt.components import tbeam
+from flapopt.console import progress_over
 from flapopt.results import Result, SolverError
 from flapopt.schema import ElectricField, Length, Modulus, PiezoCoefficient, StrictModel
 
@@ -112,7 +112,7 @@ def run(study) -> Result:
         beams[name] = entry
         webs = np.linspace(0.02, 0.98, s.curve_points) * beam.width * 1e6
         curves[name] = [(web, *problem.solve(beam.width, web)[1:])
-                        for web in tqdm(webs, desc=f"{name} curve", leave=False)]
+                        for web in progress_over(webs, f"{name} curve", "web")]
     summary = {"study": study.name, "problem": "tbeam_energy", "actuation": s.actuation,
                "length_mm": s.length * 1e3, "height_mm": s.height * 1e3,
                "field_V_per_um": s.field * 1e-6,

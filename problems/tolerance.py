@@ -32,10 +32,9 @@ from flapopt.problems.inner import (
     si_value,
 )
 from pydantic import Field, model_validator
-from tqdm import tqdm
 
 from flapopt import plots, publish
-from flapopt.console import say
+from flapopt.console import progress, say
 from flapopt.optimize.sweep import MAX_POINTS, SerialExecutor, sample_plan
 from flapopt.optimize.sweep_output import point_entry, tidy_table
 from flapopt.results import Result
@@ -193,7 +192,7 @@ def run(study) -> Result:
         + f"), {'+'.join(i.problem for i in inners)} at each")
     device_at = device_point(study, "settings.tolerances")
     records = []
-    with tqdm(total=len(plan), desc="devices", unit="device", leave=False) as bar:
+    with progress(len(plan), "devices", "device") as bar:
         for record in SerialExecutor().run(plan, analysis, device_at, []):
             records.append(record)
             bar.update(1)
