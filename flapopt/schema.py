@@ -34,7 +34,8 @@ class UnitTag:
         self.display_unit = display_unit
 
 
-def quantity(si_unit: str, kind: str, example: str, positive: bool = False) -> Any:
+def quantity(si_unit: str, kind: str, example: str, positive: bool = False,
+             nonnegative: bool = False) -> Any:
     def parse(value: object) -> float:
         try:
             return to_si(value, si_unit, kind, example)
@@ -42,8 +43,11 @@ def quantity(si_unit: str, kind: str, example: str, positive: bool = False) -> A
             raise ValueError(str(err)) from None
 
     def check_positive(value: float) -> float:
+        what = kind.removeprefix('a ').removeprefix('an ')
         if positive and not value > 0:
-            raise ValueError(f"expected a positive {kind.removeprefix('a ').removeprefix('an ')}")
+            raise ValueError(f"expected a positive {what}")
+        if nonnegative and not value >= 0:
+            raise ValueError(f"expected a {what} of zero or more")
         return value
 
     display_unit = example.split(" ", 1)[1]
@@ -59,7 +63,8 @@ Length = quantity("m", "a length", "24.7 um", positive=True)
 Offset = quantity("m", "a length", "-0.21 mm")
 Angle = quantity("rad", "an angle", "2.5 deg")
 Mass = quantity("kg", "a mass", "81.69 mg", positive=True)
-MassOrZero = quantity("kg", "a mass", "0 mg")
+MassOrZero = quantity("kg", "a mass", "0 mg", nonnegative=True)
+LengthOrZero = quantity("m", "a length", "0 mm", nonnegative=True)
 Inertia = quantity("kg*m^2", "a moment of inertia", "1738.17 mg*mm^2", positive=True)
 ProductOfInertia = quantity("kg*m^2", "a product of inertia", "-461.07 mg*mm^2")
 Modulus = quantity("Pa", "a Young's modulus", "2.8 GPa", positive=True)

@@ -18,6 +18,7 @@ from typing import Protocol, runtime_checkable  # noqa: E402
 from flapopt.problems import (  # noqa: E402
     calibrate,
     freqresp,
+    kinematics,
     optimize,
     periodic,
     sensitivity,
@@ -50,4 +51,4 @@ KINDS: dict[str, ProblemKind] = {
     "static": static, "freqresp": freqresp, "periodic": periodic, "simulate": simulate,
     "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate,
     "sweep": sweep, "sensitivity": sensitivity,
-    "tolerance": tolerance}
+    "tolerance": tolerance, "kinematics": kinematics}

@@ -34,9 +34,10 @@ Analyses = InnerAnalysis | Annotated[list[InnerAnalysis], Field(min_length=1, ma
 
 def point_kinds() -> dict[str, type]:
     """Problem kinds that evaluate one design point -> their PointAnalysis class."""
-    from flapopt.problems import linear_point, optimum_point
+    from flapopt.problems import kinematics, linear_point, optimum_point
 
     return {"periodic": orbit_point.OrbitPoint, "static": linear_point.StaticPoint,
+            "kinematics": kinematics.KinematicsPoint,
             "freqresp": linear_point.FrequencyResponsePoint,
             "optimize": optimum_point.OptimumPoint}
 

@@ -4,7 +4,11 @@ StaticPoint (a `static` study): the equilibria at the ends of its voltage range 
 0 V (continuation in the voltage, in vacuum, linear d31), reporting the flap angle at
 both ends and its swing `phi_pp_deg` = phi(V_stop) - phi(V_start), the actuator's swing
 `x_pp_um`, and the rest flap angle; sensitivities through the rootfinder, which CasADi
-differentiates by the implicit function theorem (dq/dp = -(dr/dq)^-1 dr/dp).
+differentiates by the implicit function theorem (dq/dp = -(dr/dq)^-1 dr/dp). For a
+slider-rocker with a rigid coupler also the swing the bimorph's free displacement would
+give (App. B.1.2, dashed): x_free = x_eq + (free displacement per volt) V through the
+kinematics (4.2), `phi_pp_free_deg` and `x_free_pp_um` (no flexure or actuator stiffness
+resisting: the bound the solved swing approaches as the actuator gets stiffer).
 
 FrequencyResponsePoint (a `freqresp` study, no locked coordinates): per environment the
 undamped flap mode, the resonance of |Phi/V| near it and, once, the static flap gain,
@@ -21,11 +25,15 @@ import numpy as np
 
 from flapopt.analysis.observables import LinearObservables
 from flapopt.analysis.statics import StaticSolver
+from flapopt.components import slider_rocker
 from flapopt.device import Device
 from flapopt.models import Model, bind
 from flapopt.optimize.sweep import PointOutcome, gradient_table
 
 DEG = math.degrees(1.0)
+#: derived quantities of a rigid slider-rocker that the free-displacement swing needs
+FREE_DISPLACEMENT = ("transmission.r1_0", "transmission.r2", "transmission.r3",
+                     "transmission.r4", "transmission.x_eq", "actuator.free_displacement_gain")
 
 
 class StaticPoint:
@@ -38,10 +46,15 @@ class StaticPoint:
         self._built: dict[int, tuple] = {}
         model = bind(study.device, "vacuum", "exact", "linear").model
         self.actuator = "x" if "x" in model.output_names else "tbeam_tip"
+        self.free_displacement = set(FREE_DISPLACEMENT) <= set(model.derived_names) \
+            and "x" not in model.coordinates
 
     def outputs(self) -> dict[str, str]:
-        return {"phi_start_deg": "deg", "phi_stop_deg": "deg", "phi_pp_deg": "deg",
-                "x_pp_um": "um", "rest_flap_angle_deg": "deg"}
+        out = {"phi_start_deg": "deg", "phi_stop_deg": "deg", "phi_pp_deg": "deg",
+               "x_pp_um": "um", "rest_flap_angle_deg": "deg"}
+        if self.free_displacement:
+            out.update({"phi_pp_free_deg": "deg", "x_free_pp_um": "um"})
+        return out
 
     def sensitivity_paths(self, device: Device) -> list[str]:
         return list(device.parameter_space.names)
@@ -62,9 +75,22 @@ class StaticPoint:
             phi_a, x_a, phi_b, x_b, phi_rest, _ = values
             outputs = ca.vertcat(phi_a * DEG, phi_b * DEG, (phi_b - phi_a) * DEG,
                                  (x_b - x_a) * 1e6, phi_rest * DEG)
+            if self.free_displacement:
+                outputs = ca.vertcat(outputs, self._free_swing(model, p))
             self._built[id(model)] = (model, solver, ca.Function(
                 "static_point", [q0, p], [outputs, ca.jacobian(outputs, p)]))
         return self._built[id(model)][1:]
+
+    def _free_swing(self, model: Model, p: ca.MX) -> ca.MX:
+        """phi(V_stop) - phi(V_start) [deg] and the displacement swing [um] of the free
+        bimorph through the rigid slider-rocker (4.2)."""
+        derived = model.derived_parameters(p)
+        c = {name: derived[model.derived_names.index(name)] for name in FREE_DISPLACEMENT}
+        geometry = [c[f"transmission.{k}"] for k in ("r1_0", "r2", "r3", "r4")]
+        gain, x_eq = c["actuator.free_displacement_gain"], c["transmission.x_eq"]
+        phi_a, phi_b = (slider_rocker.flap_angle(x_eq + gain * v, *geometry)
+                        for v in (self.start, self.stop))
+        return ca.vertcat((phi_b - phi_a) * DEG, gain * (self.stop - self.start) * 1e6)
 
     def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
                  wanted: Sequence[str]) -> PointOutcome:

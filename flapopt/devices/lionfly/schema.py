@@ -24,6 +24,7 @@ from flapopt.schema import (
     FieldCoefficient,
     FieldError,
     Length,
+    LengthOrZero,
     LinearDamping,
     LinearStiffness,
     Mass,
@@ -76,8 +77,8 @@ class Transmission(StrictModel):
     """
 
     coupler_link_length: Length
-    crank_length: Length
-    vertical_offset: Length
+    crank_length: LengthOrZero        # L_OA: 0 is allowed, r2 > 0 through the flexures
+    vertical_offset: LengthOrZero     # r4
     mass: MassOrZero = 0.0
     coupler_stiffness: LinearStiffness | None = None
     reference: Literal["operating", "flat"] = "operating"
@@ -129,6 +130,12 @@ class LionFlyConfig(DeviceBase):
             t.coupler_link_length, t.crank_length, t.vertical_offset,
             f.O.length, f.A.length, f.B.length, gamma,
         )
+        rocker = slider_rocker.rocker_length(t.crank_length, f.O.length, f.A.length, gamma)
+        if rocker <= 0:
+            raise FieldError(
+                "transmission.crank_length",
+                "the rocker has no length: r2 = L_OA + gamma L_O - (1-gamma) L_A (4.4) = "
+                f"{rocker * 1e6:.1f} um; expected > 0")
         if margin <= 0:
             raise FieldError(
                 "transmission",
