@@ -17,6 +17,7 @@ from typing import Protocol, runtime_checkable  # noqa: E402
 
 from flapopt.problems import (  # noqa: E402
     calibrate,
+    describing,
     freqresp,
     kinematics,
     optimize,
@@ -51,4 +52,5 @@ KINDS: dict[str, ProblemKind] = {
     "static": static, "freqresp": freqresp, "periodic": periodic, "simulate": simulate,
     "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate,
     "sweep": sweep, "sensitivity": sensitivity,
-    "tolerance": tolerance, "kinematics": kinematics}
+    "tolerance": tolerance, "kinematics": kinematics,
+    "describing": describing}

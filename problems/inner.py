@@ -34,9 +34,9 @@ Analyses = InnerAnalysis | Annotated[list[InnerAnalysis], Field(min_length=1, ma
 
 def point_kinds() -> dict[str, type]:
     """Problem kinds that evaluate one design point -> their PointAnalysis class."""
-    from flapopt.problems import kinematics, linear_point, optimum_point
+    from flapopt.problems import describing, kinematics, linear_point, optimum_point
 
-    return {"periodic": orbit_point.OrbitPoint, "static": linear_point.StaticPoint,
+    return {"describing": describing.DescribingPoint,"periodic": orbit_point.OrbitPoint, "static": linear_point.StaticPoint,
             "kinematics": kinematics.KinematicsPoint,
             "freqresp": linear_point.FrequencyResponsePoint,
             "optimize": optimum_point.OptimumPoint}
@@ -78,7 +78,8 @@ def point_analysis(inner, field: str) -> PointAnalysis:
 class CombinedAnalysis:
     """Several inner analyses of the same design point (e.g. a periodic orbit and the
     linear modes) as one PointAnalysis: their outputs side by side (names must differ),
-    ok when every one is, each warm-started from its own previous solution."""
+    ok when every one is, each warm-started from its own previous solution, each
+    reporting the sensitivities it can take."""
 
     def __init__(self, analyses: Sequence[PointAnalysis], kinds: Sequence[str]):
         self.analyses = list(analyses)
@@ -91,17 +92,18 @@ class CombinedAnalysis:
         return merged
 
     def sensitivity_paths(self, device: Device) -> list[str]:
-        common = None
-        for analysis in self.analyses:
-            paths = analysis.sensitivity_paths(device)
-            common = paths if common is None else [p for p in common if p in paths]
-        return common or []
+        """The paths any of the analyses differentiates by (each reports its own)."""
+        return list(dict.fromkeys(p for a in self.analyses
+                                  for p in a.sensitivity_paths(device)))
 
     def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
                  wanted: Sequence[str]) -> PointOutcome:
         warm = warm or [None] * len(self.analyses)
-        outcomes = [a.evaluate(device, drive, w, wanted)
-                    for a, w in zip(self.analyses, warm, strict=True)]
+        outcomes = []
+        for analysis, start in zip(self.analyses, warm, strict=True):
+            paths = set(analysis.sensitivity_paths(device))
+            outcomes.append(analysis.evaluate(device, drive, start,
+                                              [p for p in wanted if p in paths]))
         failed = [(kind, o) for kind, o in zip(self.kinds, outcomes, strict=True) if not o.ok]
         merged = PointOutcome(not failed, "; ".join(f"{k}: {o.status}" for k, o in
                                                     zip(self.kinds, outcomes, strict=True)),

@@ -58,16 +58,24 @@ def orbit_outputs(model: Model) -> dict[str, tuple[str, str | None, float]]:
     return outputs
 
 
+#: what a frequency-range point reports (the periodic kind's headline of one branch)
+RANGE_OUTPUTS = {"peak_mean_lift_uN": "uN", "peak_frequency_hz": "Hz",
+                 "flap_resonance_hz": "Hz", "flap_pp_at_resonance_deg": "deg",
+                 "flap_amplitude_at_resonance_deg": "deg", "lift_to_weight": "1"}
+
+
 class OrbitPoint:
-    """The PointAnalysis of a periodic study with one frequency and one drive."""
+    """The PointAnalysis of a periodic study with one drive: at one frequency, its orbit
+    with exact sensitivities; over a frequency range, the headline numbers of its branch
+    (peak mean lift and its frequency, the flap resonance and its amplitude), without
+    sensitivities (a peak over a sampled branch), and failed if the branch is
+    incomplete."""
 
     def __init__(self, study):
         from flapopt.problems.periodic import OrbitEvaluator
 
         self.settings = s = study.settings
-        if not isinstance(s.frequency, float):
-            raise ValueError("frequency: a sweep point is one orbit; give one frequency "
-                             "(e.g. 37 Hz) and sweep drive.frequency to vary it")
+        self.range = not isinstance(s.frequency, float)
         if len(s.drives) != 1:
             raise ValueError("drives: a sweep point is one orbit; give one drive and sweep "
                              "drive.ac / drive.dc to vary it")
@@ -75,16 +83,20 @@ class OrbitPoint:
             raise ValueError("variants: not evaluated point by point; sweep the paths "
                              "instead")
         self.device = study.device
-        self.base_drive = {"drive.frequency": s.frequency, "drive.dc": s.drives[0].dc,
-                           "drive.ac": s.drives[0].ac}
+        self.base_drive = {"drive.frequency": None if self.range else s.frequency,
+                           "drive.dc": s.drives[0].dc, "drive.ac": s.drives[0].ac}
         self._evaluator_type = OrbitEvaluator
         self._built: dict[int, tuple] = {}
         self._outputs = orbit_outputs(s.bound(self.device).model)
 
     def outputs(self) -> dict[str, str]:
+        if self.range:
+            return dict(RANGE_OUTPUTS)
         return {name: unit for name, (unit, _, _) in self._outputs.items()}
 
     def sensitivity_paths(self, device: Device) -> list[str]:
+        if self.range:
+            return []
         return [*device.parameter_space.names, *DRIVE_UNITS]
 
     def _tools(self, model: Model) -> tuple:
@@ -100,6 +112,8 @@ class OrbitPoint:
         bound = self.settings.bound(device)
         solver, evaluator, observables = self._tools(bound.model)
         values = {**self.base_drive, **drive}
+        if self.range:
+            return self._branch(device, bound, solver, evaluator, values)
         orbit_drive = Drive(values["drive.frequency"], values["drive.dc"], values["drive.ac"])
         if warm is not None and len(warm) == solver.size:
             orbit = solver.solve(orbit_drive, bound.p, warm)
@@ -124,6 +138,63 @@ class OrbitPoint:
             sensitivities = self._sensitivities(observables, orbit, device, wanted)
         return PointOutcome(True, str(point["solver_status"]), outputs, sensitivities, flags,
                             details, warm=orbit.z)
+
+    def _branch(self, device: Device, bound, solver, evaluator, values) -> PointOutcome:
+        from flapopt.problems.periodic import lift_peak
+
+        from flapopt.analysis.continuation import FrequencyGrid, frequency_branch
+
+        s = self.settings
+        grid = FrequencyGrid(s.frequency.start, s.frequency.stop, s.frequency.points,
+                             s.continuation, s.max_points)
+        branch = frequency_branch(solver, bound, values["drive.dc"], values["drive.ac"], grid)
+        points = [evaluator.point(o) for o in branch.orbits]
+        if not branch.complete:
+            return PointOutcome(False, f"the branch stopped at {branch.reached_hz} Hz: "
+                                f"{branch.stop_reason}", {})
+        converged = [pt for pt in points if pt["converged"]]
+        if not converged:
+            return PointOutcome(False, "no orbit of the branch converged", {})
+        widest = self._refined_peak(solver, evaluator, branch, points, "phi_pp_deg")
+        outputs = {"flap_resonance_hz": widest["frequency_hz"],
+                   "flap_pp_at_resonance_deg": widest["phi_pp_deg"],
+                   "flap_amplitude_at_resonance_deg": widest["phi_pp_deg"] / 2,
+                   "peak_mean_lift_uN": None, "peak_frequency_hz": None,
+                   "lift_to_weight": None}
+        if "mean_lift_uN" in self._outputs:
+            best = self._refined_peak(solver, evaluator, branch, points, "mean_lift_uN")
+            outputs.update(peak_mean_lift_uN=best["mean_lift_uN"],
+                           peak_frequency_hz=best["frequency_hz"],
+                           lift_to_weight=lift_peak([best], device.derived()["weight"])
+                           ["lift_to_weight"])
+        failed = len(points) - len(converged)
+        return PointOutcome(True, f"branch of {len(points)} orbits"
+                            + (f", {failed} failed" if failed else ""), outputs,
+                            details={"folds_hz": branch.folds_hz})
+
+    @staticmethod
+    def _refined_peak(solver, evaluator, branch, points: list[dict], key: str) -> dict:
+        """The branch point with the largest `key`, refined to the vertex of the parabola
+        through it and its neighbours in frequency (an orbit solved there from the
+        nearest one), so that the peak does not depend on the grid spacing."""
+        from flapopt.problems.periodic import orbit_at
+
+        good = sorted((pt for pt in points if pt["converged"]), key=lambda pt: pt[
+            "frequency_hz"])
+        k = max(range(len(good)), key=lambda i: good[i][key])
+        if not 0 < k < len(good) - 1:
+            return good[k]
+        (f0, y0), (f1, y1), (f2, y2) = ((good[i]["frequency_hz"], good[i][key])
+                                        for i in (k - 1, k, k + 1))
+        curvature = (y2 - y1) / (f2 - f1) - (y1 - y0) / (f1 - f0)
+        if not curvature < 0:
+            return good[k]
+        vertex = f1 - 0.5 * ((f1 - f0) ** 2 * (y1 - y2) - (f1 - f2) ** 2 * (y1 - y0)) / (
+            (f1 - f0) * (y1 - y2) - (f1 - f2) * (y1 - y0))
+        if not f0 < vertex < f2:
+            return good[k]
+        refined = evaluator.point(orbit_at(solver, branch, vertex))
+        return refined if refined["converged"] and refined[key] >= good[k][key] else good[k]
 
     def _reported(self, point: dict, name: str) -> float | None:
         if name.startswith("peak_bending_ratio"):

@@ -68,6 +68,14 @@ class BestSetting(StrictModel):
     sense: Literal["max", "min"] = "max"
 
 
+class TargetSetting(StrictModel):
+    """An output value to locate along a one-axis sweep (e.g. the hinge width that gives
+    40 deg of pitch): where the output crosses it between converged neighbours."""
+
+    output: str
+    value: float
+
+
 class Settings(StrictModel):
     over: Annotated[list[AxisSetting], Field(min_length=1, max_length=6)]
     analysis: Analyses
@@ -75,6 +83,7 @@ class Settings(StrictModel):
     sensitivities: list[str] | Literal["all"] = []
     executor: ExecutorSetting = ExecutorSetting()
     best: BestSetting = BestSetting()
+    targets: list[TargetSetting] = []
 
     @model_validator(mode="after")
     def _distinct_axes(self) -> Settings:
@@ -160,6 +169,14 @@ def prepared(study):
     check_drive_axes(study, axes, inners)
     outputs = chosen_outputs(study, analysis, "settings.outputs")
     wanted = wanted_sensitivities(study, analysis, "settings.sensitivities")
+    for k, target in enumerate(study.settings.targets):
+        if target.output not in outputs:
+            raise ConfigError(f"{study.path}: settings.targets.{k}.output: "
+                              f"{excerpt(target.output)} is not one of the outputs "
+                              f"{list(outputs)}")
+        if len(axes) != 1:
+            raise ConfigError(f"{study.path}: settings.targets: targets are located along "
+                              "a sweep of one axis")
     best = study.settings.best.output
     if best is not None and best not in outputs:
         raise ConfigError(f"{study.path}: settings.best.output: {excerpt(best)} is not one "
@@ -209,6 +226,8 @@ def run(study) -> Result:
                                            "coords": best.coords,
                                            "value": best.outcome.outputs[best_output]},
         "seconds_total": round(sum(r.seconds for r in records), 3),
+        **({"targets": [crossings(records, axes[0], t.output, t.value) for t in s.targets]}
+           if s.targets else {}),
         "points": [point_entry(r, outputs) for r in records],
     }
     if failed:
@@ -231,6 +250,21 @@ def run(study) -> Result:
 def _si_unit(study, path: str) -> str:
     return DRIVE_UNITS[path][0] if path in DRIVE_UNITS else \
         study.device.parameter_units.get(path, ("", ""))[0]
+
+
+def crossings(records, axis: Axis, output: str, value: float) -> dict:
+    """The axis values at which `output` crosses `value`, by linear interpolation between
+    neighbouring converged points (records in axis order)."""
+    found = []
+    points = sorted((r for r in records if r.outcome.ok), key=lambda r: r.coords[axis.path])
+    for a, b in zip(points, points[1:], strict=False):
+        ya, yb = a.outcome.outputs.get(output), b.outcome.outputs.get(output)
+        if ya is None or yb is None or (ya - value) * (yb - value) > 0 or ya == yb:
+            continue
+        xa, xb = a.coords[axis.path], b.coords[axis.path]
+        found.append(xa + (value - ya) * (xb - xa) / (yb - ya))
+    return {"output": output, "value": value, "path": axis.path, "unit": axis.unit,
+            "crossings": found}
 
 
 def best_point(records, output: str, sense: str):
@@ -305,6 +339,10 @@ def _label(value: float, axis_label: str) -> str:
 def headline(summary: dict) -> list[str]:
     lines = [f"{summary['converged_points']} of {summary['points_total']} points converged"
              + (f" ({summary['failed_points']} failed)" if summary["failed_points"] else "")]
+    for target in summary.get("targets", []):
+        where = ", ".join(f"{x:.4g}" for x in target["crossings"]) or "nowhere in the range"
+        lines.append(f"{target['output']} = {target['value']:g} at {target['path']} = "
+                     f"{where} {target['unit']}".rstrip())
     best = summary.get("best")
     if best:
         where = ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
