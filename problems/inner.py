@@ -36,7 +36,8 @@ def point_kinds() -> dict[str, type]:
     """Problem kinds that evaluate one design point -> their PointAnalysis class."""
     from flapopt.problems import describing, kinematics, linear_point, optimum_point
 
-    return {"describing": describing.DescribingPoint,"periodic": orbit_point.OrbitPoint, "static": linear_point.StaticPoint,
+    return {"describing": describing.DescribingPoint, "periodic": orbit_point.OrbitPoint,
+            "static": linear_point.StaticPoint,
             "kinematics": kinematics.KinematicsPoint,
             "freqresp": linear_point.FrequencyResponsePoint,
             "optimize": optimum_point.OptimumPoint}
