@@ -1,7 +1,10 @@
 """A design optimisation as a sweep point: the remaining design variables re-optimised at
-each point (e.g. the best lift-to-weight as a function of wing span), warm-started from the
-neighbour's optimum, verified as in the optimize kind, with the parametric sensitivities
-of the optimum.
+each point (e.g. the best lift-to-weight as a function of wing span), verified as in the
+optimize kind, with the parametric sensitivities of the optimum. Each point is solved
+from the neighbour's optimum and, when the frequency is free, also from the start sweep
+over the frequency window (the best orbit of a continuation sweep at the point's design),
+and keeps the better verified optimum: a warm start alone follows one local optimum and
+can miss a resonance that overtakes it (the summary's `optimum_from` says which won).
 
 The sensitivity of an output h(x*, P) of the optimum to an NLP parameter P (the device's
 parameters that are not design variables, and the fixed drive settings) is
@@ -79,6 +82,11 @@ class OptimumPoint:
             self._built[id(model)] = (model, problem, outputs)
         return self._built[id(model)][1:]
 
+    @staticmethod
+    def _solved(optimizer: DesignOptimizer, start: Start) -> tuple:
+        solution = optimizer.solve(start)
+        return solution, optimizer.verify(solution)[0]
+
     def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
                  wanted: Sequence[str]) -> PointOutcome:
         s = self.settings
@@ -88,24 +96,29 @@ class OptimumPoint:
                 "drive.ac": s.drive.ac, **drive}
         optimizer = DesignOptimizer(problem, bound.p, Drive(base["drive.frequency"],
                                                             base["drive.dc"], base["drive.ac"]))
-        start = None
+        runs = []     # (label, solution, verification) of each start
         if warm is not None and len(warm) == problem.n_design + problem.n_orbit + 2:
             start = Start(problem.values_of(warm), None, np.asarray(warm), float("nan"), [])
-        else:
+            runs.append(("neighbour", *self._solved(optimizer, start)))
+        if warm is None or self.window is not None:
             initial = {v.name: base.get(v.name, v.initial) if v.is_drive else v.initial
                        for v in self.variables}
             initial = {k: min(max(value, v.lower), v.upper)
                        for (k, value), v in zip(initial.items(), self.variables, strict=True)}
             start = optimizer.start(initial, self.window)
-            if start is None:
-                return PointOutcome(False, "no periodic orbit converged at the start design",
-                                    {})
-        solution = optimizer.solve(start)
-        verification, _ = optimizer.verify(solution)
+            if start is not None:
+                runs.append(("start sweep", *self._solved(optimizer, start)))
+        if not runs:
+            return PointOutcome(False, "no periodic orbit converged at the start design", {})
+        good = [r for r in runs if r[1].success and r[2]["verified"]]
+        label, solution, verification = max(good, key=lambda r: r[1].objective) if good \
+            else runs[-1]
         details = {"solver_status": solution.status, "iterations": solution.iterations,
-                   "verified": verification["verified"],
+                   "verified": verification["verified"], "optimum_from": label,
+                   "starts": {lab: (sol.objective if sol.success and ver["verified"]
+                                    else sol.status) for lab, sol, ver in runs},
                    "active_constraints": [a["constraint"] for a in solution.active_constraints]}
-        if not (solution.success and verification["verified"]):
+        if not good:
             return PointOutcome(False, f"IPOPT: {solution.status}; verification "
                                 f"{'passed' if verification['verified'] else 'failed'}", {},
                                 details=details)

@@ -29,8 +29,9 @@ BAD = {
                         "flexures.A.thickness", "length"),
     "missing_unit": (lambda d: d["flexures"]["O"].update(length="1.0"),
                      "flexures.O.length", "with a unit"),
-    "non_positive_length": (lambda d: d["transmission"].update(crank_length="-0.75 mm"),
-                            "transmission.crank_length", "positive"),
+    # a crank length of 0 is allowed (App. B.1.1: r2 stays positive through the flexures)
+    "negative_length": (lambda d: d["transmission"].update(crank_length="-0.75 mm"),
+                        "transmission.crank_length", "zero or more"),
     "zero_thickness": (lambda d: d["wing"]["pitch_hinge"].update(thickness="0 um"),
                        "wing.pitch_hinge.thickness", "positive"),
     "unknown_key": (lambda d: d["actuator"].update(colour="red"), "actuator.colour",

@@ -247,7 +247,10 @@ def test_sweep_study_writes_grid_with_failed_point(tmp_path):
     ({"sensitivities": ["drive.phase"]}, "sensitivities.0"),
     ({"analysis": {"problem": "simulate", "settings": {}}}, "analysis.problem"),
     ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "frequency": {
-        "start": "30 Hz", "stop": "40 Hz"}}}}, "analysis.settings"),
+        "start": "30 Hz", "stop": "40 Hz"}}}, "sensitivities": ["wing.pitch_hinge.width"]},
+     "sensitivities.0"),
+    ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "drives": [
+        {"ac": "10 V"}, {"ac": "20 V"}]}}}, "analysis.settings"),
     ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "mesh": {"intervals": 0}}}},
      "analysis.settings.mesh.intervals"),
     ({"over": [{"path": "drive.ac", "values": ["400 V"]}]}, "over"),

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from flapopt.components import flexure, wing
-from flapopt.devices.shared_schema import GivenAddedInertia, GivenWingMass
+from flapopt.devices.shared_schema import GivenAddedInertia, GivenWingMass, UniformWingMass
 from flapopt.mathops import Scalar
 
 
@@ -31,7 +31,10 @@ def planform_of(cfg: Any) -> wing.Planform | None:
 def span_and_chord(cfg: Any, p: Mapping[str, Scalar]) -> tuple[Scalar, Scalar]:
     spec = cfg.wing.planform
     if spec.kind == "rectangle":
-        return p["wing.planform.span"], p["wing.planform.mean_chord"]
+        span = p["wing.planform.span"]
+        if spec.aspect_ratio is not None:
+            return span, span / p["wing.planform.aspect_ratio"]
+        return span, p["wing.planform.mean_chord"]
     _, span, mean_chord = wing.planform_from_table(
         np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge)
     )
@@ -83,7 +86,9 @@ def wing_quantities(
         if mp.inertia_xx is not None:
             out["wing.inertia_xx"] = p["wing.mass_properties.inertia_xx"]
     else:
-        sigma = wing.areal_density(
+        sigma = (p["wing.mass_properties.thickness"]
+                 * material_property(p, mp.material, "density")) if isinstance(
+            mp, UniformWingMass) else wing.areal_density(
             p["wing.mass_properties.membrane_thickness"],
             material_property(p, mp.membrane_material, "density"),
             p["wing.mass_properties.vein_thickness"],

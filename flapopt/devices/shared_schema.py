@@ -59,11 +59,21 @@ class TablePlanform(StrictModel):
 
 
 class RectangularPlanform(StrictModel):
-    """Rectangle of span R and mean chord c_bar (Sec. 5.1.2)."""
+    """The simplified rectangular wing of Sec. 5.1.2 (Fig. 5.1.2): span R and either the
+    mean chord c_bar or the aspect ratio AR (c_bar = R / AR, so that at a constant AR the
+    inertias scale as t R^4 (5.1) and the aerodynamic moments as R^5 (5.3)-(5.4)); its
+    leading edge lies on the pitch axis."""
 
     kind: Literal["rectangle"]
     span: Length
-    mean_chord: Length
+    mean_chord: Length | None = None
+    aspect_ratio: PositiveNumber | None = None
+
+    @model_validator(mode="after")
+    def _one_chord(self) -> RectangularPlanform:
+        if (self.mean_chord is None) == (self.aspect_ratio is None):
+            raise ValueError("give either mean_chord or aspect_ratio")
+        return self
 
 
 class GivenWingMass(StrictModel):
@@ -85,6 +95,15 @@ class LayeredWingMass(StrictModel):
     vein_area_fraction: Fraction
     membrane_material: str = "SUEX"
     vein_material: str = "SUEX"
+
+
+class UniformWingMass(StrictModel):
+    """A wing of one average thickness t_avg of one material over its planform
+    (Sec. 5.1.2): mass rho t_avg A, inertias from the planform."""
+
+    kind: Literal["uniform"]
+    thickness: Length
+    material: str = "SUEX"
 
 
 class GivenAddedInertia(StrictModel):
@@ -109,7 +128,8 @@ class Wing(StrictModel):
     planform: TablePlanform | RectangularPlanform | None = Field(None, discriminator="kind")
     root_offset_x: Offset = 0.0
     root_offset_y: Offset = 0.0
-    mass_properties: GivenWingMass | LayeredWingMass = Field(discriminator="kind")
+    mass_properties: GivenWingMass | LayeredWingMass | UniformWingMass = Field(
+        discriminator="kind")
     added_inertia: GivenAddedInertia | Literal["computed"] = "computed"
     pitch_hinge: Flexure | None = None
     spar: Spar | None = None
@@ -118,9 +138,25 @@ class Wing(StrictModel):
     def _planform_needed(self) -> Wing:
         if self.planform is None and self.added_inertia == "computed":
             raise ValueError("added_inertia: 'computed' needs a planform")
-        if self.planform is None and isinstance(self.mass_properties, LayeredWingMass):
-            raise ValueError("mass_properties of kind 'layers' needs a planform")
+        if self.planform is None and isinstance(self.mass_properties, LayeredWingMass
+                                                | UniformWingMass):
+            raise ValueError(f"mass_properties of kind '{self.mass_properties.kind}' needs "
+                             "a planform")
         return self
+
+
+def wing_materials(spec: Wing) -> dict[str, str]:
+    """The materials a wing refers to, by the field that names them."""
+    used = {}
+    if spec.pitch_hinge is not None:
+        used["wing.pitch_hinge.material"] = spec.pitch_hinge.material
+    mp = spec.mass_properties
+    if isinstance(mp, LayeredWingMass):
+        used["wing.mass_properties.membrane_material"] = mp.membrane_material
+        used["wing.mass_properties.vein_material"] = mp.vein_material
+    elif isinstance(mp, UniformWingMass):
+        used["wing.mass_properties.material"] = mp.material
+    return used
 
 
 class Aerodynamics(StrictModel):

@@ -24,12 +24,14 @@ import math
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from flapopt import interrupts
-from flapopt.device import Device
+
+if TYPE_CHECKING:    # a type only: the engine never loads devices
+    from flapopt.device import Device
 
 #: most points one sweep or sampling study may ask for
 MAX_POINTS = 100_000
@@ -138,7 +140,7 @@ class PointRecord:
     seconds: float
 
 
-DevicePoint = Callable[[dict[str, Any]], tuple[Device, dict[str, float]]]
+DevicePoint = Callable[[dict[str, Any]], "tuple[Device, dict[str, float]]"]
 """The device and drive settings at a point's coordinates."""
 
 

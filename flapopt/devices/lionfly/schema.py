@@ -15,8 +15,8 @@ from flapopt.devices.shared_schema import (
     Damping,
     Flexure,
     FlexureModel,
-    LayeredWingMass,
     Wing,
+    wing_materials,
 )
 from flapopt.schema import (
     Angle,
@@ -115,14 +115,8 @@ class LionFlyConfig(DeviceBase):
             "actuator.piezo_material": self.actuator.piezo_material,
             "actuator.shim_material": self.actuator.shim_material,
             **{f"flexures.{h}.material": getattr(self.flexures, h).material for h in "OAB"},
+            **wing_materials(self.wing),
         }
-        if self.wing.pitch_hinge is not None:
-            used["wing.pitch_hinge.material"] = self.wing.pitch_hinge.material
-        if isinstance(self.wing.mass_properties, LayeredWingMass):
-            used["wing.mass_properties.membrane_material"] = (
-                self.wing.mass_properties.membrane_material
-            )
-            used["wing.mass_properties.vein_material"] = self.wing.mass_properties.vein_material
         self.check_materials(used)
         gamma = self.flexure_model.characteristic_radius_factor
         t, f = self.transmission, self.flexures

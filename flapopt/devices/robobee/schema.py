@@ -11,7 +11,13 @@ from pydantic import Field, model_validator
 from flapopt.devices.robobee.lumped_actuator import LumpedActuator
 from flapopt.devices.robobee.polynomial import PolynomialTransmission
 from flapopt.devices.robobee.ratio import RatioTransmission
-from flapopt.devices.shared_schema import Aerodynamics, Damping, FlexureModel, LayeredWingMass, Wing
+from flapopt.devices.shared_schema import (
+    Aerodynamics,
+    Damping,
+    FlexureModel,
+    Wing,
+    wing_materials,
+)
 from flapopt.schema import DeviceBase, FieldError
 
 
@@ -33,10 +39,6 @@ class LumpedFlapPitchConfig(DeviceBase):
                             ("damping.pitch", self.damping.pitch)):
             if value is None:
                 raise FieldError(name, "required by model 'lumped_flap_pitch'")
-        used = {"wing.pitch_hinge.material": self.wing.pitch_hinge.material}
-        if isinstance(self.wing.mass_properties, LayeredWingMass):
-            used["wing.mass_properties.membrane_material"] = (
-                self.wing.mass_properties.membrane_material)
-            used["wing.mass_properties.vein_material"] = self.wing.mass_properties.vein_material
+        used = wing_materials(self.wing)
         self.check_materials(used)
         return self
