@@ -21,15 +21,19 @@ def sweep_lines(x: np.ndarray, x_label: str, curves: dict[str, dict[str, np.ndar
     {output: values} (NaN where a point failed, drawn as a gap and an x on the axis)."""
     outputs = list(next(iter(curves.values())))
     fig, axes = plots.figure(len(outputs), height=2.2)
-    for output, ax in zip(outputs, axes, strict=True):
+    for k, (output, ax) in enumerate(zip(outputs, axes, strict=True)):
+        failed_shown = False
         for (label, series), color in zip(curves.items(), plots.cycle(), strict=False):
             y = np.asarray(series[output], dtype=float)
-            ax.plot(x, y, "-o", ms=3, color=color, label=label if len(curves) > 1 else None)
+            ax.plot(x, y, "-o", ms=3, color=color,
+                    label=label if len(curves) > 1 and k == 0 else None)
             failed = ~np.isfinite(y)
             if failed.any():
-                ax.plot(x[failed], np.full(failed.sum(), np.nanmin(y) if np.isfinite(y).any()
-                                           else 0.0), "x", color="tab:red",
-                        label="failed" if output == outputs[0] else None)
+                floor = np.nanmin(y) if np.isfinite(y).any() else 0.0
+                ax.plot(x[failed], np.full(failed.sum(), floor), "x", color=color,
+                        label="failed (x, at the series' lowest value)"
+                        if k == 0 and not failed_shown else None)
+                failed_shown = True
         if best is not None and output == best[1]:
             ax.axvline(best[0], color="0.4", ls=":", lw=0.9)
         ax.set_ylabel(_axis_label(output, units.get(output, "")), fontsize=8)

@@ -41,6 +41,7 @@ from flapopt.components import aerodynamics as aero
 from flapopt.components import wing as wing_geometry
 from flapopt.components.flexure import flexure_width_for_stiffness
 from flapopt.device import Device
+from flapopt.devices.blade_element import BladeElementAerodynamics
 from flapopt.optimize.sweep import PointOutcome
 from flapopt.results import Result
 from flapopt.schema import ConfigError
@@ -145,11 +146,7 @@ class DescribingPoint:
         d, P, cfg = device.derived(), device.parameters, device.config
         psi = self.settings.target_pitch
         alpha = aero.geometric_angle_of_attack(psi)
-        if cfg.aerodynamics.normal_force_model == "sine":
-            c_n = aero.normal_force_coefficient_sine(
-                alpha, P["aerodynamics.normal_force_coefficient"])
-        else:
-            c_n = aero.normal_force_coefficient(alpha)
+        c_n = BladeElementAerodynamics(cfg.aerodynamics).normal_force_coefficient(P, alpha)
         force = aero.normal_force(rate, c_n, P["environment.air_density"], d["wing.mean_chord"],
                                   d["wing.span"], d["wing.flap_second_moment"])
         arm = wing_geometry.center_of_pressure_from_moments(

@@ -311,12 +311,7 @@ def single_frequency(study) -> Result:
         if point["converged"]:
             traces[(drive.dc, drive.ac)] = orbit
     summary = {
-        "study": study.name, "device": device.config.name, "problem": "periodic",
-        "model": model.name, **air_model_record(s.environment, s.air_model),
-        "frequency_hz": s.frequency,
-        "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
-                 "scheme": s.mesh.scheme},
-        "closure_tolerance": s.closure_tolerance, "complete": True,
+        **_summary_head(study, model), "frequency_hz": s.frequency, "complete": True,
         "converged_points": sum(pt["converged"] for pt in points),
         "failed_points": sum(not pt["converged"] for pt in points),
         "phase_convention": PHASE_CONVENTION, "points": points}
@@ -329,6 +324,16 @@ def single_frequency(study) -> Result:
                              "summary.json for each drive's status)")
     _add_traces(result, study, model, traces)
     return result
+
+
+def _summary_head(study, model: Model) -> dict:
+    """What every periodic summary starts with: the study, the model, the mesh."""
+    s = study.settings
+    return {"study": study.name, "device": study.device.config.name, "problem": "periodic",
+            "model": model.name, **air_model_record(s.environment, s.air_model),
+            "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
+                     "scheme": s.mesh.scheme},
+            "closure_tolerance": s.closure_tolerance}
 
 
 PHASE_CONVENTION = ("angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign); "
@@ -362,12 +367,7 @@ def run(study) -> Result:
                           **lift_peak(swept.points, device_variant.derived()["weight"])}
 
     summary = {
-        "study": study.name, "device": device.config.name, "problem": "periodic",
-        "model": model.name, **air_model_record(s.environment, s.air_model),
-        "continuation": s.continuation,
-        "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
-                 "scheme": s.mesh.scheme},
-        "closure_tolerance": s.closure_tolerance,
+        **_summary_head(study, model), "continuation": s.continuation,
         "complete": base.complete and all(v["complete"] for v in variants.values()),
         "branches": base.branches,
         "converged_points": sum(pt["converged"] for pt in points),

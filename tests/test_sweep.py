@@ -355,3 +355,41 @@ def test_tolerance_study_statistics_yield_and_sobol(tmp_path):
     data = xr.open_dataset(out / "samples.nc")
     assert data.sizes["sample"] == 40 + 64 * 5 + 4 * 4
     assert data["phi_pp_deg"].attrs["units"] == "deg"
+
+
+def test_periodic_study_at_one_frequency(tmp_path):
+    """`frequency: 37 Hz` solves and traces the one orbit of each drive there; the same
+    orbit as the frequency sweep's point at 37 Hz."""
+    path = write_study(tmp_path, "one", {**ORBIT, "drives": [{"dc": "75 V", "ac": "75 V"},
+                                                            {"dc": "75 V", "ac": "25 V"}]},
+                       problem="periodic")
+    summary = run_study(path, tmp_path / "out")
+    assert summary["frequency_hz"] == 37.0 and summary["converged_points"] == 2
+    assert all(pt["verified"] for pt in summary["points"])
+    big, small = summary["points"]
+    assert big["phi_pp_deg"] > small["phi_pp_deg"]
+    # the same orbit reached the other way: continuation in frequency from 36 Hz, traced
+    ranged = write_study(tmp_path, "ranged", {
+        **ORBIT, "frequency": {"start": "36 Hz", "stop": "38 Hz", "points": 9},
+        "trace_frequency": "37 Hz"}, problem="periodic")
+    traced = run_study(ranged, tmp_path / "ranged_out")["traces"][0]
+    for key in ("phi_pp_deg", "psi_pp_deg", "mean_lift_uN", "phase_deg"):
+        assert big[key] == pytest.approx(traced[key], rel=1e-7), key
+    assert (tmp_path / "out" / "trace_75VDC_75VAC.csv").exists()
+    assert (tmp_path / "out" / "trace.png").exists()
+
+
+def test_points_near_a_fold_withhold_their_sensitivities(tmp_path, monkeypatch):
+    """With the fold margin widened so that the orbit counts as near a fold, its
+    sensitivities are withheld and the point says why."""
+    from flapopt.problems import orbit_point
+
+    path = write_study(tmp_path, "fold", {
+        "over": [{"path": "drive.ac", "values": ["75 V"]}],
+        "analysis": {"problem": "periodic", "settings": ORBIT},
+        "sensitivities": ["wing.pitch_hinge.thickness"]})
+    study, analysis, _, _, wanted = point_setup(path)
+    assert analysis.evaluate(study.device, {}, None, wanted).sensitivities
+    monkeypatch.setattr(orbit_point, "FOLD_MARGIN", 10.0)
+    outcome = analysis.evaluate(study.device, {}, None, wanted)
+    assert outcome.ok and outcome.flags == ["near_fold"] and outcome.sensitivities == {}

@@ -42,7 +42,7 @@ settings:
     - {path: actuator.free_length, sigma: 0.1 mm, why: bimorph clamping position}
   samples: 256
   seed: 1
-  sobol: {samples: 64}
+  sobol: {samples: 128}
   spec:
     - {output: air.flap_resonance_hz, min: 35.5, max: 37.5}
     - {output: mean_lift_uN, min: 10.0}

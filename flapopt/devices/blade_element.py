@@ -26,15 +26,18 @@ class BladeElementAerodynamics:
     coefficients: Aerodynamics
     label: str = "quasi-steady blade element"
 
+    def normal_force_coefficient(self, P: dict, alpha):
+        """C_N(alpha) of (4.30): its sine approximation, or the exact form."""
+        if self.coefficients.normal_force_model == "sine":
+            return aero.normal_force_coefficient_sine(
+                alpha, P["aerodynamics.normal_force_coefficient"])
+        return aero.normal_force_coefficient(alpha)
+
     def loads(self, P: dict, D: dict, q: ca.SX, qd: ca.SX) -> AerodynamicLoads:
         phi, psi = q[0], q[1]
         phid, psid = qd[0], qd[1]
         alpha = aero.geometric_angle_of_attack(psi)
-        if self.coefficients.normal_force_model == "sine":
-            coefficient = aero.normal_force_coefficient_sine(
-                alpha, P["aerodynamics.normal_force_coefficient"])
-        else:
-            coefficient = aero.normal_force_coefficient(alpha)
+        coefficient = self.normal_force_coefficient(P, alpha)
         span, chord = D["wing.span"], D["wing.mean_chord"]
         rho = P["environment.air_density"]
         normal = aero.normal_force(phid, coefficient, rho, chord, span,
