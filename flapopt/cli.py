@@ -79,25 +79,35 @@ def voltage_range(text: str) -> dict[str, str]:
                     strict=True))
 
 
-def _execute(study: Study, out: Path | None) -> None:
+def _execute(study: Study, out: Path | None, workers: int | None = None,
+             resume: bool = False, retry_failed: bool = False) -> None:
     """Check the destination, run the study's problem kind with signals recorded, publish
-    its result, print its headline; map failures to exit codes."""
+    its result (and then drop its checkpoint), print its headline; map failures to exit
+    codes."""
+    import dataclasses
+
     from flapopt import interrupts
     from flapopt.problems import KINDS
     from flapopt.publish import OutputError
     from flapopt.results import SolverError, write_failure, write_result
     from flapopt.schema import ConfigError
+    from flapopt.study import Execution
 
     kind = KINDS[study.problem]
     target = _destination(out or Path("results") / study.name)
     subject = f" of {study.device.config.name}" if study.device is not None else ""
     typer.echo(f"{study.name}: {study.problem}{subject} -> {target.path}")
+    study = dataclasses.replace(study, execution=Execution(
+        workers, resume or retry_failed, retry_failed, target.checkpoint))
     resolved = study.resolved()
     try:
         with interrupts.handling():
             result = kind.run(study)
             interrupts.check()
             write_result(target, resolved, result)
+        from flapopt.checkpoints import remove_checkpoint
+
+        remove_checkpoint(target.checkpoint)
     except SolverError as err:
         failed = write_failure(target, resolved, err)
         message = str(err) if err.diagnostics is not None else f"{err}; diagnostics in {failed}"
@@ -169,6 +179,14 @@ def static(
 def run(
     study: Annotated[Path, typer.Argument(help="study YAML file")],
     out: Annotated[Path | None, typer.Option(help="output folder")] = None,
+    workers: Annotated[int | None, typer.Option(
+        min=1, max=4096, help="points in parallel: 1 serial, N a local Dask cluster of N "
+        "worker processes (overrides the study's executor)")] = None,
+    resume: Annotated[bool, typer.Option(
+        "--resume", help="continue an interrupted sweep or tolerance study from its "
+        "checkpoint (same destination): only the missing points are computed")] = False,
+    retry_failed: Annotated[bool, typer.Option(
+        "--retry-failed", help="with --resume, compute the failed points again")] = False,
 ) -> None:
     """Run a study: writes summary.json, CSV, PNG and the resolved config."""
     from flapopt.problems import KINDS
@@ -179,7 +197,7 @@ def run(
         loaded = load_study(study, KINDS)
     except ConfigError as err:
         _fail(str(err))
-    _execute(loaded, out)
+    _execute(loaded, out, workers, resume, retry_failed)
 
 
 def main() -> None:  # pragma: no cover - console entry

@@ -116,6 +116,11 @@ class Destination:
     def failed(self) -> Path:
         return self.path.with_name(f"{self.path.name}.failed")
 
+    @property
+    def checkpoint(self) -> Path:
+        """The checkpoint store of the study published here (`flapopt.checkpoints`)."""
+        return self.path.with_name(f".{self.path.name}.checkpoint")
+
     def check(self) -> None:
         """Refuse (OutputError) a destination that flapopt must not or cannot write."""
         _check_replaceable(self.path, "output folder")

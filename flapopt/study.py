@@ -46,6 +46,18 @@ class StudyFile(StrictModel):
 
 
 @dataclass(frozen=True)
+class Execution:
+    """How this run executes, from the command line: `workers` (overrides the study's
+    executor: 1 serial, more a local Dask cluster), `resume` / `retry_failed` (continue
+    from the checkpoint, recomputing failed points too) and where the checkpoint lives."""
+
+    workers: int | None = None
+    resume: bool = False
+    retry_failed: bool = False
+    checkpoint: Path | None = None
+
+
+@dataclass(frozen=True)
 class Study:
     name: str
     description: str
@@ -56,6 +68,7 @@ class Study:
     problem: str
     settings: BaseModel
     device_overrides: dict[str, Any] = field(default_factory=dict)
+    execution: Execution = Execution()
 
     def device_with(self, overrides: dict[str, Any], source: str) -> Device:
         """The study's device with further values replaced (e.g. a what-if variant)."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping, Sequence
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from flapopt.problems import orbit_point
 from pydantic import Field
@@ -135,6 +135,57 @@ def analysis_of(study, analyses: InnerAnalysis | list[InnerAnalysis], field: str
                                   "separate studies")
             seen[name] = k
     return inners, CombinedAnalysis(points, [inner.problem for inner in inners])
+
+
+class ExecutorSetting(StrictModel):
+    """`serial` (this process), or `dask`: a local cluster of `workers` processes started
+    for the run, or the cluster at `scheduler` (an address such as tcp://10.0.0.5:8786,
+    e.g. one started by dask-jobqueue). `chunk_size`: points per task, each task
+    continuing along its points (default: a grid line; 16 samples)."""
+
+    kind: Literal["serial", "dask"] = "serial"
+    workers: Annotated[int, Field(ge=1, le=4096)] = 2
+    scheduler: str | None = None
+    chunk_size: Annotated[int, Field(ge=1, le=100_000)] | None = None
+
+
+def executor_of(setting: ExecutorSetting, execution):
+    """The executor of a study's setting, `--workers` overriding it."""
+    from flapopt.optimize.executors import DaskExecutor, SerialExecutor
+
+    if execution.workers is not None:
+        return SerialExecutor() if execution.workers == 1 else DaskExecutor(execution.workers)
+    if setting.kind == "serial":
+        return SerialExecutor()
+    return DaskExecutor(setting.workers, setting.scheduler)
+
+
+def run_plan(study, plan, builder: str, executor, desc: str):
+    """Run a plan of a study's points on its executor with its checkpoint (resumed when
+    asked); (records in plan order, how many were resumed)."""
+    from flapopt.checkpoints import open_checkpoint
+    from flapopt.console import say
+    from flapopt.optimize.executors import PointContext, execute
+    from flapopt.results import config_hash
+
+    module, function = builder.rsplit(".", 1)
+    resolved = study.resolved()     # where the points run does not change them: not hashed
+    if "executor" in resolved["settings"]:
+        resolved["settings"]["executor"] = {
+            "chunk_size": resolved["settings"]["executor"].get("chunk_size")}
+    context = PointContext(module, function, study, config_hash(resolved))
+    checkpoint = None
+    if study.execution.checkpoint is not None:
+        checkpoint, message = open_checkpoint(study.execution.checkpoint,
+                                              context.key, study.execution.resume)
+        if message:
+            say(message)
+    try:
+        return execute(plan, context, executor, checkpoint, study.execution.retry_failed,
+                       desc)
+    finally:
+        if checkpoint is not None:
+            checkpoint.close()
 
 
 def path_unit(path: str, device: Device, field: str) -> str | None:

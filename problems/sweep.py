@@ -11,22 +11,26 @@ over one axis; filled contours over two, failed points hatched, the best point m
 from __future__ import annotations
 
 import math
+import time
 from typing import Annotated, Literal
 
 import numpy as np
 from flapopt.problems.inner import (
     Analyses,
+    ExecutorSetting,
     Value,
     analysis_of,
     device_point,
+    executor_of,
     path_unit,
+    run_plan,
     si_value,
 )
 from pydantic import Field, model_validator
 
 from flapopt import publish, sweep_figures
-from flapopt.console import progress, say
-from flapopt.optimize.sweep import MAX_POINTS, Axis, SerialExecutor, grid_plan, spaced
+from flapopt.console import say
+from flapopt.optimize.sweep import MAX_POINTS, Axis, grid_plan, spaced
 from flapopt.optimize.sweep_output import grid_dataset, point_entry, tidy_table
 from flapopt.parameters import DRIVE_UNITS
 from flapopt.results import Result
@@ -55,10 +59,6 @@ class AxisSetting(StrictModel):
         if self.values is not None and any(v is not None for v in ranged):
             raise ValueError("expected either `values` or `start`/`stop`/`num`, not both")
         return self
-
-
-class ExecutorSetting(StrictModel):
-    kind: Literal["serial"] = "serial"
 
 
 class BestSetting(StrictModel):
@@ -188,23 +188,30 @@ def check(study) -> None:
     prepared(study)
 
 
+def point_context(study) -> tuple:
+    """What evaluates the sweep's points, built from the study alone (in any process):
+    (point analysis, device at coordinates, sensitivities wanted)."""
+    _, analysis, _, _, wanted = prepared(study)
+    return analysis, device_point(study, "settings.over"), wanted
+
+
 def run(study) -> Result:
     s = study.settings
     inners, analysis, axes, outputs, wanted = prepared(study)
     problems = "+".join(inner.problem for inner in inners)
-    plan = grid_plan(axes)
-    executor = SerialExecutor()
+    plan = grid_plan(axes, s.executor.chunk_size)
+    executor = executor_of(s.executor, study.execution)
     shape = " x ".join(f"{len(a.values)} {a.path}" for a in axes)
-    say(f"sweep of {problems} over {shape} ({len(plan)} points, {executor.kind})"
+    where = executor.kind if executor.kind == "serial" else \
+        f"dask, {executor.workers} workers" if executor.scheduler is None else \
+        f"dask at {executor.scheduler}"
+    say(f"sweep of {problems} over {shape} ({len(plan)} points in {len(plan.chunks)} "
+        f"chunks, {where})"
         + (f", sensitivities to {len(wanted)} parameters" if wanted else ""))
-    device_at = device_point(study, "settings.over")
-    records = []
-    with progress(len(plan), "sweep") as bar:
-        for record in executor.run(plan, analysis, device_at, wanted):
-            records.append(record)
-            bar.update(1)
-            bar.set_postfix(failed=sum(not r.outcome.ok for r in records))
-    records.sort(key=lambda r: r.index)
+    clock = time.perf_counter()
+    records, resumed = run_plan(study, plan, "flapopt.problems.sweep.point_context",
+                                executor, "sweep")
+    wall = time.perf_counter() - clock
     failed = [r for r in records if not r.outcome.ok]
     near_fold = sum("near_fold" in r.outcome.flags for r in records)
     say(f"{len(records) - len(failed)} of {len(records)} points converged"
@@ -218,7 +225,11 @@ def run(study) -> Result:
         "axes": [{"path": a.path, "unit": a.unit, "values": list(a.values)} for a in axes],
         "outputs": outputs, "sensitivities_to": wanted,
         "sensitivity_units": "output unit per SI unit of the parameter",
-        "executor": {"kind": executor.kind, "workers": executor.workers},
+        "executor": {"kind": executor.kind, "workers": executor.workers,
+                     "chunks": len(plan.chunks), "wall_time_s": round(wall, 3),
+                     "seconds_per_point": round(sum(r.seconds for r in records)
+                                                / max(len(records), 1), 4),
+                     "resumed_points": resumed, "computed_points": len(records) - resumed},
         "complete": len(records) == len(plan),
         "points_total": len(plan), "converged_points": len(records) - len(failed),
         "failed_points": len(failed), "near_fold_points": near_fold,

@@ -20,22 +20,26 @@ their samples succeeded (they cannot use incomplete designs)."""
 from __future__ import annotations
 
 import math
+import time
 from typing import Annotated, Literal
 
 import numpy as np
 from flapopt.problems.inner import (
     Analyses,
+    ExecutorSetting,
     Value,
     analysis_of,
     device_point,
+    executor_of,
     path_unit,
+    run_plan,
     si_value,
 )
 from pydantic import Field, model_validator
 
 from flapopt import plots, publish
-from flapopt.console import progress, say
-from flapopt.optimize.sweep import MAX_POINTS, SerialExecutor, sample_plan
+from flapopt.console import say
+from flapopt.optimize.sweep import MAX_POINTS, sample_plan
 from flapopt.optimize.sweep_output import point_entry, tidy_table
 from flapopt.results import Result
 from flapopt.schema import ConfigError, StrictModel
@@ -88,6 +92,7 @@ class Settings(StrictModel):
     spec: list[SpecSetting] = []
     sobol: SobolSetting = SobolSetting()
     morris: MorrisSetting = MorrisSetting()
+    executor: ExecutorSetting = ExecutorSetting()
 
 
 def _width(setting: ToleranceSetting, nominal: float, unit: str, field: str) -> float:
@@ -140,6 +145,12 @@ def check(study) -> None:
     prepared(study)
 
 
+def point_context(study) -> tuple:
+    """What evaluates the devices, built from the study alone (in any process)."""
+    _, analysis, _, _ = prepared(study)
+    return analysis, device_point(study, "settings.tolerances"), []
+
+
 def salib_problem(tolerances, screening: bool = False) -> dict:
     """The SALib problem of the tolerances (normal: [mean, sd] with 'norm'; uniform:
     bounds; for Morris screening every one as a uniform range, normal ones +- 2 sigma)."""
@@ -186,17 +197,16 @@ def run(study) -> Result:
     nominal = {path: nominal for (_, nominal, _, _), path in zip(tolerances, paths,
                                                                   strict=True)}
     plan = sample_plan(nominal, [dict(zip(paths, map(float, row), strict=True))
-                                 for _, row in rows])
+                                 for _, row in rows], s.executor.chunk_size or 16)
+    executor = executor_of(s.executor, study.execution)
     say(f"tolerances of {len(paths)} parameters: {len(plan) - 1} devices ("
         + ", ".join(f"{len(d)} {n.replace('_', '-')}" for n, d in designs.items())
-        + f"), {'+'.join(i.problem for i in inners)} at each")
-    device_at = device_point(study, "settings.tolerances")
-    records = []
-    with progress(len(plan), "devices", "device") as bar:
-        for record in SerialExecutor().run(plan, analysis, device_at, []):
-            records.append(record)
-            bar.update(1)
-    records.sort(key=lambda r: r.index)
+        + f"), {'+'.join(i.problem for i in inners)} at each ({executor.kind}"
+        + (f", {executor.workers} workers)" if executor.kind == "dask" else ")"))
+    clock = time.perf_counter()
+    records, resumed = run_plan(study, plan, "flapopt.problems.tolerance.point_context",
+                                executor, "devices")
+    wall = time.perf_counter() - clock
     nominal_record, sampled = records[0], records[1:]
     if not nominal_record.outcome.ok:
         result = Result({"study": study.name, "problem": "tolerance",
@@ -216,6 +226,11 @@ def run(study) -> Result:
                         ("sigma" if t.distribution == "normal" else "half_width"): w,
                         "unit": u or "1", "why": t.why} for t, n, w, u in tolerances],
         "units": outputs,
+        "executor": {"kind": executor.kind, "workers": executor.workers,
+                     "wall_time_s": round(wall, 3), "resumed_points": resumed,
+                     "computed_points": len(records) - resumed,
+                     "seconds_per_point": round(sum(r.seconds for r in records)
+                                                / max(len(records), 1), 4)},
         "nominal": {n: nominal_record.outcome.outputs.get(n) for n in outputs},
         "monte_carlo": {"samples": len(mc), "failed": failed, "seed": s.seed,
                         "statistics": {n: _statistics(v) for n, v in values.items()}},

@@ -14,15 +14,15 @@ warm-starts the next point. A point that fails from its neighbour's solution is 
 from a cold start; a point that fails from both is recorded with its status and the sweep
 goes on.
 
-An `Executor` runs the plan in chunks of neighbouring points (a grid line, or a block of
-samples); `SerialExecutor` runs them in this process in order."""
+An executor (`flapopt.optimize.executors`) runs the plan's chunks of neighbouring points
+(a grid line, or a block of samples), in this process or on Dask workers."""
 
 from __future__ import annotations
 
 import itertools
 import math
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -62,14 +62,18 @@ class Plan:
     grid_index: tuple[tuple[int, ...] | None, ...]
     chunks: tuple[range, ...]
     axes: tuple[Axis, ...] = ()
+    seeds: tuple[int, ...] = ()      # chunks run before the others (their warm sources)
 
     def __len__(self) -> int:
         return len(self.points)
 
 
-def grid_plan(axes: Sequence[Axis]) -> Plan:
-    """The full grid of the axes in boustrophedon order, each point warm-started from the
-    one before it (a grid neighbour); a chunk is a line along the last axis."""
+def grid_plan(axes: Sequence[Axis], chunk_size: int | None = None) -> Plan:
+    """The full grid of the axes in boustrophedon order, in chunks of `chunk_size`
+    consecutive points (default: a line along the last axis); within a chunk each point
+    is warm-started from the one before it (a grid neighbour), and the first point of a
+    chunk starts cold, so that chunks are independent and any executor gives the same
+    result."""
     shape = [len(a.values) for a in axes]
     order: list[tuple[int, ...]] = []
     for k, outer in enumerate(itertools.product(*(range(n) for n in shape[:-1]))):
@@ -77,10 +81,12 @@ def grid_plan(axes: Sequence[Axis]) -> Plan:
         order += [(*outer, j) for j in last]
     points = tuple({a.path: a.values[i] for a, i in zip(axes, index, strict=True)}
                    for index in order)
-    warm = tuple([None] + list(range(len(order) - 1)))
-    line = shape[-1]
-    chunks = tuple(range(s, min(s + line, len(order))) for s in range(0, len(order), line))
-    return Plan(points, warm, tuple(order), chunks, tuple(axes))
+    size = chunk_size or shape[-1]
+    chunks = tuple(range(s, min(s + size, len(order))) for s in range(0, len(order), size))
+    warm = [k - 1 for k in range(len(order))]
+    for chunk in chunks:
+        warm[chunk.start] = None
+    return Plan(points, tuple(warm), tuple(order), chunks, tuple(axes))
 
 
 def sample_plan(nominal: dict[str, Any], samples: Sequence[dict[str, Any]],
@@ -90,7 +96,7 @@ def sample_plan(nominal: dict[str, Any], samples: Sequence[dict[str, Any]],
     warm = (None, *([0] * len(samples)))
     chunks = (range(0, 1), *(range(s, min(s + chunk, len(points)))
                              for s in range(1, len(points), chunk)))
-    return Plan(points, warm, (None,) * len(points), chunks)
+    return Plan(points, warm, (None,) * len(points), chunks, seeds=(0,))
 
 
 @dataclass
@@ -156,38 +162,23 @@ def evaluate_point(analysis: PointAnalysis, device_at: DevicePoint, coords: dict
         outcome = PointOutcome(False, f"invalid design: {err}", {})
         return PointRecord(index, coords, outcome, "none", time.perf_counter() - clock)
     start = "cold" if warm is None else "neighbour"
-    outcome = analysis.evaluate(device, drive, warm, wanted)
+    outcome = _guarded(analysis, device, drive, warm, wanted)
     if not outcome.ok and warm is not None:
-        cold = analysis.evaluate(device, drive, None, wanted)
+        outcome = _guarded(analysis, device, drive, None, wanted)
         start = "cold after neighbour failed"
-        if cold.ok or not outcome.ok:
-            outcome = cold
     return PointRecord(index, coords, outcome, start, time.perf_counter() - clock)
 
 
-class SerialExecutor:
-    """Runs a plan's chunks one after another in this process."""
-
-    kind = "serial"
-    workers = 1
-
-    def run(self, plan: Plan, analysis: PointAnalysis, device_at: DevicePoint,
-            wanted: Sequence[str], progress: Callable[[PointRecord], None] | None = None
-            ) -> Iterator[PointRecord]:
-        solutions: dict[int, Any] = {}
-        for chunk in plan.chunks:
-            for k in chunk:
-                source = plan.warm_from[k]
-                warm = solutions.get(source) if source is not None else None
-                record = evaluate_point(analysis, device_at, plan.points[k], warm, wanted, k)
-                interrupts.check()
-                if record.outcome.ok:
-                    solutions[k] = record.outcome.warm
-                elif source is not None and source in solutions:
-                    solutions[k] = solutions[source]   # continue past a failed point
-                if progress:
-                    progress(record)
-                yield record
+def _guarded(analysis: PointAnalysis, device: Device, drive: Mapping[str, float], warm: Any,
+             wanted: Sequence[str]) -> PointOutcome:
+    """The analysis at a point; an error it raises is that point's failure (with the
+    error), not the study's."""
+    try:
+        return analysis.evaluate(device, drive, warm, wanted)
+    except (interrupts.Interrupted, KeyboardInterrupt, MemoryError):
+        raise
+    except Exception as err:  # noqa: BLE001 - any error of one point is that point's
+        return PointOutcome(False, f"error: {type(err).__name__}: {err}", {})
 
 
 def spaced(start: float, stop: float, num: int, spacing: str) -> tuple[float, ...]:
