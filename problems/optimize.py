@@ -6,9 +6,11 @@ from __future__ import annotations
 
 import difflib
 import time
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import numpy as np
+from flapopt.problems.inner import ExecutorSetting, executor_of
 from flapopt.problems.periodic import MeshSettings, check_mesh, sweep_drive
 from flapopt.problems.settings import (
     DriveSetting,
@@ -32,10 +34,11 @@ from flapopt.device import Device
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
+from flapopt.optimize.executors import PointContext
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
-from flapopt.results import Result, SolverError
+from flapopt.results import Result, SolverError, config_hash
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import UnitError, to_si
 
@@ -96,6 +99,7 @@ class Settings(ModelOptions):
     compare: FrequencyRange | None = None
     multistart: MultistartSetting = MultistartSetting()
     tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
+    executor: ExecutorSetting = ExecutorSetting()
 
 
 # -- validation against the device -----------------------------------------------------
@@ -228,29 +232,60 @@ def _orbit_report(orbit: PeriodicOrbit) -> dict:
     return report(orbit.model, orbit.drive, orbit.p, *orbit_samples(orbit))
 
 
-def run(study) -> Result:
-    s = study.settings
-    device = study.device
-    source = str(study.path)
-    variables = design_variables(s, device, source)
+@dataclass
+class Optimization:
+    """The NLP of a study and what runs it, built once per process."""
+
+    variables: list[DesignVariable]
+    problem: DesignProblem
+    optimizer: DesignOptimizer
+    limits: Limits
+    window_range: FrequencyRange | None
+    window: tuple[float, float, int] | None
+    build_time: float
+
+
+def build_optimization(study) -> Optimization:
+    """The study's design NLP (collocation, constraints, IPOPT) and its optimizer."""
+    s, device = study.settings, study.device
+    variables = design_variables(s, device, str(study.path))
     bound = s.bound(device)
-    model, p0 = bound.model, bound.p
-    base_drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
+    model = bound.model
     mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
     clock = time.perf_counter()
-    say(f"building the NLP: {len(variables)} design variables + "
-          f"{2 * model.n * mesh.size} orbit unknowns ({mesh.intervals} x degree {mesh.degree}"
-          f" {mesh.scheme})")
     solver = PeriodicOrbitSolver(model, mesh)
     limits = limits_of(s, device, variables)
     problem = DesignProblem(model, variables, s.objective, limits, solver=solver,
                             ipopt={"ipopt.tol": s.tolerance},
                             providers=device.kind.constraints)
     build_time = time.perf_counter() - clock
-    optimizer = DesignOptimizer(problem, p0, base_drive)
+    optimizer = DesignOptimizer(problem, bound.p, Drive(s.frequency, s.drive.dc, s.drive.ac))
     window_range = start_window(s, variables)
     window = None if window_range is None else (window_range.start, window_range.stop,
                                                 window_range.points)
+    return Optimization(variables, problem, optimizer, limits, window_range, window,
+                        build_time)
+
+
+def solve_start(context, values: dict[str, float]):
+    """One start of a multistart, in any process (the NLP built once per process)."""
+    built = context.build()
+    return values, built.optimizer.solve_from(values, built.window)
+
+
+def run(study) -> Result:
+    s = study.settings
+    device = study.device
+    model = s.bound(device).model
+    mesh = CollocationMesh(s.mesh.intervals, s.mesh.degree, s.mesh.scheme)
+    say(f"building the NLP: {len(design_variables(s, device, str(study.path)))} design "
+        f"variables + {2 * model.n * mesh.size} orbit unknowns ({mesh.intervals} x degree "
+        f"{mesh.degree} {mesh.scheme})")
+    built = build_optimization(study)
+    variables, problem, optimizer = built.variables, built.problem, built.optimizer
+    limits, window_range, window = built.limits, built.window_range, built.window
+    build_time = built.build_time
+    p0, base_drive = optimizer.p_base, optimizer.drive
     initial_values = {v.name: v.initial for v in variables}
     start = optimizer.start(initial_values, window)
     if start is None:
@@ -269,10 +304,15 @@ def run(study) -> Result:
     say(f"IPOPT: {solution.status} after {solution.iterations} iterations "
           f"({solution.wall_time_s:.2f} s)")
     runs = []
+    executor = executor_of(s.executor, study.execution)
     if s.multistart.starts:
-        with progress(s.multistart.starts, "multi-start", "start") as bar:
-            runs = optimizer.multistart(s.multistart.starts, s.multistart.seed, window,
-                                        progress=lambda: bar.update(1))
+        starts = optimizer.random_starts(s.multistart.starts, s.multistart.seed)
+        say(f"multi-start: {len(starts)} starts ({executor.kind}"
+            + (f", {executor.workers} workers)" if executor.kind == "dask" else ")"))
+        context = PointContext("flapopt.problems.optimize", "build_optimization", study,
+                               config_hash(study.resolved())).primed(built)
+        with progress(len(starts), "multi-start", "start") as bar:
+            runs = executor.map(solve_start, context, starts, on_result=lambda _: bar.update(1))
         better = [r for _, r in runs if r is not None and r.success
                   and r.objective > solution.objective * (1 + 1e-9)]
         if better:
@@ -311,6 +351,7 @@ def run(study) -> Result:
         objectives = [r.objective for _, r in runs if r is not None and r.success]
         summary["multistart"] = {
             "starts": len(runs), "succeeded": len(objectives),
+            "executor": {"kind": executor.kind, "workers": executor.workers},
             "objective_min": min(objectives, default=None),
             "objective_max": max(objectives, default=None),
             "runs": [{"start": values, "status": None if r is None else r.status,

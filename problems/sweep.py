@@ -227,6 +227,7 @@ def run(study) -> Result:
         "sensitivity_units": "output unit per SI unit of the parameter",
         "executor": {"kind": executor.kind, "workers": executor.workers,
                      "chunks": len(plan.chunks), "wall_time_s": round(wall, 3),
+                     "startup_s": round(getattr(executor, "startup_s", 0.0), 3),
                      "seconds_per_point": round(sum(r.seconds for r in records)
                                                 / max(len(records), 1), 4),
                      "resumed_points": resumed, "computed_points": len(records) - resumed},

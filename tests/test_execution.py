@@ -130,3 +130,23 @@ def test_killed_run_resumes_without_recomputing(tmp_path):
     assert whole.returncode == 0, whole.stderr
     assert points(summary) == points(json.loads((tmp_path / "whole" / "summary.json")
                                                 .read_text()))
+
+
+def test_serial_and_dask_give_the_same_multistart(tmp_path):
+    data = yaml.safe_load((ROOT / "configs" / "studies" / "max_lift_per_weight_suex.yaml")
+                          .read_text())
+    data["device"] = str(ROOT / "configs" / "devices" / "lf1203.yaml")
+    data["settings"].update(mesh={"intervals": 24, "degree": 4},
+                            start={"start": "20 Hz", "stop": "120 Hz", "points": 21},
+                            multistart={"starts": 3, "seed": 5})
+    path = tmp_path / "multistart.yaml"
+    path.write_text(yaml.safe_dump(data))
+    serial = flapopt("run", str(path), "--out", str(tmp_path / "serial"))
+    dask = flapopt("run", str(path), "--out", str(tmp_path / "dask"), "--workers", "2")
+    assert serial.returncode == 0 and dask.returncode == 0, serial.stderr + dask.stderr
+    a, b = (json.loads((tmp_path / d / "summary.json").read_text())["multistart"]
+            for d in ("serial", "dask"))
+    assert a["executor"]["kind"] == "serial" and b["executor"]["kind"] == "dask"
+    assert [r["start"] for r in a["runs"]] == [r["start"] for r in b["runs"]]
+    assert [r["objective"] for r in a["runs"]] == pytest.approx(
+        [r["objective"] for r in b["runs"]], rel=1e-9)

@@ -33,16 +33,21 @@ _CONTEXTS: dict[str, tuple] = {}
 
 @dataclass(frozen=True)
 class PointContext:
-    """How to build the point analysis of a study, by name, anywhere: `module.function(
-    study)` returns (analysis, device_at, wanted sensitivities). `key` (the study's
-    hash) names it in each process's cache."""
+    """How to build what evaluates a study's points or tasks, by name, anywhere:
+    `module.function(study)` (for a plan: (analysis, device_at, wanted sensitivities)).
+    `key` (the study's hash) names it in each process's cache."""
 
     module: str
     function: str
     study: Any
     key: str
 
-    def build(self) -> tuple:
+    def primed(self, built: Any) -> PointContext:
+        """This context with what it builds already built in this process."""
+        _CONTEXTS[self.key] = built
+        return self
+
+    def build(self) -> Any:
         if self.key not in _CONTEXTS:
             builder = getattr(importlib.import_module(self.module), self.function)
             _CONTEXTS[self.key] = builder(self.study)
@@ -107,6 +112,17 @@ class SerialExecutor:
     kind = "serial"
     workers = 1
 
+    def map(self, function: Callable, context: PointContext, items: list,
+            on_result: Callable[[Any], None] | None = None) -> list:
+        """function(context, item) for every item, in order (independent tasks, e.g. the
+        starts of a multistart)."""
+        results = []
+        for item in items:
+            results.append(function(context, item))
+            if on_result:
+                on_result(results[-1])
+        return results
+
     def run(self, plan: Plan, context: PointContext, done: set[int],
             solutions: dict[int, Any]) -> Iterator[tuple[PointRecord, Any]]:
         from flapopt import interrupts
@@ -131,13 +147,17 @@ class DaskExecutor:
         self.scheduler = scheduler
         self.startup_s = 0.0
 
-    def run(self, plan: Plan, context: PointContext, done: set[int],
-            solutions: dict[int, Any]) -> Iterator[tuple[PointRecord, Any]]:
-        from distributed import Client, LocalCluster, as_completed
+    def _connect(self):
+        """(client, cluster or None): a local cluster started here, or the scheduler's."""
+        import dask
+        from distributed import Client, LocalCluster
 
         clock = time.perf_counter()
         cluster = None
         if self.scheduler is None:
+            # the workers' statistical profiler samples every task's stack 100 times a
+            # second under the GIL: off, it costs the solvers nothing
+            dask.config.set({"distributed.worker.profile.enabled": False})
             cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
                                    processes=True, dashboard_address=None,
                                    silence_logs=logging.ERROR)
@@ -146,6 +166,31 @@ class DaskExecutor:
             client = Client(self.scheduler)
             self.workers = len(client.scheduler_info().get("workers", {})) or self.workers
         self.startup_s = time.perf_counter() - clock
+        return client, cluster
+
+    def map(self, function: Callable, context: PointContext, items: list,
+            on_result: Callable[[Any], None] | None = None) -> list:
+        """function(context, item) for every item on the workers, results in order."""
+        from distributed import as_completed
+
+        client, cluster = self._connect()
+        try:
+            futures = [client.submit(function, context, item, pure=False) for item in items]
+            for future in as_completed(futures):
+                future.result()
+                if on_result:
+                    on_result(None)
+            return client.gather(futures)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+    def run(self, plan: Plan, context: PointContext, done: set[int],
+            solutions: dict[int, Any]) -> Iterator[tuple[PointRecord, Any]]:
+        from distributed import as_completed
+
+        client, cluster = self._connect()
         try:
             for wave in _waves(plan):
                 futures = {client.submit(run_chunk, job, pure=False): job

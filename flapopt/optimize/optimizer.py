@@ -4,7 +4,6 @@ re-solving its orbit alone and re-integrating it in time."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,22 +97,24 @@ class DesignOptimizer:
     def solve(self, start: Start) -> DesignSolution:
         return self.problem.solve(start.x0, self.p_base, self.drive)
 
-    def multistart(self, starts: int, seed: int, window: tuple[float, float, int] | None,
-                   progress: Callable[[], None] | None = None
-                   ) -> list[tuple[dict[str, float], DesignSolution | None]]:
-        """Solves from random designs within the bounds (log-uniform for log variables)."""
+    def random_starts(self, starts: int, seed: int) -> list[dict[str, float]]:
+        """Design values drawn uniformly within the bounds (log-uniform for log variables),
+        reproducibly from the seed."""
         rng = np.random.default_rng(seed)
-        runs = []
+        draws = []
         for _ in range(starts):
             values = {}
             for v in self.problem.variables:
                 lo, hi = v.nlp_bounds
                 values[v.name] = float(v.from_nlp(float(rng.uniform(lo, hi))))
-            start = self.start(values, window)
-            runs.append((values, None if start is None else self.solve(start)))
-            if progress:
-                progress()
-        return runs
+            draws.append(values)
+        return draws
+
+    def solve_from(self, values: dict[str, float], window: tuple[float, float, int] | None
+                   ) -> DesignSolution | None:
+        """The optimum reached from a design (None if no orbit converges there)."""
+        start = self.start(values, window)
+        return None if start is None else self.solve(start)
 
     # -- verification -----------------------------------------------------------------
 
