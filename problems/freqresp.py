@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Literal
 
@@ -208,7 +209,8 @@ def _steady_states(study, summary: dict) -> periodic_kind.Sweep:
     """The nonlinear steady states of the `periodic` settings, with the largest mean
     force per drive and the model's value at each reference frequency."""
     settings = study.settings.periodic
-    swept = periodic_kind.sweep_device(study.device, settings, settings.kinematics)
+    swept = periodic_kind.sweep_device(dataclasses.replace(study, settings=settings), None,
+                                       settings.kinematics)
     key, _ = _force_key(swept.points)
     block: dict = {"drives": [d.model_dump() for d in settings.drives],
                    "complete": swept.complete, "branches": swept.branches,

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import numpy as np
+from flapopt.problems.inner import ExecutorSetting
 from flapopt.problems.settings import (
     DriveSetting,
     Frequency,
@@ -33,7 +34,7 @@ from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.console import progress, say
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
-from flapopt.models import BoundModel, Model, build_model
+from flapopt.models import BoundModel, build_model
 from flapopt.models.common import Kinematics, air_model_record
 from flapopt.results import Result
 from flapopt.schema import ConfigError, StrictModel
@@ -97,6 +98,7 @@ class Settings(ModelOptions):
     closure_tolerance: Annotated[float, Field(gt=0, lt=1.0)] = CLOSURE_TOLERANCE
     trace_frequency: Frequency | None = None
     variants: dict[str, Variant] = {}
+    executor: ExecutorSetting = ExecutorSetting()
     reference: dict[Literal[REFERENCE_KEYS], float] = {}  # type: ignore[valid-type]
 
     @field_validator("trace_frequency")
@@ -206,15 +208,38 @@ def orbit_at(solver: PeriodicOrbitSolver, branch: Branch, frequency: float) -> P
 
 
 @dataclass
+class Trace:
+    """One period of an orbit at the trace frequency: its report and its time series."""
+
+    point: dict
+    header: list[str]
+    rows: list[list[float]]
+
+
+def trace_of(orbit: PeriodicOrbit, evaluator: OrbitEvaluator) -> Trace:
+    _, dense = orbit_samples(orbit, dense_per_interval=8)
+    header, rows = time_series(orbit.model, dense, orbit.drive, orbit.p)
+    return Trace(evaluator.point(orbit), header, rows.tolist())
+
+
+@dataclass
+class BranchResult:
+    """What one drive's branch leaves (plain data: it may come from a worker)."""
+
+    points: list[dict]
+    folds: list[dict]
+    record: dict
+    trace: Trace | None
+
+
+@dataclass
 class Sweep:
     """The orbits of every drive of a study over its frequency range, for one device."""
 
-    model: Model
-    solver: PeriodicOrbitSolver
-    evaluator: OrbitEvaluator
+    model_name: str
     points: list[dict]
     folds: list[dict]
-    traces: dict[tuple[float, float], PeriodicOrbit]
+    traces: dict[tuple[float, float], Trace]
     branches: list[dict]
 
     @property
@@ -222,40 +247,86 @@ class Sweep:
         return all(b["complete"] for b in self.branches)
 
 
-def sweep_device(device: Device, s: Settings, kinematics: str) -> Sweep:
-    """Sweep every drive of the settings over frequency for one device, printing a line
-    per drive; orbits at the trace frequency are kept."""
+@dataclass
+class BranchTools:
+    """A device's model, orbit solver and evaluator under the settings (built once per
+    process for every branch of that device)."""
+
+    bound: BoundModel
+    solver: PeriodicOrbitSolver
+    evaluator: OrbitEvaluator
+    grid: FrequencyGrid
+
+
+def branch_tools(spec: tuple) -> BranchTools:
+    """(study, variant name or None, kinematics) -> the tools of that device."""
+    study, variant, kinematics = spec
+    s = study.settings
+    device = study.device if variant is None else variant_devices(study)[variant]
     bound = s.bound(device, kinematics)
-    model = bound.model
+    solver = PeriodicOrbitSolver(bound.model, s.mesh.mesh(), tolerance=s.tolerance)
     grid = FrequencyGrid(s.frequency.start, s.frequency.stop, s.frequency.points,
                          s.continuation, s.max_points)
-    mesh = s.mesh.mesh()
-    say(f"building collocation equations ({mesh.intervals} x degree {mesh.degree} "
-          f"{mesh.scheme}, {2 * model.n * mesh.size} unknowns)")
-    solver = PeriodicOrbitSolver(model, mesh, tolerance=s.tolerance)
-    evaluator = OrbitEvaluator(solver, s.floquet, s.closure_tolerance)
+    return BranchTools(bound, solver, OrbitEvaluator(solver, s.floquet, s.closure_tolerance),
+                       grid)
+
+
+def drive_branch(context, drive: tuple[float, float]) -> BranchResult:
+    """One drive's branch over the frequency range, in any process."""
+    tools = context.build()
+    dc, ac = drive
+    branch = sweep_drive(tools.solver, tools.bound, dc, ac, tools.grid)
+    points = [tools.evaluator.point(o) for o in branch.orbits]
+    folds = [{"voltage_dc_V": dc, "voltage_ac_V": ac, "frequency_hz": f}
+             for f in branch.folds_hz]
+    record = {"voltage_dc_V": dc, "voltage_ac_V": ac, "complete": branch.complete,
+              "reached_hz": branch.reached_hz, "stop_reason": branch.stop_reason,
+              "orbits": len(points), "failed": sum(not pt["converged"] for pt in points)}
+    trace = None
+    frequency = context.study[0].settings.trace_frequency
+    if frequency is not None and any(o.converged for o in branch.orbits):
+        trace = trace_of(orbit_at(tools.solver, branch, frequency), tools.evaluator)
+    return BranchResult(points, folds, record, trace)
+
+
+def sweep_device(study, variant: str | None, kinematics: str, executor=None) -> Sweep:
+    """Sweep every drive of the settings over frequency for the study's device (or one of
+    its variants), a branch per drive on the executor (serial by default), printing a
+    line per drive; the orbits at the trace frequency are traced."""
+    from flapopt.optimize.executors import PointContext, SerialExecutor
+    from flapopt.results import config_hash
+
+    s = study.settings
+    spec = (study, variant, kinematics)
+    context = PointContext("flapopt.problems.periodic", "branch_tools", spec,
+                           config_hash({**study.resolved(), "variant": variant,
+                                        "kinematics": kinematics}))
+    executor = executor or SerialExecutor()
+    if executor.kind == "serial":
+        tools = context.build()
+        mesh = tools.solver.mesh
+        say(f"building collocation equations ({mesh.intervals} x degree {mesh.degree} "
+            f"{mesh.scheme}, {tools.solver.size} unknowns)")
+    drives = [(d.dc, d.ac) for d in s.drives]
+    results = executor.map(drive_branch, context, drives)
     points, folds, traces, branches = [], [], {}, []
-    for drive in s.drives:
-        branch = sweep_drive(solver, bound, drive.dc, drive.ac, grid)
-        drive_points = [evaluator.point(o) for o in branch.orbits]
-        points += drive_points
-        folds += [{"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac, "frequency_hz": f}
-                  for f in branch.folds_hz]
-        failed = sum(not pt["converged"] for pt in drive_points)
-        branches.append({"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac,
-                         "complete": branch.complete, "reached_hz": branch.reached_hz,
-                         "stop_reason": branch.stop_reason, "orbits": len(drive_points),
-                         "failed": failed})
-        if not branch.complete:
-            publish.note(f"{drive.dc:g} VDC / {drive.ac:g} VAC: the sweep stopped before "
-                         f"{s.frequency.stop:g} Hz: {branch.stop_reason}")
-        fold_list = ", ".join(f"{f:.2f}" for f in branch.folds_hz)
-        say(f"{drive.dc:g} VDC / {drive.ac:g} VAC: {len(branch.orbits)} orbits"
+    for (dc, ac), result in zip(drives, results, strict=True):
+        points += result.points
+        folds += result.folds
+        branches.append(result.record)
+        if not result.record["complete"]:
+            publish.note(f"{dc:g} VDC / {ac:g} VAC: the sweep stopped before "
+                         f"{s.frequency.stop:g} Hz: {result.record['stop_reason']}")
+        fold_list = ", ".join(f"{f['frequency_hz']:.2f}" for f in result.folds)
+        failed = result.record["failed"]
+        say(f"{dc:g} VDC / {ac:g} VAC: {len(result.points)} orbits"
             f"{f', {failed} failed' if failed else ''}"
             f"{f', folds at {fold_list} Hz' if fold_list else ''}")
-        if s.trace_frequency is not None and any(o.converged for o in branch.orbits):
-            traces[(drive.dc, drive.ac)] = orbit_at(solver, branch, s.trace_frequency)
-    return Sweep(model, solver, evaluator, points, folds, traces, branches)
+        if result.trace is not None:
+            traces[(dc, ac)] = result.trace
+    model_name = s.bound(study.device if variant is None else variant_devices(study)[variant],
+                         kinematics).model.name
+    return Sweep(model_name, points, folds, traces, branches)
 
 
 def lift_peak(points: list[dict], weight: float) -> dict:
@@ -309,9 +380,9 @@ def single_frequency(study) -> Result:
             + (f"flap {point['phi_pp_deg']:.2f} deg p-p" if point["converged"]
                else f"no orbit ({point['solver_status']})"))
         if point["converged"]:
-            traces[(drive.dc, drive.ac)] = orbit
+            traces[(drive.dc, drive.ac)] = trace_of(orbit, evaluator)
     summary = {
-        **_summary_head(study, model), "frequency_hz": s.frequency, "complete": True,
+        **_summary_head(study, model.name), "frequency_hz": s.frequency, "complete": True,
         "converged_points": sum(pt["converged"] for pt in points),
         "failed_points": sum(not pt["converged"] for pt in points),
         "phase_convention": PHASE_CONVENTION, "points": points}
@@ -322,15 +393,15 @@ def single_frequency(study) -> Result:
     if not traces:
         return result.failed(f"no periodic orbit converged at {s.frequency:g} Hz (see "
                              "summary.json for each drive's status)")
-    _add_traces(result, study, model, traces)
+    _add_traces(result, study, traces)
     return result
 
 
-def _summary_head(study, model: Model) -> dict:
+def _summary_head(study, model_name: str) -> dict:
     """What every periodic summary starts with: the study, the model, the mesh."""
     s = study.settings
     return {"study": study.name, "device": study.device.config.name, "problem": "periodic",
-            "model": model.name, **air_model_record(s.environment, s.air_model),
+            "model": model_name, **air_model_record(s.environment, s.air_model),
             "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
                      "scheme": s.mesh.scheme},
             "closure_tolerance": s.closure_tolerance}
@@ -340,34 +411,37 @@ PHASE_CONVENTION = ("angle(phi) - angle(psi_d), psi_d = -psi (dissertation sign)
                     "positive when pitch lags flap")
 
 
-def _add_traces(result: Result, study, model: Model, traces: dict) -> None:
-    for (dc, ac), orbit in traces.items():
-        _, dense = orbit_samples(orbit, dense_per_interval=8)
-        header, rows = time_series(model, dense, orbit.drive, orbit.p)
-        result.table(f"trace_{dc:g}VDC_{ac:g}VAC.csv", header, rows.tolist())
-    result.figure("trace.png", _trace_figure(study, model, traces))
+def _add_traces(result: Result, study, traces: dict[tuple[float, float], Trace]) -> None:
+    for (dc, ac), trace in traces.items():
+        result.table(f"trace_{dc:g}VDC_{ac:g}VAC.csv", trace.header, trace.rows)
+    result.figure("trace.png", _trace_figure(study, traces))
 
 
 def run(study) -> Result:
     s = study.settings
     if isinstance(s.frequency, float):
         return single_frequency(study)
+    from flapopt.problems.inner import executor_of
+
     device = study.device
-    base = sweep_device(device, s, s.kinematics)
-    model, points, folds, traces = base.model, base.points, base.folds, base.traces
+    executor = executor_of(s.executor, study.execution)
+    if executor.kind == "dask" and len(s.drives) + len(s.variants) > 1:
+        say(f"branches on {executor.workers} Dask workers, one per drive")
+    base = sweep_device(study, None, s.kinematics, executor)
+    points, folds, traces = base.points, base.folds, base.traces
     variants = {}
     for name, device_variant in variant_devices(study).items():
         variant = s.variants[name]
         kinematics = variant.kinematics or s.kinematics
         say(f"variant {name}: {variant.description}")
-        swept = sweep_device(device_variant, s, kinematics)
+        swept = sweep_device(study, name, kinematics, executor)
         variants[name] = {"description": variant.description, "device": variant.device,
                           "kinematics": kinematics, "points": swept.points,
                           "complete": swept.complete, "branches": swept.branches,
                           **lift_peak(swept.points, device_variant.derived()["weight"])}
 
     summary = {
-        **_summary_head(study, model), "continuation": s.continuation,
+        **_summary_head(study, base.model_name), "continuation": s.continuation,
         "complete": base.complete and all(v["complete"] for v in variants.values()),
         "branches": base.branches,
         "converged_points": sum(pt["converged"] for pt in points),
@@ -375,7 +449,7 @@ def run(study) -> Result:
         "phase_convention": PHASE_CONVENTION,
         **lift_peak(points, device.derived()["weight"]),
         "points": points, "folds": folds,
-        "traces": [base.evaluator.point(o) for o in traces.values()],
+        "traces": [trace.point for trace in traces.values()],
     }
     if s.reference:
         summary["reference_comparison"] = {
@@ -395,7 +469,7 @@ def run(study) -> Result:
                              "summary.json for each point's status)")
     result.figure("sweep.png", sweep_figure(study, points, folds))
     if traces:
-        _add_traces(result, study, model, traces)
+        _add_traces(result, study, traces)
     if variants:
         rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
                  pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]
@@ -491,14 +565,12 @@ def sweep_figure(study, points: list[dict], folds: list[dict],
     return fig
 
 
-def _trace_figure(study, model, traces: dict):
+def _trace_figure(study, traces: dict[tuple[float, float], Trace]):
     fig, axes = plots.figure(2, height=2.6)
     colors = plots.cycle()
-    for (dc, ac), orbit in traces.items():
+    for (dc, ac), trace in traces.items():
         color = next(colors)
-        _, dense = orbit_samples(orbit, dense_per_interval=8)
-        header, rows = time_series(model, dense, orbit.drive, orbit.p)
-        column = dict(zip(header, rows.T, strict=True))
+        column = dict(zip(trace.header, np.array(trace.rows).T, strict=True))
         t = column["time_ms"]
         label = f"{dc:g} VDC/{ac:g} VAC"
         axes[0].plot(t, column["phi_deg"], color=color, label=f"phi, {label}")
@@ -510,7 +582,7 @@ def _trace_figure(study, model, traces: dict):
     axes[0].set_ylabel("angle (deg)")
     axes[1].set_ylabel("lift (uN)")
     axes[1].set_xlabel("time (ms)")
-    frequency = next(iter(traces.values())).drive.frequency
+    frequency = next(iter(traces.values())).point["frequency_hz"]
     plots.finish(fig, f"{study.device.config.name}: one period at {frequency:g} Hz")
     return fig
 

@@ -150,3 +150,22 @@ def test_serial_and_dask_give_the_same_multistart(tmp_path):
     assert [r["start"] for r in a["runs"]] == [r["start"] for r in b["runs"]]
     assert [r["objective"] for r in a["runs"]] == pytest.approx(
         [r["objective"] for r in b["runs"]], rel=1e-9)
+
+
+def test_serial_and_dask_give_the_same_periodic_branches(tmp_path):
+    """The drives of a periodic study are branches run on the executor, one per drive."""
+    path = tmp_path / "branches.yaml"
+    path.write_text(yaml.safe_dump({
+        "name": "branches", "device": str(ROOT / "configs" / "devices" / "lf1203.yaml"),
+        "problem": "periodic", "settings": {
+            **ORBIT, "drives": [{"dc": "75 V", "ac": "25 V"}, {"dc": "75 V", "ac": "75 V"}],
+            "frequency": {"start": "34 Hz", "stop": "38 Hz", "points": 9},
+            "trace_frequency": "36 Hz"}}))
+    runs = [flapopt("run", str(path), "--out", str(tmp_path / d), *extra)
+            for d, extra in (("serial", ()), ("dask", ("--workers", "2")))]
+    assert all(r.returncode == 0 for r in runs), [r.stderr for r in runs]
+    a, b = (json.loads((tmp_path / d / "summary.json").read_text()) for d in ("serial", "dask"))
+    keys = ("frequency_hz", "phi_pp_deg", "mean_lift_uN", "converged")
+    assert [[p[k] for k in keys] for p in a["points"]] == [[p[k] for k in keys]
+                                                           for p in b["points"]]
+    assert a["traces"] == b["traces"] and a["branches"] == b["branches"]
