@@ -442,6 +442,8 @@ def run(study) -> Result:
 
     summary = {
         **_summary_head(study, base.model_name), "continuation": s.continuation,
+        "executor": {"kind": executor.kind, "workers": executor.workers,
+                     "units": "one branch per drive and variant"},
         "complete": base.complete and all(v["complete"] for v in variants.values()),
         "branches": base.branches,
         "converged_points": sum(pt["converged"] for pt in points),

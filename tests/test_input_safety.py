@@ -146,9 +146,6 @@ CASES: dict[str, tuple[dict, list[str], str]] = {
     "mesh_over_its_limit": ({"s.yaml": _study(**{"settings.mesh": {"intervals": 5000,
                                                                    "degree": 9}})},
                             ["run", "s.yaml"], "settings.mesh.intervals"),
-    "mesh_beyond_memory": ({"s.yaml": _study(**{"settings.mesh": {"intervals": 2000,
-                                                                  "degree": 9}})},
-                           ["run", "s.yaml"], "GiB"),
     "unknown_kind": ({"s.yaml": _study(problem="nonsense")}, ["run", "s.yaml"], "problem"),
     "huge_unknown_key": ({"s.yaml": _study(**{"x" * 5000: 1})}, ["run", "s.yaml"],
                          "unknown key"),
@@ -225,6 +222,22 @@ def test_malformed_input_exits_2_naming_the_field(case, tmp_path, monkeypatch):
     assert "Traceback" not in result.output
     assert result.exception is None or isinstance(result.exception, SystemExit)
     assert _tree(tmp_path) == before, "nothing written, nothing deleted"
+
+
+def test_mesh_beyond_the_memory_available_is_refused(tmp_path, monkeypatch):
+    """The collocation equations' memory is estimated before they are built (linear in
+    the unknowns: 2000 x 9 on LF1203 needs about 3 GiB); with 4 GiB available, half of
+    which may be used, the study is refused naming the mesh."""
+    from flapopt import limits
+
+    monkeypatch.setattr(limits, "available_memory", lambda: 4 * 2**30)
+    _write_inputs(tmp_path, {"s.yaml": _study(**{"settings.mesh": {"intervals": 2000,
+                                                                   "degree": 9}})})
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["run", "s.yaml"])
+    assert result.exit_code == 2, result.output
+    assert "settings.mesh" in result.output and "GiB" in result.output
+    assert not (tmp_path / "results").exists()
 
 
 def test_symlink_destination_is_refused(tmp_path, monkeypatch):

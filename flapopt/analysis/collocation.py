@@ -38,11 +38,12 @@ class CollocationMesh:
 
     def estimated_memory(self, coordinates: int) -> float:
         """Bytes that building and solving the collocation equations of a model with
-        `coordinates` degrees of freedom takes: a fit a U + b U^2 to the peak memory
-        measured on LF1203 (U unknowns; 160 x 9: 6400 unknowns, 190 MB; 640 x 9:
-        25600, 2.55 GB; degree 4 below it), with a margin of 1.5."""
+        `coordinates` degrees of freedom takes beyond the interpreter: linear in the U
+        unknowns, 25 kB each, with a margin of 1.5 (the peak memory measured on LF1203,
+        about 100 MB for the interpreter plus 18 kB per unknown at degree 4 - 320 x 4:
+        6400 unknowns, 214 MB - and 23 kB at degree 9 - 640 x 9: 25600, 680 MB)."""
         unknowns = 2 * coordinates * self.size
-        return 1.5 * (6.4e3 * unknowns + 3.6 * unknowns**2)
+        return 1.5 * 2.5e4 * unknowns
 
     @property
     def width(self) -> float:

@@ -130,6 +130,16 @@ def scaled_dynamics(model: Model) -> ca.Function:
                        ["z", "tau", "theta", "c"], ["dz"])
 
 
+def sparse_dm(matrix: scipy.sparse.spmatrix) -> ca.DM:
+    """A CasADi DM with the sparsity of a SciPy sparse matrix (explicit zeros dropped)."""
+    csc = scipy.sparse.csc_matrix(matrix)
+    csc.eliminate_zeros()
+    csc.sort_indices()
+    sparsity = ca.Sparsity(csc.shape[0], csc.shape[1], csc.indptr.tolist(),
+                           csc.indices.tolist())
+    return ca.DM(sparsity, csc.data.tolist())
+
+
 STEP_STOP_RESIDUAL = 1e-6
 """Largest scaled residual accepted when Newton stops because its step became negligible."""
 
@@ -166,15 +176,16 @@ class PeriodicOrbitSolver:
         derived = model.derived_parameters(theta[3:])
         rates = scaled_dynamics(model).map(len(colloc))(
             Z[:, colloc.tolist()], ca.DM(mesh.times[colloc]).T, theta, derived)
-        derivative = ca.DM(scipy.sparse.kron(
-            scipy.sparse.eye(mesh.intervals), mesh.derivative / mesh.width).toarray())
-        ends = ca.DM(scipy.sparse.kron(
-            scipy.sparse.eye(mesh.intervals), mesh.continuity[:, None]).toarray())
+        # block-diagonal over the pieces: built sparse (a dense one is (mesh size)^2)
+        derivative = sparse_dm(scipy.sparse.kron(
+            scipy.sparse.eye(mesh.intervals), mesh.derivative / mesh.width))
+        ends = sparse_dm(scipy.sparse.kron(
+            scipy.sparse.eye(mesh.intervals), mesh.continuity[:, None]))
         starts = (np.arange(mesh.intervals) * mesh.points_per_interval).tolist()
         next_starts = starts[1:] + starts[:1]
         residual = ca.vertcat(
-            ca.vec(ca.mtimes(Z, ca.sparsify(derivative)) - rates),
-            ca.vec(Z[:, next_starts] - ca.mtimes(Z, ca.sparsify(ends))),
+            ca.vec(ca.mtimes(Z, derivative) - rates),
+            ca.vec(Z[:, next_starts] - ca.mtimes(Z, ends)),
         )
         self.residual = ca.Function("orbit_residual", [w, theta], [residual]).expand()
         w_s = ca.SX.sym("w", self.size)
