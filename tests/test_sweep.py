@@ -193,8 +193,8 @@ def test_optimum_sensitivities(tmp_path, binding):
 def test_sweep_study_writes_grid_with_failed_point(tmp_path):
     """A 2 x 3 sweep over the AC amplitude and the pitch-hinge thickness, one of whose
     thicknesses the schema refuses: that column fails with the schema's reason, the rest
-    converge (the walk's later points start from their neighbour), and the NetCDF grid,
-    the tidy CSV and the figure are written."""
+    converge (along each line from the last good neighbour), and the NetCDF grid, the
+    tidy CSV and the figure are written."""
     import xarray as xr
 
     path = write_study(tmp_path, "grid", {
@@ -212,7 +212,8 @@ def test_sweep_study_writes_grid_with_failed_point(tmp_path):
     assert all("invalid design" in pt["status"] and "thickness" in pt["status"]
                for pt in failed)
     good = [pt for pt in summary["points"] if pt["ok"]]
-    assert {pt["start"] for pt in good[1:]} <= {"neighbour"}
+    # each grid line is a chunk: it starts cold and continues from the last good point
+    assert [pt["start"] for pt in good] == ["cold", "neighbour", "cold", "neighbour"]
     for pt in good:
         assert set(pt["sensitivities"]) == {"mean_lift_uN", "phi_pp_deg"}
     data = xr.open_dataset(out / "sweep.nc")
