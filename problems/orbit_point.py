@@ -103,8 +103,9 @@ class OrbitPoint:
         if id(model) not in self._built:
             s = self.settings
             solver = PeriodicOrbitSolver(model, s.mesh.mesh(), tolerance=s.tolerance)
+            observables = None if self.range else OrbitObservables(solver)   # for gradients
             self._built[id(model)] = (model, solver, self._evaluator_type(
-                solver, s.floquet, s.closure_tolerance), OrbitObservables(solver))
+                solver, s.floquet, s.closure_tolerance), observables)
         return self._built[id(model)][1:]
 
     def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,

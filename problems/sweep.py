@@ -167,6 +167,11 @@ def prepared(study):
     inners, analysis = analysis_of(study, study.settings.analysis, "settings.analysis")
     axes = axes_of(study)
     check_drive_axes(study, axes, inners)
+    ranged = [i for i in inners if i.problem == "periodic"
+              and not isinstance(i.settings.frequency, float)]
+    if ranged and any(a.path == "drive.frequency" for a in axes):
+        raise ConfigError(f"{study.path}: settings.over: drive.frequency cannot be swept "
+                          "when the periodic analysis covers a frequency range itself")
     outputs = chosen_outputs(study, analysis, "settings.outputs")
     wanted = wanted_sensitivities(study, analysis, "settings.sensitivities")
     for k, target in enumerate(study.settings.targets):
@@ -333,11 +338,12 @@ def sweep_figure(study, plan, records, axes: list[Axis], outputs: dict[str, str]
                                                                 fields.items()}
                   for j in range(len(y))}
         return sweep_figures.sweep_lines(x, x_label, curves, outputs, title)
-    marks = {}
+    marks = {}     # the best point of each output, in the study's sense
     for name in shown:
         values = fields[name]
         if np.isfinite(values).any():
-            i, j = np.unravel_index(np.nanargmax(values), values.shape)
+            pick = np.nanargmax if study.settings.best.sense == "max" else np.nanargmin
+            i, j = np.unravel_index(pick(values), values.shape)
             marks[name] = (x[i], y[j])
     return sweep_figures.sweep_contours(x, y, x_label, y_label, fields, ok, outputs, title,
                                         marks)

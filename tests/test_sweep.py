@@ -255,6 +255,9 @@ def test_sweep_study_writes_grid_with_failed_point(tmp_path):
     ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "mesh": {"intervals": 0}}}},
      "analysis.settings.mesh.intervals"),
     ({"over": [{"path": "drive.ac", "values": ["400 V"]}]}, "over"),
+    ({"over": [{"path": "drive.frequency", "values": ["37 Hz"]}],
+      "analysis": {"problem": "periodic", "settings": {**ORBIT, "frequency": {
+          "start": "30 Hz", "stop": "40 Hz"}}}}, "over"),
 ])
 def test_bad_sweep_settings_exit_2_naming_the_field(tmp_path, settings, field):
     from typer.testing import CliRunner
