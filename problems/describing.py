@@ -64,6 +64,11 @@ def check(study) -> None:
     if "phi" not in model.coordinates:
         raise ConfigError(f"{study.path}: device: the describing function is of the flap "
                           "coordinate phi; the model has none")
+    wing = getattr(study.device.config, "wing", None)
+    if study.settings.target_pitch is not None and (
+            wing is None or wing.pitch_hinge is None or wing.planform is None):
+        raise ConfigError(f"{study.path}: settings.target_pitch: sizing a pitch hinge needs "
+                          "a device with a wing planform and a pitch hinge")
 
 
 def flap_coefficients(bound, dc: float) -> dict[str, float]:
