@@ -78,8 +78,13 @@ class LimitSettings(StrictModel):
 
 
 class MultistartSetting(StrictModel):
+    """`starts` more solves from designs spread over the bounds (`random` draws or a
+    `latin_hypercube`), each from its start sweep; the best verified optimum is kept and
+    the distinct local optima are reported."""
+
     starts: Annotated[int, Field(ge=0, le=1000)] = 0
     seed: int = 0
+    sampling: Literal["random", "latin_hypercube"] = "random"
 
 
 class Settings(ModelOptions):
@@ -306,7 +311,8 @@ def run(study) -> Result:
     runs = []
     executor = executor_of(s.executor, study.execution)
     if s.multistart.starts:
-        starts = optimizer.random_starts(s.multistart.starts, s.multistart.seed)
+        starts = optimizer.random_starts(s.multistart.starts, s.multistart.seed,
+                                         s.multistart.sampling)
         say(f"multi-start: {len(starts)} starts ({executor.kind}"
             + (f", {executor.workers} workers)" if executor.kind == "dask" else ")"))
         context = PointContext("flapopt.problems.optimize", "build_optimization", study,
@@ -349,8 +355,10 @@ def run(study) -> Result:
     }
     if runs:
         objectives = [r.objective for _, r in runs if r is not None and r.success]
+        optima = optimizer.local_optima(runs)
         summary["multistart"] = {
             "starts": len(runs), "succeeded": len(objectives),
+            "sampling": s.multistart.sampling, "local_optima": optima,
             "executor": {"kind": executor.kind, "workers": executor.workers},
             "objective_min": min(objectives, default=None),
             "objective_max": max(objectives, default=None),
@@ -368,6 +376,8 @@ def run(study) -> Result:
         header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
         result.table("orbit.csv", header, rows.tolist())
         result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
+    if runs and summary["multistart"]["local_optima"]:
+        result.figure("local_optima.png", _optima_figure(study, summary["multistart"]))
     if comparison:
         result.table("lift_vs_frequency.csv",
                       ["design", "frequency_hz", "phi_pp_deg", "mean_lift_uN"],
@@ -444,6 +454,24 @@ def _comparison_figure(study, curves: dict, solution: DesignSolution):
                                solution.drive.frequency)
 
 
+def _optima_figure(study, multistart: dict):
+    """The distinct local optima of a multistart: objective, and how many starts reached
+    each."""
+    optima = multistart["local_optima"]
+    fig, axes = plots.figure(1, height=2.8)
+    positions = np.arange(len(optima))
+    axes[0].bar(positions, [o["objective"] for o in optima], color="tab:blue")
+    for x, o in zip(positions, optima, strict=True):
+        axes[0].annotate(f"{o['count']} start{'s' if o['count'] > 1 else ''}",
+                         (x, o["objective"]), ha="center", va="bottom", fontsize=8)
+    axes[0].set_xticks(positions, [f"#{k + 1}" for k in positions])
+    axes[0].set_ylabel(f"objective ({study.settings.objective})")
+    axes[0].set_xlabel(f"local optimum ({multistart['succeeded']} of {multistart['starts']} "
+                       f"starts succeeded, {multistart['sampling']})")
+    plots.finish(fig, f"{study.device.config.name}: local optima of the multi-start")
+    return fig
+
+
 def headline(summary: dict) -> list[str]:
     design = ", ".join(f"{name} = {entry['value']:.4g} {entry['unit']}"
                        for name, entry in summary["design_display"].items())
@@ -458,5 +486,11 @@ def headline(summary: dict) -> list[str]:
         f"{'reached' if summary['reaches_hover'] else 'not reached'}",
         f"design: {design}",
         f"active constraints: {active}",
+        *([f"multi-start ({summary['multistart']['sampling']}): "
+           f"{summary['multistart']['succeeded']} of {summary['multistart']['starts']} "
+           "starts succeeded; local optima (objective x starts): " + ", ".join(
+               f"{o['objective']:.4g} x {o['count']}"
+               for o in summary["multistart"]["local_optima"])]
+          if summary.get("multistart") else []),
     ]
 

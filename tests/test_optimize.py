@@ -222,3 +222,35 @@ def test_a_limit_no_provider_serves_is_an_error_not_dropped(oscillator_solver):
     with pytest.raises(ConstraintError, match="no output .actuator_force."):
         DesignProblem(solver.model, [variable], "lift", Limits(buckling_safety_factor=1.0),
                       solver=solver, providers=(CouplerBuckling(),))
+
+
+def test_latin_hypercube_starts_and_local_optima():
+    """A Latin hypercube puts one start in each of the `starts` strata of every variable
+    (in the NLP variable); runs that reached the same design and objective are one local
+    optimum, counted, best first."""
+    from types import SimpleNamespace
+
+    from flapopt.optimize.optimizer import DesignOptimizer
+
+    variables = [DesignVariable("a", 1.0, 3.0, 2.0, 1.0),
+                 DesignVariable("b", 1e-6, 1e-4, 1e-5, 1e-5, log=True)]
+    optimizer = DesignOptimizer.__new__(DesignOptimizer)
+    optimizer.problem = SimpleNamespace(variables=variables)
+    starts = optimizer.random_starts(8, seed=4, sampling="latin_hypercube")
+    for v in variables:
+        lo, hi = v.nlp_bounds
+        strata = sorted(int((v.to_nlp(s[v.name]) - lo) / (hi - lo) * 8) for s in starts)
+        assert strata == list(range(8))
+    assert optimizer.random_starts(8, seed=4, sampling="latin_hypercube") == starts
+
+    def run(objective, a, b, success=True):
+        x = np.array([variables[0].to_nlp(a), variables[1].to_nlp(b), 0.0])
+        return {}, SimpleNamespace(objective=objective, success=success, x=x,
+                                   values={"a": a, "b": b})
+    runs = [run(0.5, 2.0, 1e-5), run(0.9, 1.5, 3e-5), run(0.5 * (1 + 1e-6), 2.0, 1e-5),
+            run(0.9, 2.5, 3e-5), run(0.95, 1.0, 1e-6, success=False), ({}, None)]
+    optima = optimizer.local_optima(runs)
+    # two designs with the same objective are two optima; the cluster reports its best
+    assert [o["count"] for o in optima] == [1, 1, 2]
+    assert [o["objective"] for o in optima] == pytest.approx([0.9, 0.9, 0.5], rel=1e-5)
+    assert sorted(optima[2]["starts"]) == [0, 2] and optima[2]["starts"][0] == 2

@@ -97,16 +97,26 @@ class DesignOptimizer:
     def solve(self, start: Start) -> DesignSolution:
         return self.problem.solve(start.x0, self.p_base, self.drive)
 
-    def random_starts(self, starts: int, seed: int) -> list[dict[str, float]]:
-        """Design values drawn uniformly within the bounds (log-uniform for log variables),
-        reproducibly from the seed."""
-        rng = np.random.default_rng(seed)
+    def random_starts(self, starts: int, seed: int, sampling: str = "random"
+                      ) -> list[dict[str, float]]:
+        """Design values within the bounds (uniform in the NLP variable: log-uniform for
+        log variables), reproducibly from the seed: independent draws (`random`), or a
+        Latin hypercube (`latin_hypercube`: each variable's range cut into `starts` equal
+        strata, one start in each)."""
+        variables = self.problem.variables
+        if sampling == "latin_hypercube":
+            from scipy.stats import qmc
+
+            unit = qmc.LatinHypercube(d=len(variables), seed=seed).random(starts)
+        else:
+            rng = np.random.default_rng(seed)
+            unit = np.array([[rng.uniform() for _ in variables] for _ in range(starts)])
         draws = []
-        for _ in range(starts):
+        for row in unit.reshape(starts, len(variables)):
             values = {}
-            for v in self.problem.variables:
+            for v, fraction in zip(variables, row, strict=True):
                 lo, hi = v.nlp_bounds
-                values[v.name] = float(v.from_nlp(float(rng.uniform(lo, hi))))
+                values[v.name] = float(v.from_nlp(float(lo + fraction * (hi - lo))))
             draws.append(values)
         return draws
 
@@ -115,6 +125,34 @@ class DesignOptimizer:
         """The optimum reached from a design (None if no orbit converges there)."""
         start = self.start(values, window)
         return None if start is None else self.solve(start)
+
+    def local_optima(self, runs: list[tuple[dict, DesignSolution | None]],
+                     objective_tolerance: float = 1e-4, design_tolerance: float = 1e-3
+                     ) -> list[dict]:
+        """The distinct optima the successful runs reached, best first: runs are the same
+        optimum when their objectives agree to `objective_tolerance` (relative) and their
+        designs to `design_tolerance` of every variable's range (in the NLP variable).
+        Each: objective, how many starts reached it and which, and its design (SI)."""
+        spans = np.array([hi - lo for lo, hi in (v.nlp_bounds for v in self.problem.variables)])
+        found: list[dict] = []
+        order = sorted((k for k, (_, r) in enumerate(runs) if r is not None and r.success),
+                       key=lambda k: -runs[k][1].objective)
+        for k in order:
+            solution = runs[k][1]
+            u = solution.x[:len(spans)]
+            for optimum in found:
+                same_objective = abs(solution.objective - optimum["objective"]) <= \
+                    objective_tolerance * abs(optimum["objective"])
+                if same_objective and np.max(np.abs(u - optimum["_u"]) / spans) <= \
+                        design_tolerance:
+                    optimum["count"] += 1
+                    optimum["starts"].append(k)
+                    break
+            else:
+                found.append({"objective": solution.objective, "count": 1, "starts": [k],
+                              "design": solution.values, "_u": u})
+        return [{key: value for key, value in optimum.items() if key != "_u"}
+                for optimum in found]
 
     # -- verification -----------------------------------------------------------------
 
