@@ -58,7 +58,9 @@ def orbit_outputs(model: Model) -> dict[str, tuple[str, str | None, float]]:
     return outputs
 
 
-#: what a frequency-range point reports (the periodic kind's headline of one branch)
+#: what a frequency-range point reports (the periodic kind's headline of one branch): the
+#: peaks are refined to where the exact d/df of the quantity vanishes, and their values'
+#: sensitivities follow from the envelope theorem (the peak frequencies have none)
 RANGE_OUTPUTS = {"peak_mean_lift_uN": "uN", "peak_frequency_hz": "Hz",
                  "flap_resonance_hz": "Hz", "flap_pp_at_resonance_deg": "deg",
                  "flap_amplitude_at_resonance_deg": "deg", "lift_to_weight": "1"}
@@ -67,9 +69,9 @@ RANGE_OUTPUTS = {"peak_mean_lift_uN": "uN", "peak_frequency_hz": "Hz",
 class OrbitPoint:
     """The PointAnalysis of a periodic study with one drive: at one frequency, its orbit
     with exact sensitivities; over a frequency range, the headline numbers of its branch
-    (peak mean lift and its frequency, the flap resonance and its amplitude), without
-    sensitivities (a peak over a sampled branch), and failed if the branch is
-    incomplete."""
+    (peak mean lift and its frequency, the flap resonance and its amplitude), each peak
+    located where the exact frequency derivative vanishes, with the sensitivities of
+    the peak values (envelope theorem); failed if the branch is incomplete."""
 
     def __init__(self, study):
         from flapopt.problems.periodic import OrbitEvaluator
@@ -95,17 +97,16 @@ class OrbitPoint:
         return {name: unit for name, (unit, _, _) in self._outputs.items()}
 
     def sensitivity_paths(self, device: Device) -> list[str]:
-        if self.range:
-            return []
+        if self.range:      # the frequency is the branch's own: it is maximised over
+            return [*device.parameter_space.names, "drive.dc", "drive.ac"]
         return [*device.parameter_space.names, *DRIVE_UNITS]
 
     def _tools(self, model: Model) -> tuple:
         if id(model) not in self._built:
             s = self.settings
             solver = PeriodicOrbitSolver(model, s.mesh.mesh(), tolerance=s.tolerance)
-            observables = None if self.range else OrbitObservables(solver)   # for gradients
             self._built[id(model)] = (model, solver, self._evaluator_type(
-                solver, s.floquet, s.closure_tolerance), observables)
+                solver, s.floquet, s.closure_tolerance), OrbitObservables(solver))
         return self._built[id(model)][1:]
 
     def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
@@ -114,7 +115,8 @@ class OrbitPoint:
         solver, evaluator, observables = self._tools(bound.model)
         values = {**self.base_drive, **drive}
         if self.range:
-            return self._branch(device, bound, solver, evaluator, values)
+            return self._branch(device, bound, solver, evaluator, observables, values,
+                                wanted)
         orbit_drive = Drive(values["drive.frequency"], values["drive.dc"], values["drive.ac"])
         if warm is not None and len(warm) == solver.size:
             orbit = solver.solve(orbit_drive, bound.p, warm)
@@ -140,8 +142,9 @@ class OrbitPoint:
         return PointOutcome(True, str(point["solver_status"]), outputs, sensitivities, flags,
                             details, warm=orbit.z)
 
-    def _branch(self, device: Device, bound, solver, evaluator, values) -> PointOutcome:
-        from flapopt.problems.periodic import lift_peak
+    def _branch(self, device: Device, bound, solver, evaluator, observables, values,
+                wanted: Sequence[str]) -> PointOutcome:
+        from flapopt.problems.periodic import orbit_at
 
         from flapopt.analysis.continuation import FrequencyGrid, frequency_branch
 
@@ -156,46 +159,91 @@ class OrbitPoint:
         converged = [pt for pt in points if pt["converged"]]
         if not converged:
             return PointOutcome(False, "no orbit of the branch converged", {})
-        widest = self._refined_peak(solver, evaluator, branch, points, "phi_pp_deg")
-        outputs = {"flap_resonance_hz": widest["frequency_hz"],
-                   "flap_pp_at_resonance_deg": widest["phi_pp_deg"],
-                   "flap_amplitude_at_resonance_deg": widest["phi_pp_deg"] / 2,
-                   "peak_mean_lift_uN": None, "peak_frequency_hz": None,
-                   "lift_to_weight": None}
+        peaks = [("phi_pp_deg", "pp:phi", DEG, "flap_resonance_hz", "flap_pp_at_resonance_deg")]
         if "mean_lift_uN" in self._outputs:
-            best = self._refined_peak(solver, evaluator, branch, points, "mean_lift_uN")
-            outputs.update(peak_mean_lift_uN=best["mean_lift_uN"],
-                           peak_frequency_hz=best["frequency_hz"],
-                           lift_to_weight=lift_peak([best], device.derived()["weight"])
-                           ["lift_to_weight"])
+            peaks.append(("mean_lift_uN", "mean:lift", 1e6, "peak_frequency_hz",
+                          "peak_mean_lift_uN"))
+        outputs: dict[str, float | None] = {name: None for name in RANGE_OUTPUTS}
+        sensitivities: dict[str, dict[str, float | None]] = {}
+        names = [*DRIVE_UNITS, *device.parameter_space.names]
+        weight = device.derived().get("weight")
+        for key, observable, factor, where, value_name in peaks:
+            frequency = self._refined_peak(branch, points, key)
+            orbit = orbit_at(solver, branch, frequency)
+            orbit, observed = self._stationary(solver, observables, orbit, observable)
+            if not orbit.converged:
+                return PointOutcome(False, f"the orbit at the {key} peak did not converge: "
+                                    f"{orbit.status}", {})
+            outputs[where] = orbit.drive.frequency
+            outputs[value_name] = observed.value * factor
+            gradient = observed.gradient * factor
+            if wanted:   # envelope theorem: d max_f y / dp = dy/dp at the maximising f
+                sensitivities[value_name] = gradient_table(gradient, names, wanted)
+            if key == "phi_pp_deg":
+                outputs["flap_amplitude_at_resonance_deg"] = outputs[value_name] / 2
+                if wanted:
+                    sensitivities["flap_amplitude_at_resonance_deg"] = {
+                        k: v / 2 for k, v in sensitivities[value_name].items()}
+            elif weight:
+                lift = observables.observe_many(orbit, ["mean:lift", "derived:weight"])
+                outputs["lift_to_weight"] = lift["mean:lift"].value / lift[
+                    "derived:weight"].value
+                if wanted:
+                    ratio = (lift["mean:lift"].gradient * lift["derived:weight"].value
+                             - lift["mean:lift"].value * lift["derived:weight"].gradient) \
+                        / lift["derived:weight"].value ** 2
+                    sensitivities["lift_to_weight"] = gradient_table(ratio, names, wanted)
         failed = len(points) - len(converged)
         return PointOutcome(True, f"branch of {len(points)} orbits"
                             + (f", {failed} failed" if failed else ""), outputs,
-                            details={"folds_hz": branch.folds_hz})
+                            sensitivities, details={"folds_hz": branch.folds_hz})
 
     @staticmethod
-    def _refined_peak(solver, evaluator, branch, points: list[dict], key: str) -> dict:
-        """The branch point with the largest `key`, refined to the vertex of the parabola
-        through it and its neighbours in frequency (an orbit solved there from the
-        nearest one), so that the peak does not depend on the grid spacing."""
-        from flapopt.problems.periodic import orbit_at
-
+    def _refined_peak(branch, points: list[dict], key: str) -> float:
+        """The frequency of the largest `key` on the branch, refined to the vertex of the
+        parabola through the best grid point and its neighbours."""
         good = sorted((pt for pt in points if pt["converged"]), key=lambda pt: pt[
             "frequency_hz"])
         k = max(range(len(good)), key=lambda i: good[i][key])
         if not 0 < k < len(good) - 1:
-            return good[k]
+            return good[k]["frequency_hz"]
         (f0, y0), (f1, y1), (f2, y2) = ((good[i]["frequency_hz"], good[i][key])
                                         for i in (k - 1, k, k + 1))
-        curvature = (y2 - y1) / (f2 - f1) - (y1 - y0) / (f1 - f0)
-        if not curvature < 0:
-            return good[k]
-        vertex = f1 - 0.5 * ((f1 - f0) ** 2 * (y1 - y2) - (f1 - f2) ** 2 * (y1 - y0)) / (
-            (f1 - f0) * (y1 - y2) - (f1 - f2) * (y1 - y0))
-        if not f0 < vertex < f2:
-            return good[k]
-        refined = evaluator.point(orbit_at(solver, branch, vertex))
-        return refined if refined["converged"] and refined[key] >= good[k][key] else good[k]
+        denominator = (f1 - f0) * (y1 - y2) - (f1 - f2) * (y1 - y0)
+        if denominator == 0:
+            return f1
+        vertex = f1 - 0.5 * ((f1 - f0) ** 2 * (y1 - y2) - (f1 - f2) ** 2 * (y1 - y0)) \
+            / denominator
+        return vertex if f0 < vertex < f2 else f1
+
+    @staticmethod
+    def _stationary(solver, observables, orbit, observable: str, iterations: int = 8):
+        """The orbit where d(observable)/df = 0 near `orbit` (secant steps on the exact
+        frequency derivative of the adjoint), and the observable there."""
+        from dataclasses import replace as with_field
+
+        observed = observables.observe_many(orbit, [observable])[observable]
+        previous = None
+        for _ in range(iterations):
+            slope = observed.gradient[0]
+            f = orbit.drive.frequency
+            if previous is None:
+                step = -slope * 1e-4 * f / max(abs(slope), 1e-300)    # a probe
+            else:
+                f_old, slope_old = previous
+                if slope == slope_old:
+                    break
+                step = -slope * (f - f_old) / (slope - slope_old)
+            if abs(step) < 1e-9 * f:
+                break
+            previous = (f, slope)
+            trial = solver.solve(with_field(orbit.drive, frequency=f + step), orbit.p,
+                                 orbit.z + solver.drive_tangent(orbit) * step)
+            if not trial.converged:
+                break
+            orbit = trial
+            observed = observables.observe_many(orbit, [observable])[observable]
+        return orbit, observed
 
     def _reported(self, point: dict, name: str) -> float | None:
         if name.startswith("peak_bending_ratio"):

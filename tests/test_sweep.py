@@ -397,3 +397,20 @@ def test_points_near_a_fold_withhold_their_sensitivities(tmp_path, monkeypatch):
     monkeypatch.setattr(orbit_point, "FOLD_MARGIN", 10.0)
     outcome = analysis.evaluate(study.device, {}, None, wanted)
     assert outcome.ok and outcome.flags == ["near_fold"] and outcome.sensitivities == {}
+
+
+def test_branch_peak_sensitivities_by_the_envelope_theorem(tmp_path):
+    """Over a frequency range a point reports the peaks of its branch, located where the
+    exact d/df vanishes; their values' sensitivities (d max_f y / dp = dy/dp at the
+    maximising f) against differences of whole re-computed branches."""
+    wanted = ["wing.pitch_hinge.thickness", "drive.ac"]
+    path = write_study(tmp_path, "branch", {
+        "over": [{"path": "wing.pitch_hinge.width", "values": ["4.857 mm"]}],
+        "analysis": {"problem": "periodic", "settings": {
+            **ORBIT, "frequency": {"start": "33 Hz", "stop": "40 Hz", "points": 15}}},
+        "sensitivities": wanted})
+    study, analysis, axes, _, _ = point_setup(path)
+    compared = check_against_differences(
+        study, analysis, {"wing.pitch_hinge.width": axes[0].values[0]}, wanted,
+        {"drive.ac": 75.0}, relative=1e-5)
+    assert compared == len(wanted) * 4    # flap p-p and amplitude, peak lift, L/W
