@@ -144,7 +144,6 @@ class OrbitPoint:
 
     def _branch(self, device: Device, bound, solver, evaluator, observables, values,
                 wanted: Sequence[str]) -> PointOutcome:
-        from flapopt.problems.periodic import orbit_at
 
         from flapopt.analysis.continuation import FrequencyGrid, frequency_branch
 
@@ -168,12 +167,12 @@ class OrbitPoint:
         names = [*DRIVE_UNITS, *device.parameter_space.names]
         weight = device.derived().get("weight")
         for key, observable, factor, where, value_name in peaks:
-            frequency = self._refined_peak(branch, points, key)
-            orbit = orbit_at(solver, branch, frequency)
-            orbit, observed = self._stationary(solver, observables, orbit, observable)
-            if not orbit.converged:
+            try:
+                orbit, observed = self._stationary(solver, observables, branch, observable,
+                                                   self._peak_bracket(points, key))
+            except ValueError as err:
                 return PointOutcome(False, f"the orbit at the {key} peak did not converge: "
-                                    f"{orbit.status}", {})
+                                    f"{err}", {})
             outputs[where] = orbit.drive.frequency
             outputs[value_name] = observed.value * factor
             gradient = observed.gradient * factor
@@ -199,51 +198,45 @@ class OrbitPoint:
                             sensitivities, details={"folds_hz": branch.folds_hz})
 
     @staticmethod
-    def _refined_peak(branch, points: list[dict], key: str) -> float:
-        """The frequency of the largest `key` on the branch, refined to the vertex of the
-        parabola through the best grid point and its neighbours."""
+    def _peak_bracket(points: list[dict], key: str) -> tuple[float, float, float]:
+        """(lower, best, upper) grid frequencies around the largest `key` of the branch
+        (lower = upper = best at an end of the range)."""
         good = sorted((pt for pt in points if pt["converged"]), key=lambda pt: pt[
             "frequency_hz"])
         k = max(range(len(good)), key=lambda i: good[i][key])
-        if not 0 < k < len(good) - 1:
-            return good[k]["frequency_hz"]
-        (f0, y0), (f1, y1), (f2, y2) = ((good[i]["frequency_hz"], good[i][key])
-                                        for i in (k - 1, k, k + 1))
-        denominator = (f1 - f0) * (y1 - y2) - (f1 - f2) * (y1 - y0)
-        if denominator == 0:
-            return f1
-        vertex = f1 - 0.5 * ((f1 - f0) ** 2 * (y1 - y2) - (f1 - f2) ** 2 * (y1 - y0)) \
-            / denominator
-        return vertex if f0 < vertex < f2 else f1
+        f = [pt["frequency_hz"] for pt in good]
+        return (f[k - 1] if k > 0 else f[k]), f[k], (f[k + 1] if k < len(f) - 1 else f[k])
 
     @staticmethod
-    def _stationary(solver, observables, orbit, observable: str, iterations: int = 8):
-        """The orbit where d(observable)/df = 0 near `orbit` (secant steps on the exact
-        frequency derivative of the adjoint), and the observable there."""
-        from dataclasses import replace as with_field
+    def _stationary(solver, observables, branch, observable: str,
+                    bracket: tuple[float, float, float]):
+        """The orbit where d(observable)/df = 0 between the grid neighbours of the best
+        grid point (Brent's method on the exact frequency derivative of the adjoint,
+        which changes sign there), and the observable at it; the best grid point itself
+        when the derivative does not bracket a maximum (a peak at an end of the range)."""
+        import scipy.optimize
+        from flapopt.problems.periodic import orbit_at
 
-        observed = observables.observe_many(orbit, [observable])[observable]
-        previous = None
-        for _ in range(iterations):
-            slope = observed.gradient[0]
-            f = orbit.drive.frequency
-            if previous is None:
-                step = -slope * 1e-4 * f / max(abs(slope), 1e-300)    # a probe
-            else:
-                f_old, slope_old = previous
-                if slope == slope_old:
-                    break
-                step = -slope * (f - f_old) / (slope - slope_old)
-            if abs(step) < 1e-9 * f:
-                break
-            previous = (f, slope)
-            trial = solver.solve(with_field(orbit.drive, frequency=f + step), orbit.p,
-                                 orbit.z + solver.drive_tangent(orbit) * step)
-            if not trial.converged:
-                break
-            orbit = trial
-            observed = observables.observe_many(orbit, [observable])[observable]
-        return orbit, observed
+        seen: dict[float, tuple] = {}
+
+        def slope(f: float) -> float:
+            orbit = orbit_at(solver, branch, f)
+            if not orbit.converged:
+                raise ValueError(orbit.status)
+            seen[f] = (orbit, observables.observe_many(orbit, [observable])[observable])
+            return float(seen[f][1].gradient[0])
+
+        lower, best, upper = bracket
+        try:
+            if lower < best < upper and slope(lower) > 0 > slope(upper):
+                best = scipy.optimize.brentq(slope, lower, upper, xtol=1e-10 * best,
+                                             rtol=1e-12)
+            if best not in seen:
+                slope(best)
+        except ValueError:
+            if best not in seen:
+                slope(best)
+        return seen[best]
 
     def _reported(self, point: dict, name: str) -> float | None:
         if name.startswith("peak_bending_ratio"):

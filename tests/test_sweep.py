@@ -248,8 +248,8 @@ def test_sweep_study_writes_grid_with_failed_point(tmp_path):
     ({"sensitivities": ["drive.phase"]}, "sensitivities.0"),
     ({"analysis": {"problem": "simulate", "settings": {}}}, "analysis.problem"),
     ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "frequency": {
-        "start": "30 Hz", "stop": "40 Hz"}}}, "sensitivities": ["wing.pitch_hinge.width"]},
-     "sensitivities.0"),
+        "start": "30 Hz", "stop": "40 Hz"}}}, "sensitivities": ["drive.frequency"]},
+     "sensitivities.0"),      # over a range the frequency is the branch's own
     ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "drives": [
         {"ac": "10 V"}, {"ac": "20 V"}]}}}, "analysis.settings"),
     ({"analysis": {"problem": "periodic", "settings": {**ORBIT, "mesh": {"intervals": 0}}}},
