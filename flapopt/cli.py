@@ -97,6 +97,9 @@ def _execute(study: Study, out: Path | None, workers: int | None = None,
     target = _destination(out or Path("results") / study.name)
     subject = f" of {study.device.config.name}" if study.device is not None else ""
     typer.echo(f"{study.name}: {study.problem}{subject} -> {target.path}")
+    if (resume or retry_failed) and not getattr(kind, "CHECKPOINTS", False):
+        typer.echo(f"note: --resume: a {study.problem} study keeps no checkpoint (sweeps and "
+                   "tolerance studies do); it runs whole", err=True)
     study = dataclasses.replace(study, execution=Execution(
         workers, resume or retry_failed, retry_failed, target.checkpoint))
     resolved = study.resolved()

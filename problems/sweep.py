@@ -38,6 +38,7 @@ from flapopt.schema import ConfigError, FieldError, StrictModel
 from flapopt.units import excerpt
 
 NEEDS_DEVICE = True
+CHECKPOINTS = True     # every finished point is kept; --resume continues
 
 
 class AxisSetting(StrictModel):

@@ -46,6 +46,7 @@ from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import excerpt
 
 NEEDS_DEVICE = True
+CHECKPOINTS = True     # every finished point is kept; --resume continues
 
 
 class ToleranceSetting(StrictModel):
