@@ -13,22 +13,9 @@ if __name__ != "flapopt.problems":  # pragma: no cover - a guard against a secon
     raise ImportError("the problem kinds are the package flapopt.problems; import them under "
                       "that name, not as 'problems'")
 
+import importlib  # noqa: E402
+from collections.abc import Iterator, Mapping  # noqa: E402
 from typing import Protocol, runtime_checkable  # noqa: E402
-
-from flapopt.problems import (  # noqa: E402
-    calibrate,
-    describing,
-    freqresp,
-    kinematics,
-    optimize,
-    periodic,
-    sensitivity,
-    simulate,
-    static,
-    sweep,
-    tbeam_energy,
-    tolerance,
-)
 
 from flapopt.results import Result  # noqa: E402
 from flapopt.schema import StrictModel  # noqa: E402
@@ -48,9 +35,25 @@ class ProblemKind(Protocol):
     def headline(self, summary: dict) -> list[str]: ...
 
 
-KINDS: dict[str, ProblemKind] = {
-    "static": static, "freqresp": freqresp, "periodic": periodic, "simulate": simulate,
-    "optimize": optimize, "tbeam_energy": tbeam_energy, "calibrate": calibrate,
-    "sweep": sweep, "sensitivity": sensitivity,
-    "tolerance": tolerance, "kinematics": kinematics,
-    "describing": describing}
+class _Kinds(Mapping[str, ProblemKind]):
+    """The problem kinds by name, each module imported when first asked for (a run pays
+    only for the kind it runs)."""
+
+    def __init__(self, names: tuple[str, ...]):
+        self._names = names
+
+    def __getitem__(self, name: str) -> ProblemKind:
+        if name not in self._names:
+            raise KeyError(name)
+        return importlib.import_module(f"flapopt.problems.{name}")
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+
+KINDS: Mapping[str, ProblemKind] = _Kinds((
+    "static", "freqresp", "periodic", "simulate", "optimize", "tbeam_energy", "calibrate",
+    "sweep", "sensitivity", "tolerance", "kinematics", "describing"))
