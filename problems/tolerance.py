@@ -195,8 +195,7 @@ def run(study) -> Result:
                                                  s.morris.trajectories, s.morris.levels,
                                                  seed=s.seed)
     rows = [(name, row) for name, design in designs.items() for row in design]
-    nominal = {path: nominal for (_, nominal, _, _), path in zip(tolerances, paths,
-                                                                  strict=True)}
+    nominal = {path: value for (_, value, _, _), path in zip(tolerances, paths, strict=True)}
     plan = sample_plan(nominal, [dict(zip(paths, map(float, row), strict=True))
                                  for _, row in rows], s.executor.chunk_size or 16)
     executor = executor_of(s.executor, study.execution)
