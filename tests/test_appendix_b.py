@@ -230,3 +230,41 @@ def test_rectangle_needs_one_chord():
     with pytest.raises(ValueError, match="either mean_chord or aspect_ratio"):
         RectangularPlanform(kind="rectangle", span="20 mm")
     assert load_device(ROOT / "configs" / "devices" / "lf1203_rectangular.yaml")
+
+
+def test_actuator_mass_from_its_layers():
+    """The LF1203 bimorph (2 mm x 16 mm part, Sec. 4.3: 13.84 mm free + 2.16 mm clamped,
+    2 x 135 um PZT-5H at 7500 kg/m^3 on 115 um shim at 1600 kg/m^3) has 70.69 mg of layers;
+    11.00 mg more (electrodes, bond, leads) make the measured 81.69 mg. The weight then
+    follows the actuator's size and thicknesses, with exact derivatives."""
+    import casadi as ca
+
+    from flapopt.device import derive
+
+    lf1203 = ROOT / "configs" / "devices" / "lf1203.yaml"
+    layered = device(lf1203, **{"actuator.mass": None, "actuator.clamped_length": "2.16 mm",
+                                "actuator.extra_mass": "11.0 mg"})
+    layers = 2e-3 * 16e-3 * (2 * 7500 * 135e-6 + 1600 * 115e-6)
+    assert layers == pytest.approx(70.69e-6, abs=0.01e-6)
+    assert layered.derived()["mass.actuator"] == pytest.approx(layers + 11.0e-6, rel=1e-12)
+    assert layered.derived()["mass.actuator"] == pytest.approx(
+        device(lf1203).derived()["mass.actuator"], abs=0.01e-6)
+    names = layered.parameter_space.names
+    p = ca.SX.sym("p", len(names))
+    weight = derive(layered.config, {n: p[i] for i, n in enumerate(names)})["weight"]
+    gradient = ca.Function("w", [p], [ca.gradient(weight, p)])(
+        layered.parameter_space.vector())
+    base = layered.derived()["weight"]
+    for path in ("actuator.width", "actuator.free_length", "actuator.piezo_thickness",
+                 "actuator.shim_thickness"):
+        value = layered.parameters[path]
+        h = 1e-6 * value
+        up = device(lf1203, **{"actuator.mass": None, "actuator.clamped_length": "2.16 mm",
+                               "actuator.extra_mass": "11.0 mg", path: f"{value + h!r} m"})
+        down = device(lf1203, **{"actuator.mass": None, "actuator.clamped_length": "2.16 mm",
+                                 "actuator.extra_mass": "11.0 mg", path: f"{value - h!r} m"})
+        fd = (up.derived()["weight"] - down.derived()["weight"]) / (2 * h)
+        assert float(gradient[names.index(path)]) == pytest.approx(fd, rel=1e-6), path
+        assert fd > 0 and base > 0
+    with pytest.raises(ConfigError, match="either mass"):
+        device(lf1203, **{"actuator.clamped_length": "2.16 mm"})

@@ -126,6 +126,14 @@ def float_sign(value: Scalar) -> float:
     return -1.0 if float(value) < 0 else 1.0
 
 
+def layer_mass(width: Scalar, length: Scalar, piezo_thickness: Scalar, shim_thickness: Scalar,
+               piezo_density: Scalar, shim_density: Scalar) -> Scalar:
+    """Mass of the bimorph's layers, two piezo plates on a centre shim (Table 3.4.1), over
+    its whole length (free and clamped) [kg]: w L (2 rho_p t_p + rho_s t_s)."""
+    return width * length * (2 * piezo_density * piezo_thickness
+                             + shim_density * shim_thickness)
+
+
 def equivalent_moving_mass(actuator_mass: Scalar) -> Scalar:
     """Mass of the bimorph that moves with its tip, m_eq = 0.23 m_act (Sec. 3.3.2) [kg]."""
     return EQUIVALENT_MASS_FRACTION * actuator_mass

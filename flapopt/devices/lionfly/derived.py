@@ -88,7 +88,16 @@ def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Sca
         EI, L_act, t_p, t_m, E_p, E_m, p["actuator.d31"]
     )
     out["actuator.free_displacement_gain"] = out["actuator.force_gain"] / out["actuator.stiffness"]
-    out["actuator.equivalent_mass"] = bimorph.equivalent_moving_mass(p["actuator.mass"])
+    if act.mass is not None:
+        mass = p["actuator.mass"]
+    else:
+        mass = bimorph.layer_mass(
+            p["actuator.width"], L_act + p["actuator.clamped_length"], t_p, t_m,
+            material_property(p, act.piezo_material, "density"),
+            material_property(p, act.shim_material, "density")) + p.get(
+            "actuator.extra_mass", 0.0)
+    out["mass.actuator"] = mass
+    out["actuator.equivalent_mass"] = bimorph.equivalent_moving_mass(mass)
 
     r2 = slider_rocker.rocker_length(
         p["transmission.crank_length"], p["flexures.O.length"], p["flexures.A.length"], gamma
@@ -119,7 +128,7 @@ def derive_lionfly(cfg: LionFlyConfig, p: Mapping[str, Scalar]) -> dict[str, Sca
     out.update(wing_quantities(cfg, p, gamma, k_theta))
 
     masses = {
-        "mass.actuator": p["actuator.mass"],
+        "mass.actuator": out["mass.actuator"],
         "mass.mechanism": p["transmission.mass"],
         "mass.wing": out["wing.mass"],
         "mass.spar": p.get("wing.spar.mass", 0.0),

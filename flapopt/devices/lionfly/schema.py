@@ -45,7 +45,11 @@ class Flexures(StrictModel):
 
 
 class Actuator(StrictModel):
-    """PZT bimorph with centre shim (Table 3.4.1), clamped at its base."""
+    """PZT bimorph with centre shim (Table 3.4.1), clamped at its base. Its mass is
+    either given (`mass`, as measured) or follows from its layers over its whole length
+    (`clamped_length` beyond the free length) plus `extra_mass` for what the layers do
+    not account for (electrodes, bond, leads), so that it changes with the actuator's
+    size and thicknesses as a design does."""
 
     piezo_material: str = "PZT-5H"
     shim_material: str = "shim"
@@ -53,11 +57,24 @@ class Actuator(StrictModel):
     shim_thickness: Length
     width: Length
     free_length: Length
-    mass: Mass
+    mass: Mass | None = None
+    clamped_length: LengthOrZero | None = None
+    extra_mass: MassOrZero | None = None
     d31: PiezoCoefficient
     d31_field_coefficient: FieldCoefficient = 0.0
     damping: LinearDamping = 0.0
     rated_voltage: Voltage | None = None
+
+    @model_validator(mode="after")
+    def _one_mass(self) -> Actuator:
+        layered = self.clamped_length is not None or self.extra_mass is not None
+        if self.mass is not None and layered:
+            raise ValueError("give either mass (measured) or clamped_length and extra_mass "
+                             "(mass from the layers), not both")
+        if self.mass is None and not layered:
+            raise ValueError("needs its mass: `mass`, or `clamped_length` (and "
+                             "`extra_mass`) for the mass of its layers")
+        return self
 
 
 class Transmission(StrictModel):
