@@ -89,11 +89,20 @@ def with_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str,
     return result
 
 
+@functools.lru_cache(maxsize=64)
+def _device_mapping(path: str, mtime: float) -> dict[str, Any]:
+    """A device file's YAML mapping, read once per version of the file (callers copy it:
+    `with_overrides` never changes its input)."""
+    return read_yaml(Path(path))
+
+
 def load_device_with_overrides(path: str | Path, overrides: dict[str, Any],
                                source: str) -> DeviceBase:
     """A device YAML file with values replaced by dotted path, validated; errors name
-    `source` and the field."""
-    return validate_device(with_overrides(read_yaml(Path(path)), overrides), source)
+    `source` and the field. The file is read once, not at every point of a sweep."""
+    p = Path(path)
+    data = _device_mapping(str(p), p.stat().st_mtime) if p.is_file() else read_yaml(p)
+    return validate_device(with_overrides(data, overrides), source)
 
 
 def load_device(path: str | Path) -> DeviceBase:
