@@ -53,9 +53,13 @@ class PeriodIntegrator:
         samples: output points per period (uniform in tau).
         tolerance: CVODES relative tolerance (absolute: tolerance x 1e-2 on the scaled
             state, whose entries are O(amplitude / coordinate scale)).
+        closure_tolerance: the relative tolerance of the closure check, looser: its
+            integration error (~1e-7 of the swing at 1e-8) must only sit far below the
+            collocation's own (~1e-6) and the 1e-4 threshold; 1e-10 costs 1.5x as much.
     """
 
-    def __init__(self, model: Model, samples: int = 128, tolerance: float = 1e-10):
+    def __init__(self, model: Model, samples: int = 128, tolerance: float = 1e-10,
+                 closure_tolerance: float = 1e-8):
         self.model = model
         self.samples = samples
         z = ca.SX.sym("z", 2 * model.n)
@@ -64,11 +68,15 @@ class PeriodIntegrator:
         rate = scaled_dynamics(model)(z, tau, theta, model.derived_parameters(theta[3:]))
         self.tau = np.linspace(0.0, 1.0, samples + 1)
         dae = {"x": z, "t": tau, "p": theta, "ode": rate}
-        options = {"abstol": 1e-2 * tolerance, "reltol": tolerance, "max_num_steps": 100000,
-                   "disable_internal_warnings": True}   # failures are reported by status
-        self._integrator = ca.integrator("period", "cvodes", dae, 0.0, self.tau[1:], options)
-        self._final = ca.integrator("period_end", "cvodes", dae, 0.0, 1.0, options)
-        self._monodromy = self._final.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
+        def options(relative: float) -> dict:
+            return {"abstol": 1e-2 * relative, "reltol": relative, "max_num_steps": 100000,
+                    "disable_internal_warnings": True}   # failures are reported by status
+        self._integrator = ca.integrator("period", "cvodes", dae, 0.0, self.tau[1:],
+                                         options(tolerance))
+        final = ca.integrator("period_end", "cvodes", dae, 0.0, 1.0, options(tolerance))
+        self._monodromy = final.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
+        self._final = ca.integrator("period_closure", "cvodes", dae, 0.0, 1.0,
+                                    options(max(tolerance, closure_tolerance)))
 
     def run(self, z0: np.ndarray, drive: Drive, p: np.ndarray) -> np.ndarray:
         """Scaled states (2n, samples + 1) at self.tau, starting from z0."""
