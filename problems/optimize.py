@@ -87,6 +87,15 @@ class MultistartSetting(StrictModel):
     sampling: Literal["random", "latin_hypercube"] = "random"
 
 
+class ParetoSetting(StrictModel):
+    """The objective against mean input power by epsilon-constraint: `points` designs
+    (the optimum included) with the mean input power held at most a fraction of the
+    optimum's, from 1 down to `lowest`."""
+
+    points: Annotated[int, Field(ge=2, le=50)] = 5
+    lowest: Annotated[float, Field(gt=0, lt=1)] = 0.2
+
+
 class Settings(ModelOptions):
     """`drive` and `frequency` are the fixed drive, or the initial values of the drive
     settings that are design variables. `start` is the frequency window of the sweep that
@@ -105,6 +114,11 @@ class Settings(ModelOptions):
     multistart: MultistartSetting = MultistartSetting()
     tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
     executor: ExecutorSetting = ExecutorSetting()
+    #: verify the optimum with the exact slider-rocker kinematics as well
+    check_exact_kinematics: bool = False
+    #: exact sensitivities of the optimal objective to every device parameter
+    sensitivities: bool = False
+    pareto: ParetoSetting | None = None
 
 
 # -- validation against the device -----------------------------------------------------
@@ -199,6 +213,11 @@ def start_window(settings: Settings, variables: list[DesignVariable]) -> Frequen
     return None
 
 
+#: scale [W] of the mean-input-power row of the Pareto front (insect-scale devices draw
+#: 1e-5 to 1e-3 W)
+POWER_SCALE = 1e-4
+
+
 def limits_of(settings: Settings, device: Device, variables: list[DesignVariable]) -> Limits:
     """The NLP limits of the settings. Buckling is on by default for devices that provide
     it, and a study that asks for it on one that does not is refused. The voltage rating
@@ -215,16 +234,21 @@ def limits_of(settings: Settings, device: Device, variables: list[DesignVariable
     dc_lo, dc_hi = bounds.get("drive.dc", (settings.drive.dc, settings.drive.dc))
     ac_hi = bounds.get("drive.ac", (settings.drive.ac, settings.drive.ac))[1]
     rated = device.config.actuator.rated_voltage
-    if rated is not None and max(abs(dc_lo), abs(dc_hi)) + abs(ac_hi) <= rated * (1 + 1e-12):
+    # a rated field: the rating follows the piezo-layer thickness when that is designed
+    per = next((name for name in bounds if name == "actuator.piezo_thickness"), None)
+    lowest = bounds[per][0] / device.parameters[per] if per else 1.0   # thinnest layers
+    if rated is not None and max(abs(dc_lo), abs(dc_hi)) + abs(ac_hi) <= (
+            rated * min(lowest, 1.0) * (1 + 1e-12)):
         rated = None
     return Limits(
         yield_safety_factor=lim.yield_safety_factor,
         buckling_safety_factor=None if buckling is None else buckling.safety_factor,
         buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
         buckling_hinges=() if buckling is None else tuple(buckling.hinges),
-        rated_voltage=rated,
+        rated_voltage=rated, rated_voltage_per=per if rated is not None else None,
         max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch, toggle_margin=lim.toggle_margin,
-        min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight)
+        min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight,
+        power_scale=POWER_SCALE if settings.pareto is not None else None)
 
 
 # -- run --------------------------------------------------------------------------------
@@ -330,12 +354,14 @@ def run(study) -> Result:
           f"{verification.get('floquet_max_abs', float('nan')):.3f})")
 
     optimum = _design_point(problem, optimizer, solution.x, device)
+    extras = _optimum_extras(study, built, solution)
     summary = {
         "study": study.name, "device": device.config.name, "problem": "optimize",
         "model": model.name, **air_model_record(s.environment, s.air_model),
         "objective": s.objective, "process": s.process,
         "lift_to_weight": solution.mean_lift / solution.weight,
         "reaches_hover": solution.mean_lift >= solution.weight,
+        "hover": extras.pop("hover"),
         "improvement_over_initial": solution.objective / initial["objective"],
         "mean_lift_uN": solution.mean_lift * 1e6, "weight_uN": solution.weight * 1e6,
         "frequency_hz": solution.drive.frequency,
@@ -352,6 +378,7 @@ def run(study) -> Result:
         "orbit": _orbit_report(orbit) if orbit.converged else None,
         "initial": initial,
         "limits": {**limits.__dict__, "process": s.process},
+        **{key: value for key, value in extras.items() if not key.startswith("_")},
     }
     if runs:
         objectives = [r.objective for _, r in runs if r is not None and r.success]
@@ -378,6 +405,17 @@ def run(study) -> Result:
         result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
     if runs and summary["multistart"]["local_optima"]:
         result.figure("local_optima.png", _optima_figure(study, summary["multistart"]))
+    if "_sensitivity_table" in extras:
+        result.table("sensitivities.csv", ["parameter", "unit", "value", "derivative_per_si",
+                                           "elasticity"], extras["_sensitivity_table"])
+    if extras.get("pareto"):
+        result.table("pareto.csv", ["power_fraction", "mean_input_power_uW",
+                                    "lift_to_weight", "mean_lift_uN", "weight_uN",
+                                    "frequency_hz", "status"],
+                     [[p["power_fraction"], p["mean_input_power_uW"], p["lift_to_weight"],
+                       p["mean_lift_uN"], p["weight_uN"], p["frequency_hz"], p["status"]]
+                      for p in extras["pareto"]])
+        result.figure("pareto.png", _pareto_figure(study, extras["pareto"]))
     if comparison:
         result.table("lift_vs_frequency.csv",
                       ["design", "frequency_hz", "phi_pp_deg", "mean_lift_uN"],
@@ -388,6 +426,28 @@ def run(study) -> Result:
                              f"{solution.status}; verification "
                              f"{'passed' if verification['verified'] else 'failed'})")
     return result
+
+
+def _optimum_extras(study, built: Optimization, solution: DesignSolution) -> dict:
+    """Hover statement, and as the study asks: exact-kinematics check, sensitivities at
+    the optimum, Pareto front (`optimum_analysis`). Keys starting with _ are not for the
+    summary."""
+    from flapopt.problems import optimum_analysis as analysis
+    s, optimizer = study.settings, built.optimizer
+    extras: dict = {"hover": analysis.hover_statement(optimizer, solution)}
+    if s.check_exact_kinematics and s.kinematics != "exact":
+        say("checking the optimum with the exact slider-rocker kinematics")
+        extras["exact_kinematics"] = analysis.exact_kinematics_check(
+            s, study.device, built.problem.mesh, solution)
+    if s.sensitivities:
+        extras["sensitivities"], extras["_sensitivity_table"] = \
+            analysis.optimum_sensitivities(built.problem, study.device, solution)
+    if s.pareto is not None:
+        say(f"Pareto front: {s.pareto.points} points, mean input power down to "
+            f"{s.pareto.lowest:g} x the optimum's")
+        extras["pareto"] = analysis.pareto_front(optimizer, solution, s.pareto.points,
+                                                 s.pareto.lowest, say)
+    return extras
 
 
 def _design_point(problem: DesignProblem, optimizer: DesignOptimizer, x: np.ndarray,
@@ -454,6 +514,25 @@ def _comparison_figure(study, curves: dict, solution: DesignSolution):
                                solution.drive.frequency)
 
 
+def _pareto_figure(study, front: list[dict]):
+    fig, (ax,) = plots.figure(1, height=4.0)
+    ok = [p for p in front if p["success"]]
+    ax.plot([p["mean_input_power_uW"] for p in ok], [p["lift_to_weight"] for p in ok],
+            "o-", label="optimum at each power bound")
+    failed = [p for p in front if not p["success"]]
+    if failed:
+        ax.plot([p["max_mean_power_uW"] for p in failed], [p["lift_to_weight"]
+                                                            for p in failed],
+                "x", color="C3", label="not converged")
+    ax.axhline(1.0, color="0.5", lw=0.8, ls="--", label="hover")
+    ax.set_xlabel("mean input power [uW]")
+    ax.set_ylabel("lift / weight")
+    ax.set_title(f"{study.name}: lift-to-weight against input power")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def _optima_figure(study, multistart: dict):
     """The distinct local optima of a multistart: objective, and how many starts reached
     each."""
@@ -472,6 +551,18 @@ def _optima_figure(study, multistart: dict):
     return fig
 
 
+def _hover_line(hover: dict) -> str:
+    if hover["reaches_hover"]:
+        return (f"hover: reached with a margin of {100 * hover['margin']:.1f} % of the "
+                f"weight; binding: {', '.join(hover['binding']) or 'none'}")
+    text = f"hover: short by {-100 * hover['margin']:.1f} % of the weight"
+    for r in hover.get("relaxations", []):
+        text += f"; {r['constraint']} {r['first_order_relaxation']:+.3g} (first order)"
+        if "resolved_lift_to_weight" in r:
+            text += f" -> re-solved {r['resolved_lift_to_weight']:.3g}"
+    return text
+
+
 def headline(summary: dict) -> list[str]:
     design = ", ".join(f"{name} = {entry['value']:.4g} {entry['unit']}"
                        for name, entry in summary["design_display"].items())
@@ -486,6 +577,19 @@ def headline(summary: dict) -> list[str]:
         f"{'reached' if summary['reaches_hover'] else 'not reached'}",
         f"design: {design}",
         f"active constraints: {active}",
+        *([_hover_line(summary["hover"])] if summary.get("hover") else []),
+        *([f"exact kinematics: lift/weight {summary['exact_kinematics']['lift_to_weight']:.4g}"
+           f" ({100 * summary['exact_kinematics']['relative_difference']:+.2f} % against the "
+           "linearised transmission)"] if summary.get("exact_kinematics", {}).get(
+               "converged") else []),
+        *(["most sensitive parameters (elasticity of the optimum): " + ", ".join(
+            f"{r['parameter']} {r['elasticity']:+.3g}"
+            for r in summary["sensitivities"][:5] if r["elasticity"] is not None)]
+          if summary.get("sensitivities") else []),
+        *(["Pareto (lift/weight at mean input power): " + ", ".join(
+            f"{p['lift_to_weight']:.3g} at {p['mean_input_power_uW']:.4g} uW"
+            + ("" if p["success"] else " (not converged)") for p in summary["pareto"])]
+          if summary.get("pareto") else []),
         *([f"multi-start ({summary['multistart']['sampling']}): "
            f"{summary['multistart']['succeeded']} of {summary['multistart']['starts']} "
            "starts succeeded; local optima (objective x starts): " + ", ".join(

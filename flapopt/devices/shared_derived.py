@@ -35,10 +35,34 @@ def span_and_chord(cfg: Any, p: Mapping[str, Scalar]) -> tuple[Scalar, Scalar]:
         if spec.aspect_ratio is not None:
             return span, span / p["wing.planform.aspect_ratio"]
         return span, p["wing.planform.mean_chord"]
-    _, span, mean_chord = wing.planform_from_table(
-        np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge)
-    )
-    return span, mean_chord
+    _, span, mean_chord = table_span_and_chord(cfg)
+    return span * p["wing.planform.span_scale"], mean_chord * p["wing.planform.chord_scale"]
+
+
+def table_span_and_chord(cfg: Any) -> tuple[wing.Planform, float, float]:
+    """The planform, span and mean chord of a tabulated planform as tabulated (unscaled)."""
+    spec = cfg.wing.planform
+    return wing.planform_from_table(
+        np.array(spec.radius), np.array(spec.chord), np.array(spec.leading_edge))
+
+
+def tabulated_scale_ratios(cfg: Any, p: Mapping[str, Scalar], span: Scalar,
+                           mean_chord: Scalar) -> tuple[Scalar, list[Scalar], list[Scalar]]:
+    """How a scaled table planform changes what was tabulated for the unscaled one: the
+    ratios of area, of the uniform-density inertias [yy, xy, xx] (about the flap axis,
+    (4.24)-(4.26)) and of the added inertias [yy, xy, xx] ((4.37)-(4.40)), scaled over
+    unscaled, each from the planform's own integrals (the root offsets stay as given, so
+    these are not pure powers of the scales). All 1 at unit scales."""
+    planform, span_0, chord_0 = table_span_and_chord(cfg)
+    x_r, y_r = p["wing.root_offset_x"], p["wing.root_offset_y"]
+    # unit density: only the ratios are used
+    scaled = wing.wing_mass_properties(planform, span, mean_chord, x_r, y_r, 1.0)
+    tabulated = wing.wing_mass_properties(planform, span_0, chord_0, x_r, y_r, 1.0)
+    added = wing.added_inertias(planform, span, mean_chord, x_r, y_r, 1.0)
+    added_0 = wing.added_inertias(planform, span_0, chord_0, x_r, y_r, 1.0)
+    return (scaled[0] / tabulated[0], [a / b for a, b in zip(scaled[1:], tabulated[1:],
+                                                             strict=True)],
+            [a / b for a, b in zip(added, added_0, strict=True)])
 
 
 def material_property(p: Mapping[str, Scalar], name: str, prop: str) -> Scalar:
@@ -79,12 +103,18 @@ def wing_quantities(
             wing.chordwise_pressure_moments(planform, span, mean_chord, x_r, y_r))
 
     mp = spec.mass_properties
+    area_ratio, inertia_ratios, added_ratios = 1.0, [1.0] * 3, [1.0] * 3
+    if spec.planform is not None and spec.planform.kind == "table":
+        area_ratio, inertia_ratios, added_ratios = tabulated_scale_ratios(
+            cfg, p, out["wing.span"], out["wing.mean_chord"])
     if isinstance(mp, GivenWingMass):
-        out["wing.mass"] = p["wing.mass_properties.mass"]
-        out["wing.inertia_yy"] = p["wing.mass_properties.inertia_yy"]
-        out["wing.inertia_xy"] = p["wing.mass_properties.inertia_xy"]
+        out["wing.mass"] = p["wing.mass_properties.mass"] * area_ratio
+        out["wing.inertia_yy"] = p["wing.mass_properties.inertia_yy"] * inertia_ratios[0]
+        # a tabulated zero stays zero (its ratio may be 0/0 for a symmetric planform)
+        out["wing.inertia_xy"] = (p["wing.mass_properties.inertia_xy"] * inertia_ratios[1]
+                                  if mp.inertia_xy != 0 else 0.0)
         if mp.inertia_xx is not None:
-            out["wing.inertia_xx"] = p["wing.mass_properties.inertia_xx"]
+            out["wing.inertia_xx"] = p["wing.mass_properties.inertia_xx"] * inertia_ratios[2]
     else:
         sigma = (p["wing.mass_properties.thickness"]
                  * material_property(p, mp.material, "density")) if isinstance(
@@ -102,10 +132,12 @@ def wing_quantities(
                     "wing.inertia_xx": j_xx})
 
     if isinstance(spec.added_inertia, GivenAddedInertia):
-        out["wing.added_inertia_yy"] = p["wing.added_inertia.inertia_yy"]
-        out["wing.added_inertia_xy"] = p["wing.added_inertia.inertia_xy"]
+        out["wing.added_inertia_yy"] = p["wing.added_inertia.inertia_yy"] * added_ratios[0]
+        out["wing.added_inertia_xy"] = (p["wing.added_inertia.inertia_xy"] * added_ratios[1]
+                                        if spec.added_inertia.inertia_xy != 0 else 0.0)
         if spec.added_inertia.inertia_xx is not None:
-            out["wing.added_inertia_xx"] = p["wing.added_inertia.inertia_xx"]
+            out["wing.added_inertia_xx"] = (p["wing.added_inertia.inertia_xx"]
+                                            * added_ratios[2])
     else:
         j_yy, j_xy, j_xx = wing.added_inertias(
             planform, out["wing.span"], out["wing.mean_chord"], x_r, y_r,

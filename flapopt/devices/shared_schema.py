@@ -40,12 +40,20 @@ class Flexure(StrictModel):
 
 
 class TablePlanform(StrictModel):
-    """Chord c(r) and leading-edge offset y_LE(r) at stations r from the wing root O'."""
+    """Chord c(r) and leading-edge offset y_LE(r) at stations r from the wing root O',
+    optionally rescaled: the span by `span_scale` (stations r -> s_R r) and the chord and
+    leading edge by `chord_scale` (c -> s_c c), so a wing's size can be a design variable
+    with its shape kept. Every planform integral (area, mass, inertias, centre of pressure,
+    aerodynamic and computed added inertias) follows from the scaled R and c_bar; tabulated
+    mass properties and added inertias are rescaled by the planform's own ratios
+    (`shared_derived.wing_quantities`)."""
 
     kind: Literal["table"]
     radius: list[Offset]
     chord: list[Length]
     leading_edge: list[Offset]
+    span_scale: PositiveNumber = 1.0
+    chord_scale: PositiveNumber = 1.0
 
     @model_validator(mode="after")
     def _consistent(self) -> TablePlanform:

@@ -35,17 +35,22 @@ class Limits:
     buckling_end_condition: str = "fixed-free"
     buckling_hinges: tuple[str, ...] = ("A", "B")
     rated_voltage: float | None = None
+    #: a parameter the rating is proportional to (the piezo-layer thickness: a rated
+    #: field), with the rated voltage holding at its base value; None: a fixed rating
+    rated_voltage_per: str | None = None
     max_flap_pp: float | None = None
     max_pitch: float | None = None
     toggle_margin: float | None = None
     min_mean_lift: float | None = None
     min_lift_to_weight: float | None = None
+    #: scale [W] of the mean-input-power row kept for epsilon-constraint solves (Pareto)
+    power_scale: float | None = None
 
 
 #: the limits the NLP itself serves for every device (drive and performance)
-GENERIC_LIMITS = ("rated_voltage", "min_mean_lift", "min_lift_to_weight")
+GENERIC_LIMITS = ("rated_voltage", "min_mean_lift", "min_lift_to_weight", "power_scale")
 #: settings of a limit that are not limits themselves
-LIMIT_SETTINGS = ("buckling_end_condition", "buckling_hinges")
+LIMIT_SETTINGS = ("buckling_end_condition", "buckling_hinges", "rated_voltage_per")
 
 
 class ConstraintError(ConfigError):

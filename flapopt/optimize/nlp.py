@@ -21,8 +21,11 @@ and those the device kind provides (`optimize.constraints`), for the LionFly:
   pitch            |psi| <= bound;
   toggle           phi >= toggle angle (dead point of the slider-rocker) + margin, which
                    keeps the linearised transmission of (4.16) meaningful;
-and, for every device, voltage: (|V_DC| + V_AC) / rated voltage <= 1, and the optional
-floors min_lift, min_lift_to_weight.
+and, for every device, voltage: (|V_DC| + V_AC) / rated voltage <= 1 (a rated field when
+`limits.rated_voltage_per` names the piezo thickness: the rating scales with it from its
+base value), and the optional
+floors min_lift, min_lift_to_weight, and max_mean_power (present when
+`limits.power_scale` is set, unbounded unless a solve gives its epsilon: the Pareto front).
 The objective (maximised) is mean lift over weight, mean lift, or mean lift per mean input
 power; IPOPT minimises its negative divided by its value at the start, so it sees O(1).
 Mean values use the collocation quadrature; bounds hold at the mesh points.
@@ -157,7 +160,8 @@ class DesignProblem:
         groups: list[Group] = [
             ("orbit", self.solver.residual(w, ca.vertcat(drive, p)), 0.0, 0.0),
             *provided_groups(view, limits, providers),
-            *self._drive_and_performance_groups(drive, mean_lift, weight)]
+            *self._drive_and_performance_groups(drive, mean_lift, weight,
+                                                self._rating(p, base_p), mean_power)]
         g = self._register_groups(groups)
 
         x = ca.vertcat(u, w, phi_hi, phi_lo)
@@ -174,6 +178,8 @@ class DesignProblem:
                    "show_eval_warnings": False, **(ipopt or {})}
         self._symbols = (x, parameters, -objective_value / objective_scale, g)
         self._contraction: ca.Function | None = None
+        self._lagrangian_gradient: ca.Function | None = None
+        self._expanded: tuple[ca.SX, ca.SX, ca.SX, ca.SX] | None = None
         self.nlp = ca.nlpsol("design", "ipopt",
                              {"x": x, "p": parameters, "f": -objective_value / objective_scale,
                               "g": g}, options)
@@ -214,19 +220,32 @@ class DesignProblem:
         quadrature = self.mesh.collocation_columns.tolist()
         return ca.mtimes(out[name][quadrature], ca.DM(self.mesh.weights))
 
-    def _drive_and_performance_groups(self, drive: ca.MX, mean_lift: ca.MX, weight: ca.MX
+    def _rating(self, p: ca.MX, base_p: ca.MX) -> ca.MX | float | None:
+        """The actuator's voltage rating at the design p: fixed, or in proportion to the
+        parameter `limits.rated_voltage_per` (a rated field E = V_rated / t_p)."""
+        limits = self.limits
+        if limits.rated_voltage is None or limits.rated_voltage_per is None:
+            return limits.rated_voltage
+        i = self.model.parameter_names.index(limits.rated_voltage_per)
+        return limits.rated_voltage * p[i] / base_p[i]
+
+    def _drive_and_performance_groups(self, drive: ca.MX, mean_lift: ca.MX, weight: ca.MX,
+                                      rating: ca.MX | float | None, mean_power: ca.MX
                                       ) -> list[Group]:
         """The voltage rating and the optional floors on lift, for every device."""
         limits, dc, ac = self.limits, drive[1], drive[2]
         groups: list[Group] = []
-        if limits.rated_voltage is not None:
-            groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / limits.rated_voltage,
-                           -np.inf, 1.0))
+        if rating is not None:
+            groups.append(("voltage", ca.vertcat(dc + ac, ac - dc) / rating, -np.inf, 1.0))
         if limits.min_mean_lift is not None:
             groups.append(("min_lift", mean_lift / limits.min_mean_lift, 1.0, np.inf))
         if limits.min_lift_to_weight is not None:
             groups.append(("min_lift_to_weight", mean_lift / weight
                            / limits.min_lift_to_weight, 1.0, np.inf))
+        if limits.power_scale is not None:
+            # mean input power / scale; unbounded unless a solve sets its epsilon
+            groups.append(("max_mean_power", mean_power / limits.power_scale, -np.inf,
+                           np.inf))
         return groups
 
     def _register_groups(self, groups: list[Group]) -> ca.MX:
@@ -242,6 +261,13 @@ class DesignProblem:
         self.lbg = np.concatenate([grp.lower for grp in self.groups])
         self.ubg = np.concatenate([grp.upper for grp in self.groups])
         return ca.vertcat(*(expression for _, expression, _, _ in groups))
+
+    def group(self, name: str) -> ConstraintGroup:
+        """The constraint group of that name (KeyError naming the known ones)."""
+        for grp in self.groups:
+            if grp.name == name:
+                return grp
+        raise KeyError(f"no constraint group {name!r}: {[g.name for g in self.groups]}")
 
     def _derived(self, derived: ca.MX, name: str, default=None):
         index = self._derived_index.get(name)
@@ -287,18 +313,24 @@ class DesignProblem:
 
     # -- solving ----------------------------------------------------------------------
 
-    def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive) -> DesignSolution:
-        """Solve from x0; `drive` gives the drive settings that are not design variables.
-        The objective is scaled by its magnitude at x0."""
+    def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive,
+              upper: dict[str, float] | None = None) -> DesignSolution:
+        """Solve from x0; `drive` gives the drive settings that are not design variables;
+        `upper` replaces the upper bound of named constraint groups for this solve (e.g.
+        the epsilon of `max_mean_power`). The objective is scaled by its magnitude at x0."""
         scale = abs(self.objective_at(x0, p_base, drive)) or 1.0
         parameters = self.parameters(p_base, drive, scale)
         lbx = np.full(x0.size, -np.inf)
         ubx = np.full(x0.size, np.inf)
         for k, v in enumerate(self.variables):
             lbx[k], ubx[k] = v.nlp_bounds
+        ubg = self.ubg.copy()
+        for name, bound in (upper or {}).items():
+            group = self.group(name)
+            ubg[group.start:group.stop] = bound
         start = time.perf_counter()
         inputs = {"x0": x0, "p": parameters, "lbx": lbx, "ubx": ubx, "lbg": self.lbg,
-                  "ubg": self.ubg}
+                  "ubg": ubg}
         result = self.nlp(**inputs)
         interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
         wall = time.perf_counter() - start
@@ -361,16 +393,41 @@ class DesignProblem:
                                                  y_g[:, k])).ravel()
                           for k in range(seeds.shape[0])])
 
-    def _parameter_contraction(self) -> ca.Function:
-        """(x, P, lam_g, y_x, y_g) -> d/dP (y_x^T grad_x L + y_g^T g), built on first use."""
-        if self._contraction is None:
+    def objective_parameter_gradient(self, solution: DesignSolution) -> np.ndarray:
+        """d objective* / d p_base: how the optimal (unscaled) objective moves with each
+        base parameter of the model, the design variables re-optimised. By the envelope
+        theorem it is the partial derivative of the Lagrangian L = f + lam_g^T g at the
+        optimum (fixed active set; IPOPT's sign convention), times -scale since
+        f = -objective / scale. Entries of parameters that are design variables are 0
+        (the variable replaces them); a bound's effect is its multiplier."""
+        x, parameters, _, g = self._symbols
+        if self._lagrangian_gradient is None:
+            xs, ps, fs, gs = self._expanded_symbols()
+            lam = ca.SX.sym("lam", g.shape[0])
+            self._lagrangian_gradient = ca.Function(
+                "design_lagrangian_parameter_gradient", [xs, ps, lam],
+                [ca.gradient(fs + ca.dot(lam, gs), ps)])
+        gradient = np.asarray(self._lagrangian_gradient(
+            solution.x, solution.parameters, solution.lam_g)).ravel()
+        scale = float(solution.parameters[len(self.model.parameter_names) + 3])
+        return -scale * gradient[:len(self.model.parameter_names)]
+
+    def _expanded_symbols(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """x, P, f, g of the NLP as SX expressions (built on first use)."""
+        if self._expanded is None:
             x, parameters, f, g = self._symbols
             expanded = ca.Function("design_fg", [x, parameters], [f, g]).expand()
             xs, ps = ca.SX.sym("x", x.shape[0]), ca.SX.sym("P", parameters.shape[0])
-            lam, y_x, y_g = (ca.SX.sym(n, k) for n, k in (("lam", g.shape[0]),
-                                                          ("y_x", x.shape[0]),
-                                                          ("y_g", g.shape[0])))
-            fs, gs = expanded(xs, ps)
+            self._expanded = (xs, ps, *expanded(xs, ps))
+        return self._expanded
+
+    def _parameter_contraction(self) -> ca.Function:
+        """(x, P, lam_g, y_x, y_g) -> d/dP (y_x^T grad_x L + y_g^T g), built on first use."""
+        if self._contraction is None:
+            xs, ps, fs, gs = self._expanded_symbols()
+            lam, y_x, y_g = (ca.SX.sym(n, k) for n, k in (("lam", gs.shape[0]),
+                                                          ("y_x", xs.shape[0]),
+                                                          ("y_g", gs.shape[0])))
             gradient = ca.gradient(fs + ca.dot(lam, gs), xs)
             self._contraction = ca.Function("design_parameter_contraction",
                                             [xs, ps, lam, y_x, y_g],

@@ -1,0 +1,189 @@
+"""The whole-device design variables of the hover study (issue 17): a scaled wing and a
+resized actuator against closed forms, the weight's exact derivatives against central
+differences, the rated field, the optimum's sensitivities against re-optimisation, and the
+Pareto front's epsilon constraint."""
+
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from flapopt.analysis.periodic import Drive
+from flapopt.config import load_device_with_overrides
+from flapopt.device import Device, derive
+from flapopt.models import build_model
+from flapopt.optimize.constraints import Limits
+from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.nlp import DesignProblem
+from flapopt.optimize.optimizer import DesignOptimizer
+
+from .conftest import ROOT
+
+REDESIGN = ROOT / "configs" / "devices" / "lf1203_redesign.yaml"
+LAYERED_ACTUATOR = {"actuator.mass": None, "actuator.clamped_length": "2.16 mm",
+                    "actuator.extra_mass": "11.0 mg"}
+
+
+def device(path: Path = REDESIGN, **overrides) -> Device:
+    return Device.from_config(load_device_with_overrides(path, overrides, "test"))
+
+
+@pytest.mark.parametrize("span_scale, chord_scale", [(1.3, 1.0), (0.7, 1.4), (1.2, 0.6)])
+def test_scaled_wing_follows_the_similarity_laws(span_scale, chord_scale):
+    """With the root offsets at 0 the planform integrals are pure powers of R and c_bar:
+    area and mass s_R s_c, J_yy s_c s_R^3, J_xy s_c^2 s_R^2, J_xx s_c^3 s_R (4.24-4.26),
+    added inertias s_c^2 s_R^3, s_c^3 s_R^2, s_c^4 s_R (4.37-4.40, applied to the tabulated
+    values), centre of pressure s_R; the weight changes by the wing's mass alone."""
+    flat = {"wing.root_offset_x": "0 mm", "wing.root_offset_y": "0 mm"}
+    base = device(**flat).derived()
+    scaled = device(**flat, **{"wing.planform.span_scale": span_scale,
+                               "wing.planform.chord_scale": chord_scale}).derived()
+    R, c = span_scale, chord_scale
+    expected = {"wing.span": R, "wing.mean_chord": c, "wing.area": R * c, "wing.mass": R * c,
+                "wing.inertia_yy": c * R**3, "wing.inertia_xy": c**2 * R**2,
+                "wing.inertia_xx": c**3 * R, "wing.added_inertia_yy": c**2 * R**3,
+                "wing.added_inertia_xy": c**3 * R**2, "wing.added_inertia_xx": c**4 * R,
+                "wing.center_of_pressure_x": R}
+    for name, ratio in expected.items():
+        assert scaled[name] / base[name] == pytest.approx(ratio, rel=1e-12), name
+    # dimensionless planform integrals do not change with the size
+    for name in ("wing.flap_second_moment", "wing.chordwise_cp_offset",
+                 "wing.chordwise_cp_spread"):
+        assert scaled[name] == pytest.approx(base[name], rel=1e-12), name
+    gravity = 9.81
+    assert scaled["weight"] - base["weight"] == pytest.approx(
+        gravity * (scaled["wing.mass"] - base["wing.mass"]), rel=1e-12)
+
+
+def test_unit_scales_leave_the_tabulated_wing_unchanged():
+    """At s_R = s_c = 1 the LF1203 wing (given mass, inertias and added inertias) keeps
+    its Table 4.3.4 values exactly."""
+    lf1203 = device(ROOT / "configs" / "devices" / "lf1203.yaml").derived()
+    assert lf1203["wing.mass"] == pytest.approx(10.44e-6, rel=1e-12)
+    assert lf1203["wing.inertia_yy"] == pytest.approx(1738.17e-12, rel=1e-12)
+    assert lf1203["wing.added_inertia_xy"] == pytest.approx(-37.29e-12, rel=1e-12)
+
+
+def test_resized_actuator_mass_from_its_layers():
+    """A 3 mm x 10 mm free (+ 2.16 mm clamped) bimorph of 2 x 100 um PZT-5H (7500 kg/m^3)
+    on 80 um shim (1600 kg/m^3) weighs its layers plus the stated 11.00 mg."""
+    resized = device(**LAYERED_ACTUATOR, **{"actuator.width": "3 mm",
+                                            "actuator.free_length": "10 mm",
+                                            "actuator.piezo_thickness": "100 um",
+                                            "actuator.shim_thickness": "80 um"}).derived()
+    layers = 3e-3 * 12.16e-3 * (2 * 100e-6 * 7500 + 80e-6 * 1600)
+    assert resized["mass.actuator"] == pytest.approx(layers + 11.0e-6, rel=1e-12)
+
+
+@pytest.mark.parametrize("path", [
+    "wing.planform.span_scale", "wing.planform.chord_scale",
+    "wing.mass_properties.membrane_thickness", "wing.mass_properties.vein_thickness",
+    "actuator.width", "actuator.free_length", "actuator.piezo_thickness",
+    "actuator.shim_thickness", "wing.root_offset_x"])
+def test_weight_derivative_matches_central_differences(path):
+    """d weight / d p by automatic differentiation against (W(p + h) - W(p - h)) / 2h."""
+    base = device(**LAYERED_ACTUATOR)
+    names = base.parameter_space.names
+    p = ca.SX.sym("p", len(names))
+    weight = derive(base.config, {n: p[i] for i, n in enumerate(names)})["weight"]
+    gradient = np.asarray(ca.Function("dw", [p], [ca.gradient(weight, p)])(
+        base.parameter_space.vector())).ravel()[names.index(path)]
+    value = base.parameters[path]
+    h = 1e-5 * abs(value)
+    unit = "" if "scale" in path else " m"
+
+    def weight_at(v: float) -> float:
+        return device(**LAYERED_ACTUATOR, **{path: f"{v!r}{unit}"}).derived()["weight"]
+
+    central = (weight_at(value + h) - weight_at(value - h)) / (2 * h)
+    assert gradient == pytest.approx(central, rel=1e-6, abs=1e-12 * abs(weight_at(value)))
+    if path != "wing.root_offset_x":   # every size adds mass; the offset moves none
+        assert gradient > 0
+
+
+@pytest.fixture(scope="module")
+def lf1203_problem():
+    """LF1203 at 75/75 V, pitch-hinge thickness and frequency for lift per weight, with
+    the mean-input-power row of the Pareto front."""
+    d = device(ROOT / "configs" / "devices" / "lf1203.yaml")
+    model = build_model(d, "air", "linearised")
+    p = model.parameter_vector(d.parameters)
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 5e-6, 75e-6, 25.74e-6, 25e-6,
+                                log=True),
+                 DesignVariable("drive.frequency", 25.0, 50.0, 37.0, 37.0)]
+    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60), power_scale=1e-4)
+    problem = DesignProblem(model, variables, "lift_per_weight", limits,
+                            providers=d.kind.constraints)
+    optimizer = DesignOptimizer(problem, p, Drive(37.0, 75.0, 75.0))
+    start = optimizer.start({v.name: v.initial for v in variables}, (25.0, 50.0, 26))
+    return problem, optimizer, optimizer.solve(start)
+
+
+@pytest.mark.parametrize("name", ["environment.air_density", "flexures.A.thickness",
+                                  "transmission.crank_length", "actuator.d31"])
+def test_optimum_sensitivity_matches_reoptimisation(lf1203_problem, name):
+    """The envelope-theorem derivative of the optimal lift-to-weight against the optimum
+    re-solved with the parameter moved by +-1e-4 (relative), central difference."""
+    problem, optimizer, solution = lf1203_problem
+    assert solution.success
+    i = problem.model.parameter_names.index(name)
+    exact = problem.objective_parameter_gradient(solution)[i]
+    h = 1e-4 * abs(solution.p[i])
+    objectives = []
+    for sign in (1, -1):
+        p = optimizer.p_base.copy()
+        p[i] += sign * h
+        moved = problem.solve(solution.x, p, optimizer.drive)
+        assert moved.success, moved.status
+        objectives.append(moved.objective)
+    central = (objectives[0] - objectives[1]) / (2 * h)
+    assert exact == pytest.approx(central, rel=2e-4), name
+    assert exact != 0
+
+
+def test_pitch_hinge_width_does_not_move_the_optimum(lf1203_problem):
+    """k_psi ~ w t^3 (B.21) and the hinge thickness is re-optimised: the optimum does not
+    depend on the width (independent closed form), so its elasticity vanishes."""
+    problem, _, solution = lf1203_problem
+    i = problem.model.parameter_names.index("wing.pitch_hinge.width")
+    elasticity = (problem.objective_parameter_gradient(solution)[i] * solution.p[i]
+                  / solution.objective)
+    assert abs(elasticity) < 1e-7
+
+
+def test_pareto_points_respect_their_power_bound(lf1203_problem):
+    """Each epsilon-constraint solve keeps the mean input power at its bound or below, and
+    a tighter bound never gives a better objective."""
+    from flapopt.problems.optimum_analysis import pareto_front
+
+    problem, optimizer, solution = lf1203_problem
+    front = pareto_front(optimizer, solution, 3, 0.5, lambda _: None)
+    assert [p["power_fraction"] for p in front] == pytest.approx([1.0, 0.75, 0.5])
+    assert all(p["success"] for p in front)
+    for point in front[1:]:
+        assert point["mean_input_power_uW"] <= point["max_mean_power_uW"] * (1 + 1e-6)
+    objectives = [p["objective"] for p in front]
+    assert objectives[0] >= objectives[1] >= objectives[2]
+    assert objectives[2] < objectives[0]
+
+
+def test_rated_field_scales_the_voltage_limit():
+    """With the piezo thickness a design variable the rating is 300 V x t_p / 135 um: the
+    voltage row at t_p = 162 um and 330 V is 330 / 360."""
+    d = device(**LAYERED_ACTUATOR)
+    model = build_model(d, "air", "linearised")
+    p = model.parameter_vector(d.parameters)
+    variables = [DesignVariable("actuator.piezo_thickness", 75e-6, 250e-6, 135e-6, 135e-6),
+                 DesignVariable("drive.ac", 10.0, 450.0, 300.0, 300.0)]
+    limits = Limits(rated_voltage=300.0, rated_voltage_per="actuator.piezo_thickness",
+                    buckling_safety_factor=None)
+    problem = DesignProblem(model, variables, "lift_per_weight", limits,
+                            providers=d.kind.constraints)
+    drive = Drive(123.0, 0.0, 300.0)
+    x = problem.initial_x({"actuator.piezo_thickness": 162e-6, "drive.ac": 330.0},
+                          np.zeros(problem.n_orbit))
+    g = np.asarray(problem.evaluate(x, problem.parameters(p, drive))[6]).ravel()
+    group = problem.group("voltage")
+    assert g[group.start:group.stop] == pytest.approx([330 / 360, 330 / 360], rel=1e-12)
