@@ -5,8 +5,13 @@
 # 70.69 mg of PZT-5H and shim over its 16 mm + 11.00 mg of electrodes, bond and clamp
 # material the layers do not account for), and its rating from a rated field: 300 V over
 # the 135 um piezo layers of the redesign (the rating scales with the layer thickness).
-# The dissertation's model (linearised transmission, Sec. 4.2.2); the optimum is verified
-# with the exact slider-rocker kinematics too.
+# The exact slider-rocker kinematics (4.1)-(4.5) inside the NLP: with the linearised
+# transmission of Sec. 4.2.2 the optimum (lift/weight 2.67, crank 1.7 mm, 90 deg stroke)
+# falls to 0.69 when its orbit is solved with the exact kinematics, so the linearisation
+# is not valid over the design space this study opens. Bounds not set by the process
+# (Sec. 5.1.1, flapopt/optimize/processes.py) are design-space choices: the wing scaled
+# 0.6-1.5x of the LF1203 planform in span and chord, the pitch hinge up to 6 mm wide, an
+# actuator 8-20 mm free, 1-4 mm wide, 75-250 um piezo layers (shim as LF1203's).
 name: hover
 description: Whole-device lift-to-weight optimum of the LionFly redesign (Sec. 4.4, Sec. 5.1.1)
 device: ../devices/lf1203_redesign.yaml
@@ -17,7 +22,7 @@ device_overrides:
 problem: optimize
 settings:
   environment: air
-  kinematics: linearised
+  kinematics: exact
   drive: {dc: 0 V, ac: 300 V}
   frequency: 123 Hz
   process: parylene_membrane
@@ -48,7 +53,6 @@ settings:
     toggle_margin: 5 deg
   mesh: {intervals: 40, degree: 4, scheme: legendre}
   start: {start: 40 Hz, stop: 400 Hz, points: 73}
-  multistart: {starts: 2, seed: 1, sampling: latin_hypercube}
-  check_exact_kinematics: true
+  multistart: {starts: 48, seed: 1, sampling: latin_hypercube}
   sensitivities: true
   pareto: {points: 5, lowest: 0.2}

@@ -34,3 +34,5 @@ settings:
   mesh: {intervals: 40, degree: 4, scheme: legendre}
   start: {start: 40 Hz, stop: 400 Hz, points: 73}
   multistart: {starts: 8, seed: 1}
+  check_exact_kinematics: true    # the optimum's orbit with the full phi(x) too
+  sensitivities: true
