@@ -168,6 +168,8 @@ def test_optimum_sensitivities(tmp_path, binding):
     settings = json.loads(json.dumps(OPTIMUM))
     if binding:
         settings["limits"]["max_pitch"] = "35 deg"
+    else:   # differences of re-solved optima need solves well below the step
+        settings["tolerance"] = 1e-11
     wanted = ["wing.pitch_hinge.width", "transmission.crank_length", "drive.ac"]
     path = write_study(tmp_path, "optimum", {
         "over": [{"path": "actuator.width", "values": ["2.0 mm"]}],

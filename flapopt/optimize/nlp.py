@@ -400,10 +400,9 @@ class DesignProblem:
         optimum (fixed active set; IPOPT's sign convention), times -scale since
         f = -objective / scale. Entries of parameters that are design variables are 0
         (the variable replaces them); a bound's effect is its multiplier."""
-        x, parameters, _, g = self._symbols
         if self._lagrangian_gradient is None:
             xs, ps, fs, gs = self._expanded_symbols()
-            lam = ca.SX.sym("lam", g.shape[0])
+            lam = ca.SX.sym("lam", gs.shape[0])
             self._lagrangian_gradient = ca.Function(
                 "design_lagrangian_parameter_gradient", [xs, ps, lam],
                 [ca.gradient(fs + ca.dot(lam, gs), ps)])
