@@ -317,8 +317,9 @@ class Optimization:
     build_time: float
 
 
-def build_optimization(study) -> Optimization:
-    """The study's design NLP (collocation, constraints, IPOPT) and its optimizer."""
+def build_optimization(study, ipopt: dict | None = None) -> Optimization:
+    """The study's design NLP (collocation, constraints, IPOPT with extra `ipopt`
+    options if given) and its optimizer."""
     s, device = study.settings, study.device
     variables = design_variables(s, device, str(study.path))
     bound = s.bound(device)
@@ -328,7 +329,7 @@ def build_optimization(study) -> Optimization:
     solver = PeriodicOrbitSolver(model, mesh)
     limits = limits_of(s, device, variables)
     problem = DesignProblem(model, variables, s.objective, limits, solver=solver,
-                            ipopt={"ipopt.tol": s.tolerance},
+                            ipopt={"ipopt.tol": s.tolerance, **(ipopt or {})},
                             providers=device.kind.constraints)
     build_time = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, bound.p, Drive(s.frequency, s.drive.dc, s.drive.ac))

@@ -166,10 +166,13 @@ def test_optimum_sensitivities(tmp_path, binding):
     the optimiser is free to restore it, the optimal thickness moves with the width as
     dt/dw = -t / (3 w) and the optimum's lift does not move at all."""
     settings = json.loads(json.dumps(OPTIMUM))
+    # differences of re-solved optima need solves well below the step (at the default
+    # tolerance 1e-8 the 35 deg pitch limit of before left flap_pp within 1e-5 of its
+    # bound with a vanishing multiplier, a near-degenerate active set whose differences
+    # agreed to 1e-5 or not depending on IPOPT's path; at 30 deg |psi| binds clearly)
+    settings["tolerance"] = 1e-11
     if binding:
-        settings["limits"]["max_pitch"] = "35 deg"
-    else:   # differences of re-solved optima need solves well below the step
-        settings["tolerance"] = 1e-11
+        settings["limits"]["max_pitch"] = "30 deg"
     wanted = ["wing.pitch_hinge.width", "transmission.crank_length", "drive.ac"]
     path = write_study(tmp_path, "optimum", {
         "over": [{"path": "actuator.width", "values": ["2.0 mm"]}],

@@ -175,9 +175,14 @@ class DesignProblem:
             [objective_value, mean_lift, weight, mean_power, p, drive, g],
             ["x", "parameters"],
             ["objective", "mean_lift", "weight", "mean_power", "p", "drive", "g"])
+        # bound multipliers start at mu / slack rather than at 1 (IPOPT's default): from
+        # the same 9 starts, 42 % fewer iterations on the redesign study (6 of them
+        # reaching its best optimum instead of 2) and 12 % fewer on the hover study
+        # (benchmarks/ipopt_options.py)
         options = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
                    "ipopt.tol": 1e-8,
                    "ipopt.max_iter": 500, "ipopt.mu_strategy": "adaptive",
+                   "ipopt.bound_mult_init_method": "mu-based",
                    "ipopt.linear_solver": "mumps", "expand": True,
                    "show_eval_warnings": False, **(ipopt or {})}
         self._symbols = (x, parameters, -objective_value / objective_scale, g)

@@ -1,0 +1,76 @@
+"""Benchmark: IPOPT's initial bound multipliers in the design NLP, over multi-start runs.
+
+The design NLP starts IPOPT's bound multipliers at mu / slack (`bound_mult_init_method:
+mu-based`, `optimize.nlp`) instead of IPOPT's default, 1 for every bound (`constant`).
+This runs the same starts of two studies with each setting and compares the iterations,
+the solve time (IPOPT alone, without the start sweeps) and how many starts reach the
+study's best optimum:
+
+  max_lift_per_weight  the initial design and the study's 8 random starts (no time limit);
+  hover                the initial design and 8 of its Latin-hypercube starts, each with
+                       the study's per-start time limit (10 s).
+
+Run (about 2 minutes here):
+
+    python benchmarks/ipopt_options.py
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from flapopt.problems import KINDS
+from flapopt.problems.optimize import build_optimization
+
+from flapopt.study import load_study
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDIES = ROOT / "configs" / "studies"
+CASES = (("max_lift_per_weight", 8), ("hover", 8))
+SETTINGS = {"constant": {"ipopt.bound_mult_init_method": "constant"},
+            "mu-based": {"ipopt.bound_mult_init_method": "mu-based"}}
+
+
+def run_starts(study, options: dict, starts: int) -> list:
+    """The solutions from the study's initial design and its first `starts` draws
+    (None where the draw has no start orbit or the model is undefined there)."""
+    s = study.settings
+    built = build_optimization(study, options)
+    optimizer = built.optimizer
+    draws = [{v.name: v.initial for v in built.variables},
+             *optimizer.random_starts(starts, s.multistart.seed, s.multistart.sampling)]
+    return [optimizer.solve_from(values, built.window, s.solve_time_limit) for values in draws]
+
+
+def main() -> None:
+    seconds, iterations, ratios, best_counts = {}, {}, {}, {}
+    for name, starts in CASES:
+        study = load_study(STUDIES / f"{name}.yaml", KINDS)
+        runs = {label: run_starts(study, options, starts) for label, options in SETTINGS.items()}
+        solved = [r for results in runs.values() for r in results if r is not None]
+        best = max(r.objective for r in solved if r.success)
+        print(f"\n== {name}: {starts + 1} starts, best optimum found {best:.6g}")
+        print(f"   {'setting':10s} {'iterations':>10s} {'IPOPT [s]':>10s} {'succeeded':>10s} "
+              f"{'at best':>8s}")
+        for label, results in runs.items():
+            done = [r for r in results if r is not None]
+            at_best = sum(r.success and abs(r.objective - best) <= 1e-4 * abs(best)
+                          for r in done)
+            seconds[f"{name}_{label}"] = sum(r.wall_time_s for r in done)
+            iterations[f"{name}_{label}"] = sum(r.iterations for r in done)
+            best_counts[f"{name}_{label}"] = at_best
+            print(f"   {label:10s} {iterations[f'{name}_{label}']:10d} "
+                  f"{seconds[f'{name}_{label}']:10.2f} {sum(r.success for r in done):10d} "
+                  f"{at_best:8d}")
+        ratios[f"{name}_iterations"] = iterations[f"{name}_constant"] / iterations[
+            f"{name}_mu-based"]
+        ratios[f"{name}_seconds"] = seconds[f"{name}_constant"] / seconds[f"{name}_mu-based"]
+        print(f"   constant / mu-based: {ratios[f'{name}_iterations']:.2f}x iterations, "
+              f"{ratios[f'{name}_seconds']:.2f}x IPOPT time")
+    print(json.dumps({"benchmark": "ipopt_options", "ratios": ratios, "seconds": seconds,
+                      "iterations": iterations, "starts_at_best": best_counts}))
+
+
+if __name__ == "__main__":
+    main()
