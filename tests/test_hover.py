@@ -298,6 +298,16 @@ def test_actuator_strain_limit_holds_on_the_verified_orbit():
     assert result.success, result.status
     assert "actuator.strain" in {c["constraint"] for c in result.active_constraints}
     assert result.objective < solution.objective
+    # verification checks every limit at the mesh points of the re-solved orbit: the
+    # limited optimum keeps them; the free one exceeds the strain limit by up to
+    # 1 / 0.8 - 1 = 25 % (its peak between the mesh points set the limit)
+    checks, _ = limited.verify(result)
+    assert checks["verified"] and checks["constraint_violations"] == []
+    checks, _ = limited.verify(solution)
+    assert not checks["verified"]
+    [violation] = checks["constraint_violations"]
+    assert violation["constraint"] == "actuator.strain"
+    assert 0.2 < violation["excess"] <= 0.25 + 1e-9
     assert peak_strain(limited, result) <= 0.8 * free_peak * 1.01
 
 

@@ -202,6 +202,7 @@ def test_optimize_study_writes_a_verified_optimum(tmp_path):
                 "active_constraints", "solver_status", "verified"):
         assert key in summary
     assert summary["verified"] and summary["solver_status"] == "Solve_Succeeded"
+    assert summary["verification"]["constraint_violations"] == []
     assert summary["lift_to_weight"] > summary["initial"]["lift_to_weight"]
     assert summary["lift_to_weight"] == pytest.approx(
         summary["mean_lift_uN"] / summary["weight_uN"], rel=1e-12)

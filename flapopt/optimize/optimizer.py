@@ -17,9 +17,12 @@ from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 
 #: limits of the verification: relative change of the mean lift when the orbit is
-#: re-solved alone, and closure error of the re-integrated orbit (scaled state)
+#: re-solved alone, closure error of the re-integrated orbit (scaled state), and the
+#: largest excess of a limit over its bound (its dimensionless ratio) at the mesh points
+#: of the re-solved orbit
 VERIFY_LIFT_CHANGE = 1e-6
 VERIFY_CLOSURE = 1e-5
+VERIFY_CONSTRAINT_EXCESS = 1e-6
 
 
 @dataclass(frozen=True)
@@ -177,7 +180,9 @@ class DesignOptimizer:
         return self.solver.solve(solution.drive, solution.p, solution.z)
 
     def verify(self, solution: DesignSolution) -> tuple[dict, PeriodicOrbit]:
-        """Re-solve the orbit alone and re-integrate it over one period (CVODES)."""
+        """Re-solve the orbit alone, check every limit at its mesh points (the NLP's
+        rows at the optimal design and the re-solved orbit) and re-integrate it over one
+        period (CVODES)."""
         orbit = self.orbit_of(solution)
         checks: dict = {"orbit_resolved": orbit.converged, "newton_steps": orbit.iterations,
                         "newton_status": orbit.status}
@@ -191,8 +196,11 @@ class DesignOptimizer:
         except IntegrationError as err:
             return {**checks, "reintegration": str(err), "verified": False}, orbit
         largest = float(np.max(np.abs(np.linalg.eigvals(self.solver.monodromy(orbit)))))
+        violated = self.problem.violations(
+            self.problem.initial_x(solution.values, orbit.z), self.p_base, self.drive,
+            tolerance=VERIFY_CONSTRAINT_EXCESS)
         verified = (solution.success and change <= VERIFY_LIFT_CHANGE
-                    and closure <= VERIFY_CLOSURE and largest < 1.0)
+                    and closure <= VERIFY_CLOSURE and largest < 1.0 and not violated)
         return {**checks, "mean_lift_relative_change": change, "closure_error": closure,
                 "floquet_max_abs": largest, "stable": largest < 1.0,
-                "verified": bool(verified)}, orbit
+                "constraint_violations": violated, "verified": bool(verified)}, orbit
