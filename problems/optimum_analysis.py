@@ -19,6 +19,7 @@ import numpy as np
 from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import PeriodicOrbitSolver
 from flapopt.device import Device
+from flapopt.optimize.design import parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer
 
@@ -31,11 +32,9 @@ def exact_kinematics_check(settings, device: Device, problem: DesignProblem,
     bound = settings.bound(device, "exact")
     model = bound.model
     p = np.array(bound.p, dtype=float)
-    tied = {v.name: v.paths for v in problem.variables}
-    for name, value in solution.values.items():
-        for path in tied.get(name, (name,)):
-            if path in model.parameter_names:
-                p[model.parameter_names.index(path)] = value
+    for path, value in parameter_values(problem.variables, solution.values).items():
+        if path in model.parameter_names:
+            p[model.parameter_names.index(path)] = value
     reference = np.asarray(model.reference_coordinates(p), dtype=float).ravel()
     orbit = PeriodicOrbitSolver(model, problem.mesh).solve_from_rest(solution.drive, p,
                                                                     reference)

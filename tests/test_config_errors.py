@@ -42,6 +42,13 @@ BAD = {
                      "transmission", "(4.1)"),
     "unknown_material": (lambda d: d["flexures"]["B"].update(material="unobtainium"),
                          "flexures.B.material", "unknown material"),
+    # a part's mass is given or built from its layers / film, never both
+    "actuator_mass_twice": (lambda d: d["actuator"].update(clamped_length="2 mm"),
+                            "actuator", "either mass (measured) or clamped_length and "
+                            "extra_mass (mass from the layers), not both"),
+    "transmission_mass_twice": (lambda d: d["transmission"].update(frame_mass="18 mg"),
+                                "transmission", "either mass (m_mech) or link_thickness "
+                                "and frame_mass (mass from the film), not both"),
 }
 
 

@@ -77,3 +77,11 @@ class DesignVariable:
     @property
     def nlp_bounds(self) -> tuple[float, float]:
         return self.to_nlp(self.lower), self.to_nlp(self.upper)
+
+
+def parameter_values(variables: list[DesignVariable], values: dict[str, float]
+                     ) -> dict[str, float]:
+    """The device parameters a design sets, by path: each variable's value at its own
+    path and at the paths tied to it; drive settings are not device parameters."""
+    return {path: values[v.name] for v in variables if not v.is_drive and v.name in values
+            for path in v.paths}

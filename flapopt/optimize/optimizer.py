@@ -13,7 +13,7 @@ from flapopt.analysis.orbit_report import orbit_samples, report
 from flapopt.analysis.periodic import Drive, PeriodicOrbit
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.models import BoundModel
-from flapopt.optimize.design import DRIVE_VARIABLES
+from flapopt.optimize.design import parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 
 #: limits of the verification: relative change of the mean lift when the orbit is
@@ -53,11 +53,8 @@ class DesignOptimizer:
         """The parameter vector of a design (values by variable name; tied parameters
         take their variable's value)."""
         p = self.p_base.copy()
-        tied = {v.name: v.paths for v in self.problem.variables}
-        for name, value in values.items():
-            if name not in DRIVE_VARIABLES:
-                for path in tied.get(name, (name,)):
-                    p[self.model.parameter_names.index(path)] = value
+        for path, value in parameter_values(self.problem.variables, values).items():
+            p[self.model.parameter_names.index(path)] = value
         return p
 
     def undefined_quantities(self, values: dict[str, float]) -> list[str]:

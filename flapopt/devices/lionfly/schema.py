@@ -44,6 +44,17 @@ class Flexures(StrictModel):
     B: Flexure
 
 
+def _one_mass_form(given: float | None, given_label: str, parts: dict[str, object],
+                   built_label: str) -> bool:
+    """Whether a part's mass is built from its `parts` (any of them set); ValueError if it
+    is also given."""
+    built = any(value is not None for value in parts.values())
+    if given is not None and built:
+        raise ValueError(f"give either {given_label} or {' and '.join(parts)} "
+                         f"({built_label}), not both")
+    return built
+
+
 class Actuator(StrictModel):
     """PZT bimorph with centre shim (Table 3.4.1), clamped at its base. Its mass is
     either given (`mass`, as measured) or follows from its layers over its whole length
@@ -67,10 +78,9 @@ class Actuator(StrictModel):
 
     @model_validator(mode="after")
     def _one_mass(self) -> Actuator:
-        layered = self.clamped_length is not None or self.extra_mass is not None
-        if self.mass is not None and layered:
-            raise ValueError("give either mass (measured) or clamped_length and extra_mass "
-                             "(mass from the layers), not both")
+        layered = _one_mass_form(self.mass, "mass (measured)", {
+            "clamped_length": self.clamped_length, "extra_mass": self.extra_mass},
+            "mass from the layers")
         if self.mass is None and not layered:
             raise ValueError("needs its mass: `mass`, or `clamped_length` (and "
                              "`extra_mass`) for the mass of its layers")
@@ -115,10 +125,9 @@ class Transmission(StrictModel):
 
     @model_validator(mode="after")
     def _one_mass(self) -> Transmission:
-        layered = self.link_thickness is not None or self.frame_mass is not None
-        if self.mass is not None and layered:
-            raise ValueError("give either mass (m_mech) or link_thickness and frame_mass "
-                             "(mass from the film), not both")
+        layered = _one_mass_form(self.mass, "mass (m_mech)", {
+            "link_thickness": self.link_thickness, "frame_mass": self.frame_mass},
+            "mass from the film")
         if layered and self.link_thickness is None:
             raise ValueError("frame_mass needs link_thickness (the rigid links' film)")
         return self
