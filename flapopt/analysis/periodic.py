@@ -33,6 +33,7 @@ from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
+from flapopt.build_cache import function_cache
 from flapopt.models import Model
 
 
@@ -187,19 +188,30 @@ class PeriodicOrbitSolver:
             ca.vec(ca.mtimes(Z, derivative) - rates),
             ca.vec(Z[:, next_starts] - ca.mtimes(Z, ends)),
         )
-        self.residual = ca.Function("orbit_residual", [w, theta], [residual]).expand()
-        w_s = ca.SX.sym("w", self.size)
-        theta_s = ca.SX.sym("theta", theta.shape[0])
-        r_s = self.residual(w_s, theta_s)
-        self.jacobian = ca.Function(
-            "orbit_jacobian", [w_s, theta_s],
-            [ca.jacobian(r_s, w_s), ca.jacobian(r_s, theta_s[:3])])
+        graph = ca.Function("orbit_residual", [w, theta], [residual])
+        functions, _ = function_cache().fetch(
+            "collocation", [graph.serialize()], lambda: (self._derivatives(graph), {}))
+        self.residual = functions["residual"]
+        #: (w, theta) -> d residual / dw, the residual, d residual / d [f, V_DC, V_AC]
+        self.jacobian = functions["jacobian"]
         self._rootfinder = ca.rootfinder(
             "orbit", "newton", self.residual,
             {"abstol": tolerance, "abstolStep": 1e-14, "max_iter": max_iterations,
+             "jacobian_function": self.jacobian,
              "error_on_fail": False, "show_eval_warnings": False})  # NaN: not converged
         self._linearizer = Linearizer(model)
         self._statics = StaticSolver(model)
+
+    @staticmethod
+    def _derivatives(graph: ca.Function) -> dict[str, ca.Function]:
+        """The residual expanded to SX and its Jacobians (what the build cache keeps)."""
+        residual = graph.expand()
+        w = ca.SX.sym("w", graph.size1_in(0))
+        theta = ca.SX.sym("theta", graph.size1_in(1))
+        r = residual(w, theta)
+        jacobian = ca.Function("orbit_jacobian", [w, theta],
+                               [ca.jacobian(r, w), r, ca.jacobian(r, theta[:3])])
+        return {"residual": residual, "jacobian": jacobian}
 
     # -- initial guesses --------------------------------------------------------------
 
@@ -253,7 +265,7 @@ class PeriodicOrbitSolver:
     def jacobians(self, orbit: PeriodicOrbit) -> tuple[scipy.sparse.csc_matrix, np.ndarray]:
         """d residual / d z (sparse) and d residual / d [f, V_DC, V_AC] (dense, 3 columns)
         at an orbit."""
-        J, J_drive = self.jacobian(orbit.z, orbit.drive.theta(orbit.p))
+        J, _, J_drive = self.jacobian(orbit.z, orbit.drive.theta(orbit.p))
         pattern = self._jacobian_pattern
         return (scipy.sparse.csc_matrix((np.asarray(J.nonzeros()), *pattern), shape=J.shape),
                 np.asarray(J_drive))
