@@ -106,7 +106,7 @@ class FunctionCache:
         clock = time.perf_counter()
         try:
             found = read_entry(path, key)
-        except FileNotFoundError:
+        except OSError:        # no entry (or a folder that cannot be read: build)
             found = None
         except CorruptEntryError as error:
             from flapopt.publish import note
@@ -176,11 +176,14 @@ class FunctionCache:
         return removed
 
     def clear(self) -> int:
-        """Remove every entry (and its lock); the number of entries removed. Nothing else
-        in the folder is touched."""
+        """Remove every entry (and its lock, and the temporary file of a write that was
+        killed); the number of entries removed. Nothing else in the folder is touched."""
         entries = self.entries()
         for entry in entries:
             remove_entry(entry)
+        if self.directory is not None and self.directory.is_dir():
+            for unfinished in self.directory.glob(f".*{ENTRY_SUFFIX}.*.tmp"):
+                unfinished.unlink(missing_ok=True)
         return len(entries)
 
 
