@@ -1,33 +1,32 @@
-"""Built CasADi Functions kept between runs, in the user's cache folder.
+"""Built device models kept between runs, in the user's cache folder.
 
 Deriving a model (energies -> Lagrange's equations, the wing's quadratures) runs at
-Python speed, and building the collocation equations and their Jacobian costs a few
-tenths of a second per model and mesh; reading the serialised Functions back is several
-times faster. Each entry holds the Functions one build made, with a little metadata, and
-is found by a key:
+Python speed: 0.2-0.25 s per LF1203 model, and a study builds one to three. Reading its
+serialised Functions back takes 15-20 ms. An entry holds the Functions one build made,
+with a little metadata, under a key that hashes
 
-  model        a hash of flapopt's own source files (every edit changes it, which a
-               version string would not), the device kind's module, the device's
-               structure (its config with the parameter values blanked) and the model
-               options;
-  collocation  a hash of the serialised expression graph of the orbit residual (which
-               holds the model's Functions and the mesh's matrices) and the solver's
-               options.
+  flapopt's own source files (every edit changes it, which a version string would not),
+  the device kind's module, the device's structure (its config with the parameter values
+  blanked), the model options, the CasADi version and the entry format.
 
-Every key also holds the CasADi version and the entry format. An entry is written to a
-temporary file and renamed into place while its lock (`filelock`) is held, so concurrent
-runs and Dask workers never see half an entry. An entry that cannot be read back whole
-(truncated, edited, another CasADi version) is never trusted: it is rebuilt and replaced,
-with a note. A cache folder that cannot be written is a note, never an error.
+An entry is written to a temporary file and renamed into place while its lock
+(`filelock`) is held, so concurrent runs and Dask workers never see half an entry. An
+entry that cannot be read back whole (truncated, edited, another CasADi version) is never
+trusted: it is rebuilt and replaced, with a note. A cache folder that cannot be written
+is a note, never an error.
 
 The folder is `FLAPOPT_CACHE_DIR` when set (`off` turns the cache off), else the platform's
 user cache folder (`~/.cache/flapopt/builds` on Linux). Entries least recently used are
 removed when the folder holds more than `FLAPOPT_CACHE_MAX_MB` (default 2000) megabytes;
 `flapopt cache` shows the folder and clears it (only the files flapopt wrote).
 
-The design NLP's derivative Functions are not kept: CasADi reads a serialised SX graph at
-about the speed it differentiates one (the SUEX study's Lagrangian Hessian, 0.49 M nodes:
-0.51 s to build, 0.52 s to read back, 43 MB), so an entry would cost disk and save nothing.
+What is not kept, measured (`benchmarks/build_cache.py`): the collocation equations and
+the design NLP's derivatives are SX graphs that CasADi builds by its own (C++) automatic
+differentiation, and it reads a serialised SX graph back at about the speed it builds
+one — the LF1203 orbit residual and Jacobian (40 x degree 4): 0.17 s to build, 0.15 s to
+read back 12.6 MB, and 0.2 s more to write them on the first run; the SUEX study's
+Lagrangian Hessian (0.49 M nodes): 0.51 s to build, 0.52 s to read back 43 MB. Entries
+for them would cost disk and first runs, and save nothing.
 """
 
 from __future__ import annotations

@@ -138,8 +138,8 @@ def _cache_line() -> str:
         return "build cache: off"
     stats = cache.stats
     line = (f"build cache: {stats.hits} of {stats.hits + stats.misses} builds read back "
-            f"({stats.seconds_loading:.2f} s), {stats.misses} built "
-            f"({stats.seconds_building:.2f} s) in {cache.directory}")
+            f"({stats.seconds_loading:.3f} s), {stats.misses} built "
+            f"({stats.seconds_building:.3f} s) in {cache.directory}")
     if stats.rebuilt:
         line += f"; {stats.rebuilt} unreadable entries rebuilt"
     if stats.unwritten:
@@ -227,9 +227,8 @@ def cache(
     clear: Annotated[bool, typer.Option(
         "--clear", help="remove every entry (only the files flapopt wrote)")] = False,
 ) -> None:
-    """Show the build cache (models and collocation equations kept between runs) or
-    clear it. Its folder is FLAPOPT_CACHE_DIR (off: no cache), else the user cache
-    folder."""
+    """Show the build cache (device models kept between runs) or clear it. Its folder
+    is FLAPOPT_CACHE_DIR (off: no cache), else the user cache folder."""
     from flapopt.build_cache import function_cache
 
     store = function_cache()

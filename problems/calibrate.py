@@ -199,7 +199,7 @@ def check(study) -> None:
                                    air_model=s.orbit_air_model).model
             except ConfigError as err:
                 raise ConfigError(f"{field}: orbit_air_model: {err}") from None
-            check_mesh(s.mesh, device, f"{source}: settings.mesh")
+            check_mesh(s.mesh, orbit_model.n, f"{source}: settings.mesh")
             needed = {"orbit_amplitude": m.coordinate, "orbit_phase": "psi",
                       "orbit_mean_lift": "lift"}[m.kind]
             if needed not in orbit_model.output_names:

@@ -88,7 +88,7 @@ def check(study) -> None:
                         f"{study.path}: settings.dc_voltage + amplitude")
     if study.settings.periodic is not None:
         check_drives(study.settings.periodic.drives, study.device, str(study.path))
-        periodic_kind.check_mesh(study.settings.periodic.mesh, study.device,
+        periodic_kind.check_mesh(study.settings.periodic.mesh, model.n,
                                  f"{study.path}: settings.periodic.mesh")
 
 

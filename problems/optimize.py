@@ -233,8 +233,8 @@ def check(study) -> None:
     if not device.kind.can("lift"):
         raise ConfigError(f"{source}: device: optimisation of lift needs a device whose "
                           f"model has a mean lift; model {device.kind.name!r} has none")
-    check_model_options(settings, device, source)
-    check_mesh(settings.mesh, device, f"{source}: settings.mesh")
+    model = check_model_options(settings, device, source)
+    check_mesh(settings.mesh, model.n, f"{source}: settings.mesh")
     missing = missing_providers(limits_of(settings, device, variables), device.kind.constraints)
     if missing:
         raise ConfigError(f"{source}: settings.limits: {', '.join(missing)}: not a constraint "

@@ -34,7 +34,7 @@ from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.console import progress, say
 from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
-from flapopt.models import BoundModel, build_model
+from flapopt.models import BoundModel
 from flapopt.models.common import Kinematics, air_model_record
 from flapopt.results import Result
 from flapopt.schema import ConfigError, StrictModel
@@ -49,11 +49,11 @@ class MeshSettings(StrictModel):
         return CollocationMesh(self.intervals, self.degree, self.scheme)
 
 
-def check_mesh(mesh: MeshSettings, device: Device, field: str) -> None:
-    """Refuse a mesh whose collocation equations would not fit in the memory available
-    (estimated before building them)."""
+def check_mesh(mesh: MeshSettings, coordinates: int, field: str) -> None:
+    """Refuse a mesh whose collocation equations for a model of that many coordinates
+    would not fit in the memory available (estimated before building them)."""
     try:
-        check_memory(mesh.mesh().estimated_memory(build_model(device).n), field)
+        check_memory(mesh.mesh().estimated_memory(coordinates), field)
     except LimitError as err:
         raise ConfigError(str(err)) from None
 
@@ -119,8 +119,8 @@ NEEDS_DEVICE = True
 def check(study) -> None:
     source = str(study.path)
     check_drives(study.settings.drives, study.device, source)
-    check_model_options(study.settings, study.device, source)
-    check_mesh(study.settings.mesh, study.device, f"{source}: settings.mesh")
+    model = check_model_options(study.settings, study.device, source)
+    check_mesh(study.settings.mesh, model.n, f"{source}: settings.mesh")
     for name, variant_device in variant_devices(study).items():
         check_drives(study.settings.drives, variant_device, f"{source}: settings.variants.{name}")
 

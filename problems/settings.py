@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, model_validator
 
 from flapopt.device import Device
-from flapopt.models import BoundModel, ModelError, bind, build_model
+from flapopt.models import BoundModel, Model, ModelError, bind, build_model
 from flapopt.models.common import AirModel, Kinematics
 from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
@@ -67,12 +67,12 @@ class DriveSetting(StrictModel):
     ac: VoltageAny
 
 
-def check_model_options(options: ModelOptions, device: Device, source: str) -> None:
-    """The model the options ask for can be built for the device; ConfigError naming the
-    study's settings and what is missing otherwise."""
+def check_model_options(options: ModelOptions, device: Device, source: str) -> Model:
+    """The model the options ask for, if it can be built for the device; ConfigError
+    naming the study's settings and what is missing otherwise."""
     try:
-        build_model(device, options.environment, options.kinematics, options.d31_model,
-                    options.air_model)
+        return build_model(device, options.environment, options.kinematics,
+                           options.d31_model, options.air_model)
     except ModelError as err:
         raise ConfigError(f"{source}: settings: {err}") from None
 

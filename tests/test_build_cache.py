@@ -1,5 +1,6 @@
-"""The build cache (`flapopt.build_cache`): a model and the collocation equations read back
-from it equal the built ones; a changed model, mesh or source is a new entry; an entry
+"""The build cache (`flapopt.build_cache`): a model read back from it equals the built one
+(its Functions, its linearisation, the orbit it solves); a changed device structure,
+option or source is a new entry; an entry
 that is not whole is rebuilt, never trusted; a folder that cannot be written is a note;
 the least recently used entries go past the size limit; clearing removes only flapopt's
 files; a second run of a study reads every build back and gives the same results."""
@@ -88,25 +89,18 @@ def test_a_changed_model_or_source_is_a_new_entry(folder, lf1203, lf07, monkeypa
     assert len(cache.entries()) == 5
 
 
-def test_the_collocation_equations_read_back_solve_the_same_orbit(folder, lf1203):
-    model = cached_model(lf1203, *OPTIONS)
-    cache = function_cache()
+def test_a_read_back_model_solves_the_same_orbit(folder, lf1203):
+    built = cached_model(lf1203, *OPTIONS)
+    read = cached_model(lf1203, *OPTIONS)
+    assert function_cache().stats.hits == 1
     mesh = CollocationMesh(20, 4)
-    built = PeriodicOrbitSolver(model, mesh)
-    read = PeriodicOrbitSolver(model, mesh)
-    assert (cache.stats.misses, cache.stats.hits) == (2, 1)     # model, collocation; hit
-    drive, p = Drive(37.0, 75.0, 75.0), model.parameter_vector(lf1203.parameters)
-    rest = np.asarray(model.reference_coordinates(p)).ravel()
-    a, b = (solver.solve(drive, p, solver.linear_guess(drive, p, rest))
-            for solver in (built, read))
+    drive, p = Drive(37.0, 75.0, 75.0), built.parameter_vector(lf1203.parameters)
+    rest = np.asarray(built.reference_coordinates(p)).ravel()
+    solvers = [PeriodicOrbitSolver(model, mesh) for model in (built, read)]
+    a, b = (solver.solve(drive, p, solver.linear_guess(drive, p, rest)) for solver in solvers)
     assert a.converged and b.converged and a.iterations == b.iterations
     np.testing.assert_array_equal(a.z, b.z)
-    np.testing.assert_array_equal(built.monodromy(a), read.monodromy(b))
-    # another mesh, and another model on this mesh, are other equations
-    PeriodicOrbitSolver(model, CollocationMesh(24, 4))
-    PeriodicOrbitSolver(cached_model(lf1203, "air", "exact", "linear", "quasi_steady"), mesh)
-    assert cache.stats.hits == 1 and len([e for e in cache.entries()
-                                          if e.name.startswith("collocation-")]) == 3
+    np.testing.assert_array_equal(solvers[0].monodromy(a), solvers[1].monodromy(b))
 
 
 def square_and_cube(calls: list) -> tuple[dict[str, ca.Function], dict]:
@@ -256,7 +250,7 @@ def test_a_second_run_reads_every_build_back(tmp_path):
     counts = [re.search(r"build cache: (\d+) of (\d+) builds read back .*, (\d+) built", out)
               .groups() for out in (first, second)]
     (hits_1, total_1, built_1), (hits_2, total_2, built_2) = (map(int, c) for c in counts)
-    assert hits_1 == 0 and built_1 == total_1 >= 3       # two models and the collocation
+    assert hits_1 == 0 and built_1 == total_1 == 1       # the study's model
     assert hits_2 == total_2 == total_1 and built_2 == 0
     a, b = ((tmp_path / d / "points.csv").read_text() for d in ("first", "second"))
     assert a == b

@@ -33,7 +33,6 @@ from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
-from flapopt.build_cache import function_cache
 from flapopt.models import Model
 
 
@@ -188,12 +187,15 @@ class PeriodicOrbitSolver:
             ca.vec(ca.mtimes(Z, derivative) - rates),
             ca.vec(Z[:, next_starts] - ca.mtimes(Z, ends)),
         )
-        graph = ca.Function("orbit_residual", [w, theta], [residual])
-        functions, _ = function_cache().fetch(
-            "collocation", [graph.serialize()], lambda: (self._derivatives(graph), {}))
-        self.residual = functions["residual"]
-        #: (w, theta) -> d residual / dw, the residual, d residual / d [f, V_DC, V_AC]
-        self.jacobian = functions["jacobian"]
+        self.residual = ca.Function("orbit_residual", [w, theta], [residual]).expand()
+        w_s = ca.SX.sym("w", self.size)
+        theta_s = ca.SX.sym("theta", theta.shape[0])
+        r_s = self.residual(w_s, theta_s)
+        #: (w, theta) -> d residual / dw, the residual, d residual / d [f, V_DC, V_AC];
+        #: Newton's Jacobian too (the rootfinder would otherwise build its own)
+        self.jacobian = ca.Function(
+            "orbit_jacobian", [w_s, theta_s],
+            [ca.jacobian(r_s, w_s), r_s, ca.jacobian(r_s, theta_s[:3])])
         self._rootfinder = ca.rootfinder(
             "orbit", "newton", self.residual,
             {"abstol": tolerance, "abstolStep": 1e-14, "max_iter": max_iterations,
@@ -201,17 +203,6 @@ class PeriodicOrbitSolver:
              "error_on_fail": False, "show_eval_warnings": False})  # NaN: not converged
         self._linearizer = Linearizer(model)
         self._statics = StaticSolver(model)
-
-    @staticmethod
-    def _derivatives(graph: ca.Function) -> dict[str, ca.Function]:
-        """The residual expanded to SX and its Jacobians (what the build cache keeps)."""
-        residual = graph.expand()
-        w = ca.SX.sym("w", graph.size1_in(0))
-        theta = ca.SX.sym("theta", graph.size1_in(1))
-        r = residual(w, theta)
-        jacobian = ca.Function("orbit_jacobian", [w, theta],
-                               [ca.jacobian(r, w), r, ca.jacobian(r, theta[:3])])
-        return {"residual": residual, "jacobian": jacobian}
 
     # -- initial guesses --------------------------------------------------------------
 
