@@ -126,25 +126,6 @@ def _execute(study: Study, out: Path | None, workers: int | None = None,
         _fail(str(err))                        # constraint the options cannot build
     for line in kind.headline(result.summary):
         typer.echo(f"  {line}")
-    typer.echo(f"  {_cache_line()}")
-
-
-def _cache_line() -> str:
-    """What the build cache did in this process (a line for the end of a run)."""
-    from flapopt.build_cache import function_cache
-
-    cache = function_cache()
-    if cache.directory is None:
-        return "build cache: off"
-    stats = cache.stats
-    line = (f"build cache: {stats.hits} of {stats.hits + stats.misses} builds read back "
-            f"({stats.seconds_loading:.3f} s), {stats.misses} built "
-            f"({stats.seconds_building:.3f} s) in {cache.directory}")
-    if stats.rebuilt:
-        line += f"; {stats.rebuilt} unreadable entries rebuilt"
-    if stats.unwritten:
-        line += f"; {stats.unwritten} not written"
-    return line
 
 
 @app.command()
@@ -220,32 +201,6 @@ def run(
     except ConfigError as err:
         _fail(str(err))
     _execute(loaded, out, workers, resume, retry_failed)
-
-
-@app.command()
-def cache(
-    clear: Annotated[bool, typer.Option(
-        "--clear", help="remove every entry (only the files flapopt wrote)")] = False,
-) -> None:
-    """Show the build cache (device models kept between runs) or clear it. Its folder
-    is FLAPOPT_CACHE_DIR (off: no cache), else the user cache folder."""
-    from flapopt.build_cache import function_cache
-
-    store = function_cache()
-    if store.directory is None:
-        typer.echo("build cache: off (FLAPOPT_CACHE_DIR=off)")
-        return
-    if clear:
-        removed = store.clear()
-        typer.echo(f"build cache: removed {removed} entries from {store.directory}")
-        return
-    entries = store.entries()
-    typer.echo(f"build cache: {store.directory}")
-    typer.echo(f"  {len(entries)} entries, {store.size_bytes() / 1e6:.1f} MB "
-               f"(limit {store.limit_bytes / 1e6:.0f} MB, least recently used go first)")
-    for kind in sorted({entry.name.split("-", 1)[0] for entry in entries}):
-        count = sum(entry.name.startswith(f"{kind}-") for entry in entries)
-        typer.echo(f"  {kind}: {count}")
 
 
 def main() -> None:  # pragma: no cover - console entry

@@ -42,29 +42,9 @@ def build_model(
     applied = air_model_in(environment, air_model)
     key = (device.structure_key(), environment, kinematics, d31_model, applied)
     if key not in _MODELS:
-        _MODELS[key] = cached_model(device, environment, kinematics, d31_model, applied)
+        _MODELS[key] = device.kind.build_model(device, environment, kinematics,
+                                               d31_model, applied)
     return _MODELS[key]
-
-
-def cached_model(device: Device, environment: Environment, kinematics: Kinematics,
-                 d31_model: D31Model, air_model: AirModel | None) -> Model:
-    """The kind's model, read from the build cache when this code built it before
-    (`flapopt.build_cache`: keyed by flapopt's source, the kind's module, the device's
-    structure and the options)."""
-    import inspect
-
-    from flapopt.build_cache import file_digest, function_cache, source_digest
-
-    kind = device.kind
-    parts = [source_digest(), file_digest(inspect.getsourcefile(kind.build_model)),
-             kind.name, device.structure_key(), environment, kinematics, d31_model,
-             str(air_model)]
-
-    def build() -> tuple[dict, dict]:
-        return kind.build_model(device, environment, kinematics, d31_model,
-                                air_model).entry()
-
-    return Model.from_entry(*function_cache().fetch("model", parts, build))
 
 
 @dataclass(frozen=True)

@@ -73,35 +73,6 @@ class Model:
         """The parameter vector p in this model's order from a mapping of values."""
         return np.array([float(values[name]) for name in self.parameter_names])
 
-    def entry(self) -> tuple[dict[str, ca.Function], dict]:
-        """Its Functions and the rest of its fields, for `build_cache`."""
-        functions = {name: getattr(self, name) for name in MODEL_FUNCTIONS}
-        meta = {"name": self.name, "coordinates": list(self.coordinates),
-                "coordinate_scales": [float(s) for s in self.coordinate_scales],
-                "parameter_names": list(self.parameter_names),
-                "output_names": list(self.output_names),
-                "derived_names": list(self.derived_names)}
-        return functions, meta
-
-    @classmethod
-    def from_entry(cls, functions: dict[str, ca.Function], meta: dict) -> Model:
-        """The model an `entry` describes; its symbols are the inputs of `outputs`."""
-        q, qd, voltage, p = functions["outputs"].sx_in()
-        return cls(name=meta["name"], coordinates=tuple(meta["coordinates"]),
-                   coordinate_scales=np.asarray(meta["coordinate_scales"], dtype=float),
-                   parameter_names=tuple(meta["parameter_names"]),
-                   output_names=tuple(meta["output_names"]),
-                   derived_names=tuple(meta["derived_names"]),
-                   symbols={"q": q, "qd": qd, "V": voltage, "p": p},
-                   **{name: functions[name] for name in MODEL_FUNCTIONS})
-
-
-#: the Model fields that are CasADi Functions
-MODEL_FUNCTIONS = ("kinetic", "potential", "mass_matrix", "potential_gradient",
-                   "generalized_force", "acceleration", "state_derivative", "outputs",
-                   "derived_parameters", "state_derivative_c", "outputs_c",
-                   "reference_coordinates")
-
 
 def lagrangian_model(
     name: str,
