@@ -12,7 +12,11 @@ thickness, crank length, frequency, V_AC).
 Two cases: the SUEX study from its initial design (only bounds active at the optimum), and
 the redesign study (max_lift_per_weight.yaml) from one of its multi-start points, whose
 optimum has path constraints active (hinge bending, buckling). Prints wall times,
-iterations, orbit solves, the two optima and the ratio. Run:
+iterations, orbit solves, the two optima and the ratio. A single start flatters one method
+or the other (from some starts SLSQP stops at a worse optimum), so the redesign study is
+also run from every start of its multi-start (0: the initial design, k: its k-th draw):
+each method's optimum and time per start, the ratio where both reach the same optimum,
+the total time and the time per start that reaches the best optimum. Run (about 30 s):
 
     python benchmarks/design_nlp.py
 """
@@ -81,9 +85,8 @@ class Nested:
         return [{"type": "ineq", "fun": below_upper}, {"type": "ineq", "fun": above_lower}]
 
 
-def compare(study_path: Path, timings: dict, start_index: int | None = None) -> None:
-    """Both methods from the study's initial design (or from its multi-start point
-    `start_index`, drawn as the study's multi-start draws it)."""
+def setup(study_path: Path):
+    """The study's NLP and optimizer, and the seconds of the one-off builds."""
     study = load_study(study_path, KINDS)
     s, device = study.settings, study.device
     variables = design_variables(s, device, str(study_path))
@@ -101,34 +104,47 @@ def compare(study_path: Path, timings: dict, start_index: int | None = None) -> 
     nlp_build = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, p0, drive)
     window = start_window(s, variables)
+    return study, problem, optimizer, (window.start, window.stop, window.points), \
+        solver_build, nlp_build
+
+
+def both_methods(problem, optimizer, start) -> tuple:
+    """The simultaneous solve and the nested SLSQP from one start: (solution, seconds,
+    nested objective, nested seconds, SciPy result, the Nested evaluator)."""
+    clock = time.perf_counter()
+    simultaneous = optimizer.solve(start)
+    t_simultaneous = time.perf_counter() - clock
+    nested = Nested(problem, optimizer, optimizer.p_base, optimizer.drive, start.orbit.z,
+                    start.objective)
+    clock = time.perf_counter()
+    result = minimize(lambda u: nested.evaluate(u)[0], start.x0[:problem.n_design],
+                      method="SLSQP", bounds=[v.nlp_bounds for v in problem.variables],
+                      constraints=nested.constraints(),
+                      options={"ftol": 1e-12, "maxiter": 500})
+    t_nested = time.perf_counter() - clock
+    return (simultaneous, t_simultaneous, -result.fun * start.objective, t_nested, result,
+            nested)
+
+
+def compare(study_path: Path, timings: dict, start_index: int | None = None) -> None:
+    """Both methods from the study's initial design (or from its multi-start point
+    `start_index`, drawn as the study's multi-start draws it)."""
+    study, problem, optimizer, window, solver_build, nlp_build = setup(study_path)
+    s, variables = study.settings, problem.variables
     values = {v.name: v.initial for v in variables}
     if start_index is not None:
-        rng = np.random.default_rng(s.multistart.seed)
-        for _ in range(start_index + 1):
-            values = {v.name: float(v.from_nlp(float(rng.uniform(*v.nlp_bounds))))
-                      for v in variables}
-    start = optimizer.start(values, (window.start, window.stop, window.points))
+        values = optimizer.random_starts(start_index + 1, s.multistart.seed)[start_index]
+    start = optimizer.start(values, window)
     label = "initial design" if start_index is None else f"multi-start point {start_index}"
     print(f"\n== {study.name}, from the {label}: lift/weight {start.objective:.6g} at "
           f"{start.values['drive.frequency']:.2f} Hz")
     print(f"   one-off builds: collocation {solver_build:.2f} s, NLP {nlp_build:.2f} s")
-
-    clock = time.perf_counter()
-    simultaneous = optimizer.solve(start)
-    t_simultaneous = time.perf_counter() - clock
+    simultaneous, t_simultaneous, nested_objective, t_nested, result, nested = both_methods(
+        problem, optimizer, start)
     active = [a["constraint"] for a in simultaneous.active_constraints]
     print(f"(a) simultaneous IPOPT: {simultaneous.status}, {simultaneous.iterations} "
           f"iterations, {t_simultaneous:.2f} s, lift/weight {simultaneous.objective:.8g}")
     print(f"    active: {', '.join(active)}")
-
-    nested = Nested(problem, optimizer, p0, drive, start.orbit.z, start.objective)
-    clock = time.perf_counter()
-    result = minimize(lambda u: nested.evaluate(u)[0], start.x0[:problem.n_design],
-                      method="SLSQP", bounds=[v.nlp_bounds for v in variables],
-                      constraints=nested.constraints(),
-                      options={"ftol": 1e-12, "maxiter": 500})
-    t_nested = time.perf_counter() - clock
-    nested_objective = -result.fun * start.objective
     print(f"(b) nested SLSQP: {result.message}, {result.nit} iterations, "
           f"{nested.orbit_solves} orbit solves ({nested.newton_steps} Newton steps), "
           f"{t_nested:.2f} s, lift/weight {nested_objective:.8g}")
@@ -147,6 +163,54 @@ def compare(study_path: Path, timings: dict, start_index: int | None = None) -> 
           "(including each method's one-off builds)")
 
 
+def multistart(study_path: Path) -> dict[str, float]:
+    """Both methods from every start of the study's multi-start (its initial design and
+    its draws): the optima each reaches, the total times, and the time per start that
+    reaches the best optimum found."""
+    study, problem, optimizer, window, solver_build, nlp_build = setup(study_path)
+    s = study.settings
+    draws = [{v.name: v.initial for v in problem.variables},
+             *optimizer.random_starts(s.multistart.starts, s.multistart.seed,
+                                      s.multistart.sampling)]
+    rows = []
+    for k, values in enumerate(draws):
+        start = optimizer.start(values, window)
+        if start is None or not np.isfinite(start.objective):
+            continue
+        simultaneous, t_a, nested_objective, t_b, _, _ = both_methods(problem, optimizer,
+                                                                      start)
+        rows.append((k, simultaneous.objective if simultaneous.success else np.nan, t_a,
+                     nested_objective, t_b))
+    best = np.nanmax([max(r[1], r[3]) for r in rows])
+    print(f"\n== {study.name}: every start of its multi-start ({len(rows)} starts), best "
+          f"optimum {best:.6g}")
+    print(f"   {'start':>5s} {'simultaneous':>13s} {'[s]':>6s} {'nested':>10s} {'[s]':>6s} "
+          f"{'same optimum':>13s} {'ratio':>7s}")
+    ratios = []
+    for k, a, t_a, b, t_b in rows:
+        same = abs(a - b) <= 1e-6 * abs(a)
+        if same:
+            ratios.append(t_b / t_a)
+        print(f"   {k:5d} {a:13.6g} {t_a:6.2f} {b:10.6g} {t_b:6.2f} {str(same):>13s} "
+              f"{t_b / t_a:6.1f}x")
+    at_best = [sum(abs(r[i] - best) <= 1e-6 * best for r in rows) for i in (1, 3)]
+    totals = [sum(r[i] for r in rows) for i in (2, 4)]
+    per_best = [t / max(n, 1) for t, n in zip(totals, at_best, strict=True)]
+    print(f"   starts reaching the best optimum: simultaneous {at_best[0]}, nested "
+          f"{at_best[1]}; total solve time {totals[0]:.2f} s vs {totals[1]:.2f} s "
+          f"({totals[1] / totals[0]:.1f}x; with the one-off builds "
+          f"{(totals[1] + solver_build) / (totals[0] + nlp_build + solver_build):.1f}x)")
+    print(f"   seconds per start reaching the best: {per_best[0]:.2f} vs {per_best[1]:.2f} "
+          f"({per_best[1] / per_best[0]:.1f}x); where both reach the same optimum the "
+          f"nested / simultaneous ratio is {min(ratios):.1f}x to {max(ratios):.1f}x "
+          f"(geometric mean {np.exp(np.mean(np.log(ratios))):.1f}x)")
+    return {"multistart_total": totals[1] / totals[0],
+            "multistart_total_with_builds": (totals[1] + solver_build)
+            / (totals[0] + nlp_build + solver_build),
+            "multistart_per_best": per_best[1] / per_best[0],
+            "multistart_same_optimum_geometric_mean": float(np.exp(np.mean(np.log(ratios))))}
+
+
 def main() -> None:
     timings: dict[str, dict[str, float]] = {}
     compare(STUDIES / "max_lift_per_weight_suex.yaml", timings)
@@ -156,6 +220,8 @@ def main() -> None:
         ratios[f"{name}_solve"] = t["nested"] / t["simultaneous"]
         ratios[f"{name}_with_builds"] = (t["nested"] + t["collocation_build"]) / (
             t["simultaneous"] + t["nlp_build"] + t["collocation_build"])
+    ratios.update({f"max_lift_per_weight_{key}": value for key, value in
+                   multistart(STUDIES / "max_lift_per_weight.yaml").items()})
     print(json.dumps({"benchmark": "design_nlp", "ratios": ratios,
                       "seconds": {f"{name}_{key}": value for name, t in timings.items()
                                   for key, value in t.items() if key != "relative_difference"},
