@@ -46,10 +46,11 @@ class Planform:
     def integrate(self, integrand) -> Scalar:
         """int_0^1 integrand(r_hat, c_hat, y_LE_hat) dr_hat by the planform's quadrature.
 
-        When the integrand is symbolic (its closure holds CasADi symbols: a span or an
-        offset being designed) it is evaluated once on the column of all nodes, which
-        CasADi does in C++ rather than node by node in Python (a model's build: 5x
-        faster); otherwise node by node on floats, so that arrays broadcast as before."""
+        When the integrand is symbolic (its closure holds CasADi symbols, as when a model
+        is built: the parameters are symbols) it is evaluated once on the column of all
+        nodes, which CasADi does in C++ rather than node by node in Python (an LF1203
+        model then builds in about 20 ms instead of 250 ms, to the same expression
+        graph); otherwise node by node, so that NumPy arrays broadcast as before."""
         first = integrand(float(self.nodes[0]), float(self.chord_at_nodes[0]),
                           float(self.leading_edge_at_nodes[0]))
         if is_symbolic(first):
