@@ -133,7 +133,8 @@ def compare(study_path: Path, timings: dict, start_index: int | None = None) -> 
     s, variables = study.settings, problem.variables
     values = {v.name: v.initial for v in variables}
     if start_index is not None:
-        values = optimizer.random_starts(start_index + 1, s.multistart.seed)[start_index]
+        values = optimizer.random_starts(start_index + 1, s.multistart.seed,
+                                         s.multistart.sampling)[start_index]
     start = optimizer.start(values, window)
     label = "initial design" if start_index is None else f"multi-start point {start_index}"
     print(f"\n== {study.name}, from the {label}: lift/weight {start.objective:.6g} at "
@@ -200,15 +201,17 @@ def multistart(study_path: Path) -> dict[str, float]:
           f"{at_best[1]}; total solve time {totals[0]:.2f} s vs {totals[1]:.2f} s "
           f"({totals[1] / totals[0]:.1f}x; with the one-off builds "
           f"{(totals[1] + solver_build) / (totals[0] + nlp_build + solver_build):.1f}x)")
+    mean = float(np.exp(np.mean(np.log(ratios)))) if ratios else float("nan")
+    same = (f"{min(ratios):.1f}x to {max(ratios):.1f}x (geometric mean {mean:.1f}x)"
+            if ratios else "- (no start where both reach the same optimum)")
     print(f"   seconds per start reaching the best: {per_best[0]:.2f} vs {per_best[1]:.2f} "
           f"({per_best[1] / per_best[0]:.1f}x); where both reach the same optimum the "
-          f"nested / simultaneous ratio is {min(ratios):.1f}x to {max(ratios):.1f}x "
-          f"(geometric mean {np.exp(np.mean(np.log(ratios))):.1f}x)")
+          f"nested / simultaneous ratio is {same}")
     return {"multistart_total": totals[1] / totals[0],
             "multistart_total_with_builds": (totals[1] + solver_build)
             / (totals[0] + nlp_build + solver_build),
             "multistart_per_best": per_best[1] / per_best[0],
-            "multistart_same_optimum_geometric_mean": float(np.exp(np.mean(np.log(ratios))))}
+            "multistart_same_optimum_geometric_mean": mean}
 
 
 def main() -> None:
