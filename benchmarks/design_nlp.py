@@ -14,9 +14,12 @@ the redesign study (max_lift_per_weight.yaml) from one of its multi-start points
 optimum has path constraints active (hinge bending, buckling). Prints wall times,
 iterations, orbit solves, the two optima and the ratio. A single start flatters one method
 or the other (from some starts SLSQP stops at a worse optimum), so the redesign study is
-also run from every start of its multi-start (0: the initial design, k: its k-th draw):
+also run from every start of its multi-start (0: the initial design, k: its k-th draw),
+and so is the hover study (24 design variables):
 each method's optimum and time per start, the ratio where both reach the same optimum,
-the total time and the time per start that reaches the best optimum. Run (about 30 s):
+the total time and the time per start that reaches the best optimum, with and without each
+method's one-off builds (collocation; the NLP, its compiled kernels from the cache). Run
+(several minutes: hover's nested solves are slow):
 
     python benchmarks/design_nlp.py
 """
@@ -24,6 +27,7 @@ the total time and the time per start that reaches the best optimum. Run (about 
 from __future__ import annotations
 
 import json
+import os
 import time
 from pathlib import Path
 
@@ -40,6 +44,8 @@ from flapopt.study import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "configs" / "studies"
+# the design NLP on its compiled kernels (a cold cache compiles them in its build time)
+os.environ.setdefault("FLAPOPT_COMPILE", "on")
 
 
 class Nested:
@@ -207,10 +213,15 @@ def multistart(study_path: Path) -> dict[str, float]:
     print(f"   seconds per start reaching the best: {per_best[0]:.2f} vs {per_best[1]:.2f} "
           f"({per_best[1] / per_best[0]:.1f}x); where both reach the same optimum the "
           f"nested / simultaneous ratio is {same}")
+    with_builds = [(totals[1] + solver_build) / max(at_best[1], 1),
+                   (totals[0] + nlp_build + solver_build) / max(at_best[0], 1)]
+    print(f"   with each method's one-off builds: {with_builds[1]:.2f} vs {with_builds[0]:.2f} "
+          f"s per start reaching the best ({with_builds[0] / with_builds[1]:.1f}x)")
     return {"multistart_total": totals[1] / totals[0],
             "multistart_total_with_builds": (totals[1] + solver_build)
             / (totals[0] + nlp_build + solver_build),
             "multistart_per_best": per_best[1] / per_best[0],
+            "multistart_per_best_with_builds": with_builds[0] / with_builds[1],
             "multistart_same_optimum_geometric_mean": mean}
 
 
@@ -223,8 +234,9 @@ def main() -> None:
         ratios[f"{name}_solve"] = t["nested"] / t["simultaneous"]
         ratios[f"{name}_with_builds"] = (t["nested"] + t["collocation_build"]) / (
             t["simultaneous"] + t["nlp_build"] + t["collocation_build"])
-    ratios.update({f"max_lift_per_weight_{key}": value for key, value in
-                   multistart(STUDIES / "max_lift_per_weight.yaml").items()})
+    for name in ("max_lift_per_weight", "hover"):
+        ratios.update({f"{name}_{key}": value for key, value in
+                       multistart(STUDIES / f"{name}.yaml").items()})
     print(json.dumps({"benchmark": "design_nlp", "ratios": ratios,
                       "seconds": {f"{name}_{key}": value for name, t in timings.items()
                                   for key, value in t.items() if key != "relative_difference"},

@@ -7,14 +7,22 @@ nothing replaced)."""
 
 from __future__ import annotations
 
-import re
-import sys
-from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+import os
 
-import typer
+# One BLAS thread unless the user says otherwise, set before any BLAS library loads:
+# flapopt's parallelism is across processes (Dask workers), and OpenBLAS's waiting
+# threads compete with MUMPS for the cores (a 16-scenario design NLP factorises 1.8x
+# faster on one thread on two cores; the single-device NLP takes the same time either way)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import flapopt
+import re  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import TYPE_CHECKING, Annotated  # noqa: E402
+
+import typer  # noqa: E402
+
+import flapopt  # noqa: E402
 
 # The physics, units and solvers are imported by the commands that need them, so that
 # `flapopt --version` and `--help` start at once.

@@ -36,7 +36,8 @@ from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable, parameter_values
 from flapopt.optimize.executors import PointContext
-from flapopt.optimize.nlp import MAX_ITERATIONS, DesignProblem, DesignSolution
+from flapopt.optimize.ipopt import MAX_ITERATIONS
+from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS, DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.optimize.solve_limits import SolveLimits

@@ -133,7 +133,7 @@ def test_the_design_nlp_with_compiled_kernels_takes_the_same_steps(cache, monkey
         monkeypatch.setenv(compiled.MODE_ENV, mode)
         problem = DesignProblem(model, variables, "lift", Limits(min_mean_lift=1e-12),
                                 solver=solver)
-        assert (problem._graph is problem.form) == (mode == "off")
+        assert (problem.ipopt._graph is problem.form) == (mode == "off")
         x0 = problem.initial_x({"k": 5e-5, "drive.frequency": 31.0}, orbit.z)
         solutions[mode] = problem.solve(x0, p, drive)
     assert solutions["on"].success

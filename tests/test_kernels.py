@@ -236,3 +236,17 @@ def test_a_design_row_may_use_means_over_the_orbit():
     assert not problems[0].group("power").design_only     # it depends on the orbit
     assert abs(rows[0]) > 1e-3
 
+
+
+def test_the_kernels_do_not_depend_on_the_number_of_intervals(hover_case):
+    """The interval's width and times are inputs: meshes of one degree share every
+    kernel graph (so one compile serves them all), another degree does not."""
+    bound, variables, limits, _, _, _, providers = hover_case
+
+    def graphs(mesh):
+        form = KernelForm(bound.model, mesh, variables, "lift_per_weight", limits, providers)
+        return {name: k.function.serialize() for name, k in form.kernels.items()}
+
+    assert graphs(CollocationMesh(5, 3)) == graphs(CollocationMesh(12, 3))
+    assert graphs(CollocationMesh(5, 3))["interval_hessian"] != graphs(
+        CollocationMesh(5, 4))["interval_hessian"]

@@ -224,3 +224,26 @@ def lookup(names: Sequence[str], values: Symbolic) -> Callable[[str], Symbolic |
     """A lookup of named entries of a vector (None for a name not among them)."""
     index = {name: i for i, name in enumerate(names)}
     return lambda name: values[index[name]] if name in index else None
+
+
+def design_part(variables: Sequence[DesignVariable], values: dict[str, float]) -> np.ndarray:
+    """u of design values (SI)."""
+    return np.array([v.to_nlp(values[v.name]) for v in variables])
+
+
+def design_values(variables: Sequence[DesignVariable], x: np.ndarray) -> dict[str, float]:
+    """SI values of the design variables in a decision vector (or its first entries)."""
+    return {v.name: float(v.from_nlp(float(x[k]))) for k, v in enumerate(variables)}
+
+
+def orbit_part(model: Model, flap: int, z: np.ndarray) -> np.ndarray:
+    """[w, phi_hi, phi_lo] of a scenario from its orbit's scaled unknowns: the flap bounds
+    at the orbit's extremes."""
+    phi = model.coordinate_scales[flap] * z.reshape(-1, 2 * model.n)[:, flap]
+    return np.concatenate([z, [phi.max(), phi.min()]])
+
+
+def scenario_parameters(p_base: np.ndarray, frequency: float, dc: float, ac: float
+                        ) -> np.ndarray:
+    """[p_base, drive] of one scenario."""
+    return np.concatenate([p_base, [frequency, dc, ac]])

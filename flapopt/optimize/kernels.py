@@ -83,6 +83,7 @@ class IntervalRows:
     s: ca.SX            # [drive, p, c]
     e: ca.SX            # [phi_hi, phi_lo]
     tau: ca.SX          # the times of the d + 1 points
+    width: ca.SX        # the interval's width (an input: one kernel serves every mesh)
     collocation: ca.SX  # collocation and continuity rows
     rows: list[Rows]    # the providers' rows, in order
     outputs: dict[str, ca.SX]
@@ -98,11 +99,12 @@ def interval_rows(model: Model, mesh: CollocationMesh, limits: Limits,
     n_p, n_c = len(model.parameter_names), model.derived_parameters.size1_out(0)
     v, z_next = ca.SX.sym("v", ns * points), ca.SX.sym("z_next", ns)
     s, e, tau = ca.SX.sym("s", 3 + n_p + n_c), ca.SX.sym("e", EXTRAS), ca.SX.sym("tau", points)
+    width = ca.SX.sym("h")
     theta, c = s[:3 + n_p], s[3 + n_p:]
     Z = ca.reshape(v, ns, points)
     dynamics = scaled_dynamics(model)
     rates = ca.horzcat(*(dynamics(Z[:, j], tau[j], theta, c) for j in range(1, points)))
-    collocation = ca.vertcat(ca.vec(ca.mtimes(Z, ca.DM(mesh.derivative / mesh.width)) - rates),
+    collocation = ca.vertcat(ca.vec(ca.mtimes(Z, ca.DM(mesh.derivative)) / width - rates),
                              z_next - ca.mtimes(Z, ca.DM(mesh.continuity)))
     q, qd = states_on_mesh(model, v, s[0], list(range(points)))
     voltage = s[1] + s[2] * ca.sin(2 * np.pi * tau)
@@ -122,7 +124,7 @@ def interval_rows(model: Model, mesh: CollocationMesh, limits: Limits,
     rows = provided_rows(view, limits, providers)
     for r in rows:
         _check_scope(r, v, ns, points)
-    return IntervalRows(v, z_next, s, e, tau, collocation, rows, outputs, means)
+    return IntervalRows(v, z_next, s, e, tau, width, collocation, rows, outputs, means)
 
 
 def _check_scope(rows: Rows, v: ca.SX, ns: int, points: int) -> None:
@@ -293,14 +295,14 @@ class KernelForm:
         """The per-interval kernels: rows and means; means and their Jacobian; the rows'
         Jacobian; the Hessian of the interval's Lagrangian."""
         mesh = self.mesh
-        v, z_next, s, e, tau = (interval.v, interval.z_next, interval.s, interval.e,
-                                interval.tau)
+        v, z_next, s, e, tau, width = (interval.v, interval.z_next, interval.s, interval.e,
+                                       interval.tau, interval.width)
         points = mesh.points_per_interval
         r = ca.vertcat(interval.collocation,
                        *(ca.SX(rows.expression) for rows in interval.rows
                          if rows.scope == "point"))
-        weights = mesh.quadrature * mesh.width
-        Qi = ca.vertcat(*(ca.mtimes(interval.outputs[name][:, 1:points], ca.DM(weights))
+        Qi = ca.vertcat(*(width * ca.mtimes(interval.outputs[name][:, 1:points],
+                                            ca.DM(mesh.quadrature))
                           for name in self.mean_names)) if self.mean_names else ca.SX(0, 1)
         loc, zext = ca.vertcat(v, z_next), ca.vertcat(s, e)
         self.n_local, self.n_rows = loc.shape[0], r.shape[0]
@@ -308,26 +310,29 @@ class KernelForm:
         D = ca.SX.sym("D", self.D_sparsity)
         lam, mu = ca.SX.sym("lam", r.shape[0]), ca.SX.sym("mu", Qi.shape[0])
         n_s = s.shape[0]
-        base = [v, z_next, s, e, tau]
+        # inputs: the interval's states, the next start, s, e, its times, its width; the
+        # intervals share s, e and the width (2, 3, 5)
+        base = [v, z_next, s, e, tau, width]
 
         def kernel(name: str, inputs: list, outputs: list, shared: tuple[int, ...],
                    summed: tuple[int, ...]) -> None:
             self.kernels[name] = Kernel(ca.Function(name, inputs, outputs), "intervals",
                                         shared, summed)
 
-        kernel("interval_values", base, [r, Qi], (2, 3), (1,))
-        kernel("interval_means", base, [Qi], (2, 3), (0,))
+        kernel("interval_values", base, [r, Qi], (2, 3, 5), (1,))
+        kernel("interval_means", base, [Qi], (2, 3, 5), (0,))
         kernel("interval_quadrature", base,
-               [Qi, ca.jacobian(Qi, loc), ca.jacobian(Qi, zext)], (2, 3), (0, 2))
+               [Qi, ca.jacobian(Qi, loc), ca.jacobian(Qi, zext)], (2, 3, 5), (0, 2))
         kernel("interval_jacobian", [*base, D],
                [ca.jacobian(r, loc),
-                ca.horzcat(ca.mtimes(ca.jacobian(r, s), D), ca.jacobian(r, e))], (2, 3, 5), ())
+                ca.horzcat(ca.mtimes(ca.jacobian(r, s), D), ca.jacobian(r, e))], (2, 3, 5, 6),
+               ())
         lagrangian = ca.dot(lam, r) + ca.dot(mu, Qi)
         H = ca.hessian(lagrangian, ca.vertcat(loc, zext))[0]
         nl = loc.shape[0]
         kernel("interval_hessian", [*base, D, lam, mu],
                [H[:nl, :nl], ca.horzcat(ca.mtimes(H[:nl, nl:nl + n_s], D), H[:nl, nl + n_s:]),
-                H[nl:, nl:], ca.gradient(lagrangian, zext)], (2, 3, 5, 7), (2, 3))
+                H[nl:, nl:], ca.gradient(lagrangian, zext)], (2, 3, 5, 6, 8), (2, 3))
 
     def _design_jacobian_sparsity(self) -> ca.Sparsity:
         layout = self.layout
@@ -429,7 +434,7 @@ class KernelGraph:
             if kernel.over == "intervals":
                 function = function.map(f"{name}_intervals", "serial", mesh.intervals,
                                         list(kernel.shared), list(kernel.summed))
-                shared = [4]   # every input is per scenario but the times (input 4)
+                shared = [4, 5]   # every input is per scenario but the times and width
             else:
                 shared = list(kernel.shared)
             self._mapped[name] = function.map(f"{name}_scenarios", "serial",
@@ -485,7 +490,8 @@ class KernelGraph:
             z_next.append(ca.reshape(w, ns, N * points)[:, next_starts])
         e = ca.horzcat(*(x[layout.extras(k)] for k in range(K)))
         self._u, self._P_k, self._scale = u, P_k, P[layout.scale_index]
-        self._args = [ca.horzcat(*v), ca.horzcat(*z_next), s, e, form.tau]
+        self._args = [ca.horzcat(*v), ca.horzcat(*z_next), s, e, form.tau,
+                      ca.DM(form.mesh.width)]
         self._D = D
 
     def _values(self) -> tuple[ca.MX, ca.MX, list[ca.MX]]:
@@ -558,14 +564,14 @@ class KernelGraph:
         form, mapped = self.form, self._mapped
         K, N = form.layout.scenarios, form.mesh.intervals
         nx, nQ = form.layout.size, form.nQ
-        v, z_next, s, e, tau = self._args
+        v, z_next, s, e, tau, width = self._args
         Q, G = self._quadrature()
         lam_kernel = ca.reshape(lam_g[form.kernel_rows.ravel().tolist()], form.n_rows, K * N)
         lam_F = ca.reshape(lam_g[form.design_rows.ravel().tolist()], form.nF, K)
         mu, dL_dz, H_QQ, H_Qz, H_zz_F = mapped["design_level_lagrangian"](
             Q, s, e, self._P_k, self._scale, lam_f, lam_F)
         H_local, H_mixed, H_zz, dl_dz = mapped["interval_hessian"](
-            v, z_next, s, e, tau, self._D, lam_kernel, mu)
+            v, z_next, s, e, tau, width, self._D, lam_kernel, mu)
         nu = (dl_dz + dL_dz)[:form.n_s, :]
         H_design = mapped["design_hessian"](H_zz + H_zz_F, self._D, self._u, self._P_k, nu)
         sparsity = mapped["interval_hessian"].sparsity_out

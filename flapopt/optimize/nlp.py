@@ -41,7 +41,6 @@ re-solves reuse it.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
@@ -51,21 +50,25 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from flapopt import interrupts
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
-from flapopt.compiled import Compiler
 from flapopt.models import Model
 from flapopt.optimize.constraints import ConstraintProvider, Limits
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.expanded import ExpandedForm
-from flapopt.optimize.formulation import ConstraintGroup, Objective
+from flapopt.optimize.formulation import (
+    ConstraintGroup,
+    Objective,
+    design_part,
+    design_values,
+    orbit_part,
+    scenario_parameters,
+)
+from flapopt.optimize.ipopt import Ipopt
 from flapopt.optimize.kernels import KernelForm, flap_index
-from flapopt.optimize.solve_limits import STATUS, SolveDeadline, SolveLimits
+from flapopt.optimize.solve_limits import SolveLimits
 
 Derivatives = Literal["kernels", "expanded"]
-#: IPOPT's iteration limit of every solve (a multi-start start may have a smaller budget)
-MAX_ITERATIONS = 500
 
 
 @dataclass
@@ -84,7 +87,7 @@ class DesignSolution:
     success: bool
     iterations: int
     wall_time_s: float
-    #: which limit of the solve stopped it (`budget.SolveLimits`), None if none did
+    #: which limit of the solve stopped it (`solve_limits.SolveLimits`), None if none did
     stopped_by: str | None
     active_constraints: list[dict]
     x: np.ndarray = field(repr=False)
@@ -93,6 +96,8 @@ class DesignSolution:
     parameters: np.ndarray = field(repr=False)
     nlp_result: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     nlp_inputs: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    #: IPOPT's statistics of the solve (calls and seconds of each Function)
+    stats: dict = field(default_factory=dict, repr=False)
 
 
 class DesignProblem:
@@ -138,57 +143,14 @@ class DesignProblem:
                          self.solver.residual))
         self.groups, self.lbg, self.ubg = form.groups, form.lbg, form.ubg
         self.evaluate = form.evaluate
-        # bound multipliers start at mu / slack rather than at 1 (IPOPT's default): from
-        # the same 9 starts, 42 % fewer iterations on the redesign study (6 of them
-        # reaching its best optimum instead of 2) and 12 % fewer on the hover study
-        # (benchmarks/ipopt_options.py)
-        options = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
-                   "ipopt.tol": 1e-8,
-                   "ipopt.max_iter": MAX_ITERATIONS, "ipopt.mu_strategy": "adaptive",
-                   "ipopt.bound_mult_init_method": "mu-based",
-                   "ipopt.linear_solver": "mumps",
-                   "show_eval_warnings": False, **(ipopt or {})}
+        self.ipopt = Ipopt(form, ipopt)
         self._contraction: ca.Function | None = None
         self._lagrangian_gradient: ca.Function | None = None
-        self._deadline = SolveDeadline(form.x.shape[0], form.lbg.size, form.P.shape[0])
-        options["iteration_callback"] = self._deadline
-        self._options = options
-        self._solvers: dict[int, ca.Function] = {}
-        #: compiled copies of the kernels (`flapopt.compiled`: FLAPOPT_COMPILE), which
-        #: give bitwise the values of CasADi's virtual machine, faster
-        self.compiler = Compiler({name: kernel.function for name, kernel in
-                                  form.kernels.items()}) if derivatives == "kernels" else None
-        self._graph = form
-        self._use_compiled_kernels()
-        #: IPOPT on the NLP with its full iteration limit
-        self.nlp = self._solver(None)
 
-    def _use_compiled_kernels(self) -> None:
-        """Take the compiled kernels once all are ready (at the start, or when the
-        background compiler finishes): the nlpsols are built again on the compiled
-        graph."""
-        if self.compiler is None or self._graph is not self.form:
-            return
-        compiled = self.compiler.ready()
-        if compiled:
-            self._graph = self.form.graph(compiled)
-            self._solvers.clear()
-            self.nlp = self._solver(None)
-
-    def _solver(self, iterations: int | None) -> ca.Function:
-        """The nlpsol that stops after `iterations` IPOPT iterations (None: the NLP's
-        limit), built on first use: IPOPT's options are fixed when it is built."""
-        most = int(self._options["ipopt.max_iter"])
-        iterations = most if iterations is None else min(iterations, most)
-        if iterations not in self._solvers:
-            # f and g from the form's graph, which nlpsol differentiates once for the
-            # final multipliers (compiled kernels have no derivatives of their own)
-            form = self.form
-            self._solvers[iterations] = ca.nlpsol(
-                "design", "ipopt", {"x": form.x, "p": form.P, "f": form.f, "g": form.g},
-                {**self._options, **form.nlpsol_options(self._graph),
-                 "ipopt.max_iter": iterations})
-        return self._solvers[iterations]
+    @property
+    def nlp(self) -> ca.Function:
+        """IPOPT on the NLP (its derivative Functions: `get_function`)."""
+        return self.ipopt.nlp
 
     def group(self, name: str) -> ConstraintGroup:
         """The constraint group of that name (KeyError naming the known ones)."""
@@ -201,20 +163,18 @@ class DesignProblem:
 
     def initial_x(self, values: dict[str, float], z: np.ndarray) -> np.ndarray:
         """Decision vector from design values (SI) and an orbit's scaled unknowns."""
-        u = [v.to_nlp(values[v.name]) for v in self.variables]
-        i = self.flap_index
-        phi = self.model.coordinate_scales[i] * z.reshape(-1, 2 * self.model.n)[:, i]
-        return np.concatenate([u, z, [phi.max(), phi.min()]])
+        return np.concatenate([design_part(self.variables, values),
+                               orbit_part(self.model, self.flap_index, z)])
 
     def parameters(self, p_base: np.ndarray, drive: Drive, objective_scale: float = 1.0
                    ) -> np.ndarray:
         """The NLP's parameter vector: base design, fixed drive settings, objective scale."""
-        return np.concatenate([p_base, [drive.frequency, drive.dc, drive.ac],
-                               [objective_scale]])
+        return np.concatenate([scenario_parameters(p_base, drive.frequency, drive.dc,
+                                                   drive.ac), [objective_scale]])
 
     def values_of(self, x: np.ndarray) -> dict[str, float]:
         """SI values of the design variables in a decision vector (or its first entries)."""
-        return {v.name: float(v.from_nlp(float(x[k]))) for k, v in enumerate(self.variables)}
+        return design_values(self.variables, x)
 
     def objective_at(self, x: np.ndarray, p_base: np.ndarray, drive: Drive) -> float:
         """The (unscaled) objective at a decision vector."""
@@ -257,33 +217,13 @@ class DesignProblem:
         its magnitude at x0."""
         scale = abs(self.objective_at(x0, p_base, drive)) or 1.0
         parameters = self.parameters(p_base, drive, scale)
-        lbx = np.full(x0.size, -np.inf)
-        ubx = np.full(x0.size, np.inf)
-        for k, v in enumerate(self.variables):
-            lbx[k], ubx[k] = v.nlp_bounds
         ubg = self.ubg.copy()
         for name, bound in (upper or {}).items():
             group = self.group(name)
             ubg[group.start:group.stop] = bound
-        start = time.perf_counter()
-        inputs = {"x0": x0, "p": parameters, "lbx": lbx, "ubx": ubx, "lbg": self.lbg,
-                  "ubg": ubg}
-        limits = limits or SolveLimits()
-        self._use_compiled_kernels()
-        solver = self._solver(limits.iterations)
-        self._deadline.start(limits.seconds)
-        result = solver(**inputs)
-        interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
-        wall = time.perf_counter() - start
-        stats = dict(solver.stats())
-        stopped_by = None
-        if self._deadline.expired:   # the callback's stop, by its reason
-            stopped_by = "time_limit"
-            stats.update(return_status=STATUS[stopped_by], success=False)
-        elif stats["return_status"] == STATUS["iteration_budget"]:
-            stopped_by = "iteration_budget"
-        x = np.asarray(result["x"]).ravel()
-        lam_g, lam_x = np.asarray(result["lam_g"]).ravel(), np.asarray(result["lam_x"]).ravel()
+        run = self.ipopt.run(x0, parameters, self.variables, self.lbg, ubg, limits)
+        result, stats = run.result, run.stats
+        x, lam_g, lam_x = result["x"], result["lam_g"], result["lam_x"]
         objective, lift, weight, power, p, drive_values, g = (
             np.asarray(v).ravel() for v in self.evaluate(x, parameters))
         solved_drive = Drive(*(float(d) for d in drive_values))
@@ -293,11 +233,10 @@ class DesignProblem:
             objective=float(objective[0]), mean_lift=float(lift[0]), weight=float(weight[0]),
             mean_input_power=float(power[0]), status=str(stats["return_status"]),
             success=bool(stats["success"]), iterations=int(stats["iter_count"]),
-            wall_time_s=wall, stopped_by=stopped_by,
+            wall_time_s=run.wall_time_s, stopped_by=run.stopped_by,
             active_constraints=self._active(x, g, lam_g, lam_x, scale),
             x=x, lam_g=lam_g, lam_x=lam_x, parameters=parameters,
-            nlp_result={k: np.asarray(v).ravel() for k, v in result.items()},
-            nlp_inputs=inputs)
+            nlp_result=result, nlp_inputs=run.inputs, stats=stats)
 
     def parametric_sensitivities(self, solution: DesignSolution, seeds: np.ndarray
                                  ) -> np.ndarray:

@@ -1,0 +1,116 @@
+"""IPOPT on a form of the design NLP (`optimize.kernels` or `optimize.expanded`): its
+options, one nlpsol per iteration budget, the compiled kernels once they are ready, and
+the wall-clock safety net — what a design problem of one device and one of several
+scenarios share."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from flapopt import interrupts
+from flapopt.compiled import Compiler
+from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.expanded import ExpandedForm
+from flapopt.optimize.kernels import KernelForm
+from flapopt.optimize.solve_limits import STATUS, SolveDeadline, SolveLimits
+
+#: IPOPT's iteration limit of every solve (a multi-start start may have a smaller budget)
+MAX_ITERATIONS = 500
+# bound multipliers start at mu / slack rather than at 1 (IPOPT's default): from the same
+# 9 starts, 42 % fewer iterations on the redesign study (6 of them reaching its best
+# optimum instead of 2) and 12 % fewer on the hover study (benchmarks/ipopt_options.py)
+OPTIONS = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
+           "ipopt.tol": 1e-8, "ipopt.max_iter": MAX_ITERATIONS,
+           "ipopt.mu_strategy": "adaptive", "ipopt.bound_mult_init_method": "mu-based",
+           "ipopt.linear_solver": "mumps", "show_eval_warnings": False}
+
+
+@dataclass(frozen=True)
+class Run:
+    """One IPOPT solve: its outputs, statistics (the status replaced by the limit that
+    stopped it), which limit that was, and its wall time."""
+
+    result: dict[str, np.ndarray]
+    stats: dict
+    stopped_by: str | None
+    wall_time_s: float
+    inputs: dict[str, np.ndarray]
+
+
+class Ipopt:
+    """IPOPT on a form; with the kernel form, on its compiled kernels once all are ready
+    (`flapopt.compiled`: FLAPOPT_COMPILE), which give bitwise the values of CasADi's
+    virtual machine, faster."""
+
+    def __init__(self, form: KernelForm | ExpandedForm, options: dict | None = None):
+        self.form = form
+        self._deadline = SolveDeadline(form.x.shape[0], form.lbg.size, form.P.shape[0])
+        self._options = {**OPTIONS, **(options or {}), "iteration_callback": self._deadline}
+        self._solvers: dict[int, ca.Function] = {}
+        self.compiler = Compiler({name: kernel.function for name, kernel in
+                                  form.kernels.items()}) \
+            if isinstance(form, KernelForm) else None
+        self._graph = form
+        self._use_compiled_kernels()
+
+    @property
+    def nlp(self) -> ca.Function:
+        """IPOPT on the NLP with its full iteration limit (and its derivative Functions)."""
+        return self._solver(None)
+
+    def _use_compiled_kernels(self) -> None:
+        """Take the compiled kernels once all are ready (at the start, or when the
+        background compiler finishes): the nlpsols are built again on the compiled
+        graph."""
+        if self.compiler is None or self._graph is not self.form:
+            return
+        compiled = self.compiler.ready()
+        if compiled:
+            self._graph = self.form.graph(compiled)
+            self._solvers.clear()
+
+    def _solver(self, iterations: int | None) -> ca.Function:
+        """The nlpsol that stops after `iterations` IPOPT iterations (None: the NLP's
+        limit), built on first use: IPOPT's options are fixed when it is built."""
+        most = int(self._options["ipopt.max_iter"])
+        iterations = most if iterations is None else min(iterations, most)
+        if iterations not in self._solvers:
+            # f and g from the form's graph, which nlpsol differentiates once for the
+            # final multipliers (compiled kernels have no derivatives of their own)
+            form = self.form
+            self._solvers[iterations] = ca.nlpsol(
+                "design", "ipopt", {"x": form.x, "p": form.P, "f": form.f, "g": form.g},
+                {**self._options, **form.nlpsol_options(self._graph),
+                 "ipopt.max_iter": iterations})
+        return self._solvers[iterations]
+
+    def run(self, x0: np.ndarray, parameters: np.ndarray, variables: list[DesignVariable],
+            lbg: np.ndarray, ubg: np.ndarray, limits: SolveLimits | None = None) -> Run:
+        """Solve from x0 with the design variables within their bounds (the rest of x
+        free), stopped by `limits` if given."""
+        lbx, ubx = np.full(x0.size, -np.inf), np.full(x0.size, np.inf)
+        for k, v in enumerate(variables):
+            lbx[k], ubx[k] = v.nlp_bounds
+        inputs = {"x0": x0, "p": parameters, "lbx": lbx, "ubx": ubx, "lbg": lbg,
+                  "ubg": ubg}
+        limits = limits or SolveLimits()
+        self._use_compiled_kernels()
+        solver = self._solver(limits.iterations)
+        start = time.perf_counter()
+        self._deadline.start(limits.seconds)
+        result = solver(**inputs)
+        interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
+        wall = time.perf_counter() - start
+        stats = dict(solver.stats())
+        stopped_by = None
+        if self._deadline.expired:   # the callback's stop, by its reason
+            stopped_by = "time_limit"
+            stats.update(return_status=STATUS[stopped_by], success=False)
+        elif stats["return_status"] == STATUS["iteration_budget"]:
+            stopped_by = "iteration_budget"
+        return Run({k: np.asarray(v).ravel() for k, v in result.items()}, stats, stopped_by,
+                   wall, inputs)

@@ -1,0 +1,117 @@
+"""K devices built to one design — the scenarios of a robust design (fabrication spread,
+drives, environments): each scenario has its own base parameters and fixed drive, its
+own periodic orbit and every limit at its own mesh points, and the design variables are
+shared; the NLP maximises the mean of the scenarios' objectives. It is the design NLP of
+`optimize.formulation` with K scenarios, its derivatives from the kernels mapped over the
+intervals and the scenarios (`optimize.kernels`), so its build and evaluation grow
+linearly in K.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from flapopt.analysis.collocation import CollocationMesh
+from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
+from flapopt.models import Model
+from flapopt.optimize.constraints import ConstraintProvider, Limits
+from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.expanded import ExpandedForm
+from flapopt.optimize.formulation import (
+    Objective,
+    design_part,
+    design_values,
+    objective_value,
+    orbit_part,
+    scenario_parameters,
+)
+from flapopt.optimize.ipopt import Ipopt
+from flapopt.optimize.kernels import KernelForm, flap_index
+from flapopt.optimize.solve_limits import SolveLimits
+
+
+@dataclass
+class ScenarioSolution:
+    """One solve of the scenario NLP, in SI: the shared design, and per scenario its
+    objective, mean lift, weight, mean input power, parameters, drive and orbit."""
+
+    values: dict[str, float]
+    objective: float            # the mean of the scenarios'
+    objectives: np.ndarray
+    mean_lift: np.ndarray
+    weight: np.ndarray
+    mean_input_power: np.ndarray
+    p: np.ndarray               # (K, n_p)
+    drives: list[Drive]
+    z: list[np.ndarray] = field(repr=False)
+    status: str = ""
+    success: bool = False
+    iterations: int = 0
+    wall_time_s: float = 0.0
+    stopped_by: str | None = None
+    x: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    lam_g: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    #: IPOPT's statistics of the solve (calls and seconds of each Function)
+    stats: dict = field(default_factory=dict, repr=False)
+
+
+class ScenarioProblem:
+    """The design NLP of `scenarios` devices sharing the design variables (the arguments
+    as `nlp.DesignProblem`'s)."""
+
+    def __init__(self, model: Model, variables: list[DesignVariable], scenarios: int,
+                 objective: Objective = "lift_per_weight", limits: Limits | None = None,
+                 mesh: CollocationMesh | None = None,
+                 solver: PeriodicOrbitSolver | None = None, ipopt: dict | None = None,
+                 providers: Sequence[ConstraintProvider] = (),
+                 derivatives: str = "kernels"):
+        self.model, self.variables, self.scenarios = model, list(variables), scenarios
+        self.objective = objective
+        limits = limits or Limits()
+        solver = solver or PeriodicOrbitSolver(model, mesh)
+        self.mesh = solver.mesh
+        self.flap_index = flap_index(model)
+        self.form = form = (
+            KernelForm(model, self.mesh, self.variables, objective, limits, providers,
+                       scenarios) if derivatives == "kernels" else
+            ExpandedForm(model, self.mesh, self.variables, objective, limits, providers,
+                         solver.residual, scenarios))
+        self.layout, self.groups = form.layout, form.groups
+        self.lbg, self.ubg = form.lbg, form.ubg
+        self.ipopt = Ipopt(form, ipopt)
+
+    def initial_x(self, values: dict[str, float], zs: Sequence[np.ndarray]) -> np.ndarray:
+        """Decision vector from the design (SI) and each scenario's orbit (scaled)."""
+        return np.concatenate([design_part(self.variables, values),
+                               *(orbit_part(self.model, self.flap_index, z) for z in zs)])
+
+    def parameters(self, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
+                   objective_scale: float = 1.0) -> np.ndarray:
+        """Every scenario's base parameters and fixed drive, and the objective scale."""
+        return np.concatenate([*(scenario_parameters(p, d.frequency, d.dc, d.ac)
+                                 for p, d in zip(p_bases, drives, strict=True)),
+                               [objective_scale]])
+
+    def solve(self, x0: np.ndarray, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
+              limits: SolveLimits | None = None) -> ScenarioSolution:
+        """Solve from x0 (the objective scaled by its magnitude there)."""
+        scale = abs(float(self.form.evaluate(x0, self.parameters(p_bases, drives))[0])) or 1.0
+        parameters = self.parameters(p_bases, drives, scale)
+        run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
+        x = run.result["x"]
+        objective, lift, weight, power, p, drive, _ = (
+            np.asarray(v, dtype=float) for v in self.form.evaluate(x, parameters))
+        K, layout = self.scenarios, self.layout
+        lift, weight, power = lift.ravel(), weight.ravel(), power.ravel()
+        return ScenarioSolution(
+            values=design_values(self.variables, x), objective=float(objective.ravel()[0]),
+            objectives=objective_value(self.objective, lift, weight, power),
+            mean_lift=lift, weight=weight, mean_input_power=power, p=p.T,
+            drives=[Drive(*(float(v) for v in drive[:, k])) for k in range(K)],
+            z=[x[layout.orbit(k)] for k in range(K)], status=str(run.stats["return_status"]),
+            success=bool(run.stats["success"]), iterations=int(run.stats["iter_count"]),
+            wall_time_s=run.wall_time_s, stopped_by=run.stopped_by, x=x,
+            lam_g=run.result["lam_g"], stats=run.stats)
