@@ -58,6 +58,12 @@ class Ipopt:
         self._use_compiled_kernels()
 
     @property
+    def graph(self) -> KernelForm | ExpandedForm:
+        """What the nlpsols' derivatives come from: the form, or its compiled graph."""
+        self._use_compiled_kernels()
+        return self._graph
+
+    @property
     def nlp(self) -> ca.Function:
         """IPOPT on the NLP with its full iteration limit (and its derivative Functions)."""
         return self._solver(None)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -30,6 +31,7 @@ from flapopt.optimize.formulation import (
 )
 from flapopt.optimize.ipopt import Ipopt
 from flapopt.optimize.kernels import KernelForm, flap_index
+from flapopt.optimize.reduced import ReducedSpace
 from flapopt.optimize.solve_limits import SolveLimits
 
 
@@ -82,6 +84,8 @@ class ScenarioProblem:
         self.layout, self.groups = form.layout, form.groups
         self.lbg, self.ubg = form.lbg, form.ubg
         self.ipopt = Ipopt(form, ipopt)
+        self.solver, self._options = solver, ipopt
+        self._reduced_space: ReducedSpace | None = None
 
     def initial_x(self, values: dict[str, float], zs: Sequence[np.ndarray]) -> np.ndarray:
         """Decision vector from the design (SI) and each scenario's orbit (scaled)."""
@@ -96,12 +100,33 @@ class ScenarioProblem:
                                [objective_scale]])
 
     def solve(self, x0: np.ndarray, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
-              limits: SolveLimits | None = None) -> ScenarioSolution:
-        """Solve from x0 (the objective scaled by its magnitude there)."""
+              limits: SolveLimits | None = None,
+              space: Literal["full", "reduced"] = "full") -> ScenarioSolution:
+        """Solve from x0 (the objective scaled by its magnitude there): IPOPT on the whole
+        NLP (`full`), or on the design and flap bounds with each scenario's orbit
+        eliminated by Newton (`reduced`, `optimize.reduced`: the same NLP, for many
+        scenarios, whose full KKT matrix MUMPS factorises slowly)."""
         scale = abs(float(self.form.evaluate(x0, self.parameters(p_bases, drives))[0])) or 1.0
         parameters = self.parameters(p_bases, drives, scale)
-        run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
-        x = run.result["x"]
+        if space == "full":
+            run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
+            return self._solution(run.result["x"], run.result["lam_g"], parameters,
+                                  run.stats, run.stopped_by, run.wall_time_s)
+        reduced = self._reduced()
+        result, stats, stopped_by, wall = reduced.solve(
+            x0[reduced.y_in_x], [x0[self.layout.orbit(k)] for k in range(self.scenarios)],
+            parameters, self.lbg, self.ubg, limits, self._options)
+        return self._solution(result["x"], result["lam_g"], parameters, stats, stopped_by,
+                              wall)
+
+    def _reduced(self) -> ReducedSpace:
+        graph = self.ipopt.graph
+        if self._reduced_space is None or self._reduced_space.derivatives_of is not graph:
+            self._reduced_space = ReducedSpace(self.form, self.solver, self.variables, graph)
+        return self._reduced_space
+
+    def _solution(self, x: np.ndarray, lam_g: np.ndarray, parameters: np.ndarray,
+                  stats: dict, stopped_by: str | None, wall: float) -> ScenarioSolution:
         objective, lift, weight, power, p, drive, _ = (
             np.asarray(v, dtype=float) for v in self.form.evaluate(x, parameters))
         K, layout = self.scenarios, self.layout
@@ -111,7 +136,6 @@ class ScenarioProblem:
             objectives=objective_value(self.objective, lift, weight, power),
             mean_lift=lift, weight=weight, mean_input_power=power, p=p.T,
             drives=[Drive(*(float(v) for v in drive[:, k])) for k in range(K)],
-            z=[x[layout.orbit(k)] for k in range(K)], status=str(run.stats["return_status"]),
-            success=bool(run.stats["success"]), iterations=int(run.stats["iter_count"]),
-            wall_time_s=run.wall_time_s, stopped_by=run.stopped_by, x=x,
-            lam_g=run.result["lam_g"], stats=run.stats)
+            z=[x[layout.orbit(k)] for k in range(K)], status=str(stats["return_status"]),
+            success=bool(stats["success"]), iterations=int(stats["iter_count"]),
+            wall_time_s=wall, stopped_by=stopped_by, x=x, lam_g=lam_g, stats=stats)
