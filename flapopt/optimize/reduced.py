@@ -43,10 +43,53 @@ class _Point:
 
     def __init__(self, y: np.ndarray, x: np.ndarray | None):
         self.y, self.x = y.copy(), x
-        self.jacobian: scipy.sparse.csr_matrix | None = None
+        self.jacobian: np.ndarray | None = None     # the full Jacobian's nonzeros
         self.gradient: np.ndarray | None = None
         self.factors: list = []
         self.dw_du: list[np.ndarray] = []
+
+
+class _Evaluation:
+    """A Function evaluated into NumPy arrays through CasADi's buffers (no DM in
+    between): the nonzeros of each output."""
+
+    def __init__(self, function: ca.Function):
+        self.function = function
+        self._buffer, self._run = function.buffer()
+        self.outputs = [np.zeros(function.nnz_out(i)) for i in range(function.n_out())]
+        for i, out in enumerate(self.outputs):
+            self._buffer.set_res(i, memoryview(out))
+
+    def __call__(self, *args: np.ndarray) -> list[np.ndarray]:
+        inputs = [np.ascontiguousarray(np.atleast_1d(np.asarray(a, dtype=float)).ravel())
+                  for a in args]
+        for i, a in enumerate(inputs):
+            self._buffer.set_arg(i, memoryview(a))
+        self._run()
+        return self.outputs
+
+
+def _pattern(sparsity: ca.Sparsity) -> scipy.sparse.csc_matrix:
+    """A SciPy matrix of the sparsity whose entries are 1 + the index of each nonzero."""
+    return scipy.sparse.csc_matrix(
+        (np.arange(1, sparsity.nnz() + 1, dtype=float), np.asarray(sparsity.row()),
+         np.asarray(sparsity.colind())), shape=sparsity.shape)
+
+
+class _Block:
+    """A fixed block of a sparse matrix of fixed sparsity, gathered from its nonzeros."""
+
+    def __init__(self, pattern: scipy.sparse.csc_matrix, rows: np.ndarray,
+                 columns: np.ndarray):
+        block = pattern[rows][:, columns].tocsc()
+        block.sort_indices()
+        self._gather = block.data.astype(np.int64) - 1
+        self._template = block
+
+    def __call__(self, nonzeros: np.ndarray) -> scipy.sparse.csc_matrix:
+        block = self._template.copy()
+        block.data = nonzeros[self._gather]
+        return block
 
 
 class ReducedSpace:
@@ -83,6 +126,21 @@ class ReducedSpace:
         # the sparsity's nonzeros (CSC) in the row-by-row values of `jacobian`
         r, c = (np.asarray(a) for a in self.jacobian_sparsity.get_triplet())
         self.jacobian_order = r * (nd + EXTRAS) + np.where(c < nd, c, nd + (c - nd) % EXTRAS)
+        grad_f, jac_g, hess_lag = (_Evaluation(f) for f in self._derivatives)
+        self._grad_f, self._jac_g, self._hess_lag = grad_f, jac_g, hess_lag
+        J = _pattern(jac_g.function.sparsity_out(1))
+        u = np.arange(nd)
+        mine = [self.limit_rows[self.limit_scenario == k] for k in range(K)]
+        self._scenario_rows = [np.flatnonzero(self.limit_scenario == k) for k in range(K)]
+        self._blocks = {
+            "r_w": [_Block(J, self.orbit_rows[k], self.w[k]) for k in range(K)],
+            "r_u": [_Block(J, self.orbit_rows[k], u) for k in range(K)],
+            "g_u": _Block(J, self.limit_rows, u),
+            "g_w": [_Block(J, mine[k], self.w[k]) for k in range(K)],
+            "g_e": [_Block(J, mine[k], self.e[k]) for k in range(K)]}
+        triu = hess_lag.function.sparsity_out(0)
+        self._hessian_pattern = (np.asarray(triu.row()), np.asarray(triu.colind()),
+                                 triu.shape)
         self._parameters = np.zeros(layout.parameter_size)
         self._point: _Point | None = None
         self._good: _Point | None = None
@@ -126,17 +184,13 @@ class ReducedSpace:
         """The full Jacobian and gradient at a point, the orbit blocks factorised and
         dw/du (the point becomes the next solves' warm start)."""
         if point.jacobian is None:
-            grad_f, jac_g, _ = self._derivatives
-            P = self._parameters
-            J = jac_g(point.x, P)[1]
-            point.jacobian = scipy.sparse.csc_matrix(J.sparse()).tocsr()
-            point.gradient = np.asarray(grad_f(point.x, P)[1]).ravel()
-            nd = self.layout.n_design
+            P, blocks = self._parameters, self._blocks
+            point.jacobian = self._jac_g(point.x, P)[1].copy()
+            point.gradient = self._grad_f(point.x, P)[1].copy()
             for k in range(self.layout.scenarios):
-                block = point.jacobian[self.orbit_rows[k]]
-                lu = scipy.sparse.linalg.splu(block[:, self.w[k]].tocsc())
+                lu = scipy.sparse.linalg.splu(blocks["r_w"][k](point.jacobian))
                 point.factors.append(lu)
-                point.dw_du.append(-lu.solve(block[:, :nd].toarray()))
+                point.dw_du.append(-lu.solve(blocks["r_u"][k](point.jacobian).toarray()))
             self._good = point
         return point
 
@@ -169,28 +223,28 @@ class ReducedSpace:
         """The nonzeros of J_red in the order of `jacobian_sparsity` (row by row: the
         design's columns, then the scenario's flap bounds)."""
         point = self._derived(self._at(y))
-        J, nd = point.jacobian[self.limit_rows], self.layout.n_design
+        J, blocks, nd = point.jacobian, self._blocks, self.layout.n_design
         values = np.empty((self.limit_rows.size, nd + EXTRAS))
-        values[:, :nd] = J[:, :nd].toarray()
-        for k in range(self.layout.scenarios):
-            mine = self.limit_scenario == k
-            values[mine, :nd] += J[mine][:, self.w[k]] @ point.dw_du[k]
-            values[mine, nd:] = J[mine][:, self.e[k]].toarray()
+        values[:, :nd] = blocks["g_u"](J).toarray()
+        for k, rows in enumerate(self._scenario_rows):
+            values[rows, :nd] += blocks["g_w"][k](J) @ point.dw_du[k]
+            values[rows, nd:] = blocks["g_e"][k](J).toarray()
         return values
 
     def hessian(self, y: np.ndarray, sigma: float, lam: np.ndarray) -> np.ndarray:
         """The reduced Hessian of sigma f + lam^T g (dense, n_y x n_y)."""
         point = self._derived(self._at(y))
-        _, _, hess_lag = self._derivatives
-        layout, nd = self.layout, self.layout.n_design
+        layout, nd, blocks = self.layout, self.layout.n_design, self._blocks
         full = np.zeros(self.form.lbg.size)
         full[self.limit_rows] = lam
-        g_w = point.jacobian[self.limit_rows]
-        for k in range(layout.scenarios):
-            rhs = sigma * point.gradient[self.w[k]] + g_w[:, self.w[k]].T @ lam
+        for k, rows in enumerate(self._scenario_rows):
+            rhs = sigma * point.gradient[self.w[k]] + blocks["g_w"][k](point.jacobian).T \
+                @ lam[rows]
             full[self.orbit_rows[k]] = -point.factors[k].solve(rhs, trans="T")
-        triu = scipy.sparse.csc_matrix(hess_lag(point.x, self._parameters, sigma,
-                                                full).sparse())
+        row, colind, shape = self._hessian_pattern
+        triu = scipy.sparse.csc_matrix(
+            (self._hess_lag(point.x, self._parameters, sigma, full)[0], row, colind),
+            shape=shape)
         H = (triu + triu.T - scipy.sparse.diags(triu.diagonal())).tocsr()
         Z = np.zeros((layout.size, self.n_y))
         Z[self.y_in_x, np.arange(self.n_y)] = 1.0
@@ -280,8 +334,16 @@ class _Callback(ca.Callback):
     def get_sparsity_out(self, i: int) -> ca.Sparsity:
         return self._outputs[i]
 
-    def eval(self, args: list) -> list:
-        return self._evaluate(*(np.asarray(a.full()) if a.is_dense() else a for a in args))
+    def has_eval_buffer(self) -> bool:
+        return True
+
+    def eval_buffer(self, arg: list, res: list) -> int:
+        """Read the inputs' nonzeros and write each output's (NumPy, no DM between)."""
+        inputs = [np.zeros(0) if a is None else np.frombuffer(a, dtype=float) for a in arg]
+        for out, values in zip(res, self._evaluate(*inputs), strict=True):
+            if out is not None and len(out):
+                np.frombuffer(out, dtype=float)[:] = values
+        return 0
 
 
 def _reduced_nlpsol(space: ReducedSpace, options: dict) -> ca.Function:
@@ -292,24 +354,21 @@ def _reduced_nlpsol(space: ReducedSpace, options: dict) -> ca.Function:
     triu = ca.Sparsity.upper(n)
 
     def f(y, p):
-        return [ca.DM(space.objective(y.ravel()))]
+        return [space.objective(y)]
 
     def g(y, p):
-        return [ca.DM(space.constraints(y.ravel()))]
+        return [space.constraints(y)]
 
     def grad_f(y, p):
-        y = y.ravel()
-        return [ca.DM(space.objective(y)), ca.DM(space.gradient(y))]
+        return [space.objective(y), space.gradient(y)]
 
     def jac_g(y, p):
-        y = y.ravel()
-        values = space.jacobian(y).ravel()[space.jacobian_order]
-        return [ca.DM(space.constraints(y)), ca.DM(space.jacobian_sparsity, values)]
+        return [space.constraints(y), space.jacobian(y).ravel()[space.jacobian_order]]
 
     def hess(y, p, sigma, lam):
-        H = space.hessian(y.ravel(), float(np.asarray(sigma).ravel()[0]), np.asarray(lam).ravel())
+        H = space.hessian(y.copy(), float(sigma[0]), lam.copy())
         # the upper triangle column by column: H[i, j], i <= j, = H[j, i] row by row
-        return [ca.DM(triu, (0.5 * (H + H.T))[np.tril_indices(n)])]
+        return [(0.5 * (H + H.T))[np.tril_indices(n)]]
 
     gradient = _Callback("reduced_grad_f", [dense(n, 1), empty], [dense(1, 1), dense(n, 1)],
                          grad_f, (["x", "p"], ["f", "grad_f_x"]))
