@@ -84,9 +84,8 @@ settings:
     max_actuator_strain: 5.0e-4
   mesh: {intervals: 40, degree: 4, scheme: legendre}
   start: {start: 40 Hz, stop: 400 Hz, points: 73}
-  # each start may take IPOPT's 500 iterations (the converged ones take 70-320); the
-  # wall-clock limit is only a safety net for a start that wanders with inertia
-  # corrections of 1e9-1e10 at over a second an iteration and converges on no machine
+  # each start may take IPOPT's 500 iterations (the converged ones take 60-280); the
+  # wall-clock limit is only a safety net, far above a start's few seconds
   multistart: {starts: 24, seed: 1, sampling: latin_hypercube, max_iterations: 500}
   solve_time_limit: 120 s
   sensitivities: true

@@ -23,9 +23,15 @@ MAX_ITERATIONS = 500
 # bound multipliers start at mu / slack rather than at 1 (IPOPT's default): from the same
 # 9 starts, 42 % fewer iterations on the redesign study (6 of them reaching its best
 # optimum instead of 2) and 12 % fewer on the hover study (benchmarks/ipopt_options.py)
+# A step that needs the Hessian perturbed by more than 1e10 (IPOPT's default allows 1e20)
+# ends the solve (Restoration_Failed): hover's start 17 wanders at lg(rg) 9-11, a second
+# or more an iteration (MUMPS refactorising), never converging — with the limit it stops
+# after 194 iterations on any machine instead of at a wall-clock limit, while each of the
+# 19 converging starts of hover.yaml takes exactly the same iterations as without it.
 OPTIONS = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
            "ipopt.tol": 1e-8, "ipopt.max_iter": MAX_ITERATIONS,
            "ipopt.mu_strategy": "adaptive", "ipopt.bound_mult_init_method": "mu-based",
+           "ipopt.max_hessian_perturbation": 1e10,
            "ipopt.linear_solver": "mumps", "show_eval_warnings": False}
 
 
