@@ -7,9 +7,11 @@ case for a cache), and the size of that form:
   model        the device's equations of motion (Lagrange's equations from the energies,
                the wing's quadratures), LF1203 in air, exact kinematics;
   collocation  the orbit residual expanded to SX and its Jacobian (40 x degree 4);
-  NLP Hessian  the design NLP's Lagrangian Hessian (the largest part of its build, the
-               difference to the same NLP built for IPOPT's limited-memory Hessian),
-               SUEX study (6 design variables) and hover study (23).
+  NLP Hessian  the design NLP's Lagrangian Hessian (the difference to the same NLP built
+               for IPOPT's limited-memory Hessian), SUEX study (6 design variables) and
+               hover study (24): assembled from per-interval kernels since issue 29, a
+               few tenths of a second (benchmarks/design_nlp_scaling.py compares it with
+               the whole NLP expanded to SX).
 
 A ratio build / read near 1 means a cache would save nothing. Run (about a minute here):
 
