@@ -87,6 +87,6 @@ settings:
   # each start may take IPOPT's 500 iterations (the converged ones take 60-280); the
   # wall-clock limit is only a safety net, far above a start's few seconds
   multistart: {starts: 24, seed: 1, sampling: latin_hypercube, max_iterations: 500}
-  solve_time_limit: 120 s
+  solve_time_limit: 600 s
   sensitivities: true
   pareto: {points: 5, lowest: 0.2}
