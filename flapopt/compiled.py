@@ -16,11 +16,14 @@ machine, with a note, never an error.
 `FLAPOPT_COMPILE`:
 - `off`: the virtual machine only;
 - `on`: compile what is not in the cache before using it (the run waits);
-- `auto` (default): use what the cache holds; what it does not is compiled by a
-  background process at the lowest CPU priority (`nice 19`), which the run picks up
-  when it is done (`Compiler.ready`) — so a cold cache never makes a run slower than the
-  virtual machine would: it competes for no CPU the run uses, and the libraries it makes
-  serve the rest of the run and the next runs.
+- `auto` (default): use what the cache holds; what it does not is compiled for the next
+  runs by a background process that waits until this run has exited and then compiles
+  at the lowest CPU priority (`nice 19`) — so a cold cache never makes a run slower than
+  the virtual machine would. (Compiling while the run solved, even at nice 19, made the
+  hover study's single solve 1.33x slower on this two-thread machine,
+  benchmarks/compile_rule.py.) Libraries another process finishes while the run goes on
+  are taken up before the next solve (`Compiler.ready`): the values are bitwise the
+  same.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -257,7 +261,8 @@ class Compiler:
                           "virtual machine")
 
     def _start_background(self, names: list[str]) -> None:
-        """Hand the named Functions to `python -m flapopt.compiled` at nice 19."""
+        """Hand the named Functions to `python -m flapopt.compiled`, which waits for this
+        process to exit and compiles them at nice 19."""
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
             jobs = []
@@ -272,7 +277,8 @@ class Compiler:
                     os.replace(handle.name, job)
                 jobs.append(str(job))
             self._background = subprocess.Popen(
-                ["nice", "-n", "19", sys.executable, "-m", "flapopt.compiled", *jobs],
+                ["nice", "-n", "19", sys.executable, "-m", "flapopt.compiled",
+                 str(os.getpid()), *jobs],
                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                 stderr=subprocess.DEVNULL, start_new_session=True,
                 env={**os.environ, MODE_ENV: "on"})
@@ -280,12 +286,25 @@ class Compiler:
             self._say(f"could not start compiling the kernels ({error}); they run on "
                       "CasADi's virtual machine")
             return
-        self._say(f"compiling {len(names)} kernels in the background (lowest priority); "
-                  "until then they run on CasADi's virtual machine")
+        self._say(f"{len(names)} kernels run on CasADi's virtual machine; they will be "
+                  "compiled for the next runs once this one ends (FLAPOPT_COMPILE=on "
+                  "compiles them now)")
 
     def _say(self, message: str) -> None:
         self.notes.append(message)
         _note(message)
+
+
+def _wait_for_exit(pid: int, poll: float = 0.5) -> None:
+    """Return once the process `pid` has exited."""
+    while True:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return
+        except PermissionError:
+            pass      # it exists, another user's: wait
+        time.sleep(poll)
 
 
 def _compile_jobs(paths: list[str]) -> int:
@@ -311,4 +330,5 @@ def _compile_jobs(paths: list[str]) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover - the background compiler's entry
-    sys.exit(_compile_jobs(sys.argv[1:]))
+    _wait_for_exit(int(sys.argv[1]))
+    sys.exit(_compile_jobs(sys.argv[2:]))

@@ -5,6 +5,9 @@ the same iterate with compiled kernels."""
 
 import hashlib
 import json
+import os
+import subprocess
+import sys
 import time
 
 import casadi as ca
@@ -18,6 +21,7 @@ from flapopt.optimize.constraints import Limits
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.nlp import DesignProblem
 
+from .conftest import ROOT
 from .oscillator import oscillator
 
 
@@ -100,15 +104,26 @@ def test_off_compiles_nothing(cache):
     assert not cache.exists()
 
 
-def test_auto_compiles_in_the_background_and_then_hands_the_libraries_over(cache):
-    background = compiled.Compiler({"k": function(), "m": function(5.0)}, mode="auto")
-    assert background.ready() == {}         # the run goes on with the virtual machine
-    assert any("background" in note for note in background.notes)
+def test_auto_compiles_after_the_run_for_the_next_runs(cache, tmp_path):
+    """`auto` with a cold cache: the run goes on with the virtual machine and nothing is
+    compiled while it runs; once it has exited the background compiler fills the cache,
+    which the next run uses (here the run is a child process)."""
+    code = ("import casadi as ca\n"
+            "from flapopt import compiled\n"
+            "from tests.test_compiled import function\n"
+            "c = compiled.Compiler({'k': function(), 'm': function(5.0)}, mode='auto')\n"
+            "assert c.ready() == {}\n"
+            "print('RUNNING', flush=True)\n"
+            "import time; time.sleep(3)\n"
+            "assert not list(compiled.cache_directory().glob('*.so'))\n")
+    run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, env={**os.environ, compiled.CACHE_ENV: str(tmp_path)})
+    assert run.returncode == 0, run.stderr
+    assert "compiled for the next runs" in run.stderr
     deadline = time.monotonic() + 120
-    while not background.ready() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert set(background.ready()) == {"k", "m"}
-    assert list(cache.glob("*.job")) == []
+    while time.monotonic() < deadline and (len(libraries(cache)) < 2
+                                           or list(cache.glob("*.job"))):
+        time.sleep(0.5)
     warm = compiled.Compiler({"k": function(), "m": function(5.0)}, mode="auto")
     assert set(warm.ready()) == {"k", "m"} and warm.notes == []
 
