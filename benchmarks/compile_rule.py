@@ -5,9 +5,8 @@ The hover study's NLP, built and solved from its initial design (the best orbit 
 start sweep) in a fresh interpreter for each mode, the modes interleaved, three rounds:
 
   off          CasADi's virtual machine;
-  auto, cold   an empty cache: the kernels compiled by a background process at nice 19,
-               the solve on the virtual machine meanwhile (and on the libraries if they
-               arrive before it ends);
+  auto, cold   an empty cache: the run on the virtual machine, the kernels compiled
+               by a background process once it has exited (at nice 19);
   on, cold     an empty cache: the run compiles before the solve and waits;
   on, warm     the libraries in the cache.
 
