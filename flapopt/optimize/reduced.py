@@ -47,6 +47,7 @@ class _Point:
         self.gradient: np.ndarray | None = None
         self.factors: list = []
         self.dw_du: list[np.ndarray] = []
+        self.values: tuple[float, np.ndarray] | None = None   # the mean objective, g
 
 
 class _Evaluation:
@@ -196,20 +197,24 @@ class ReducedSpace:
 
     # -- what IPOPT asks for ----------------------------------------------------------
 
-    def objective(self, y: np.ndarray) -> float:
-        """f = -(the mean objective) / scale, NaN where an orbit does not converge (IPOPT
-        then shortens its step)."""
+    def _values(self, y: np.ndarray) -> tuple[float, np.ndarray]:
+        """The mean objective and g at y (NaN where an orbit does not converge: IPOPT then
+        shortens its step), evaluated once a point."""
         point = self._at(y)
-        if point.x is None:
-            return float("nan")
-        return -float(self.form.evaluate(point.x, self._parameters)[0]) / self._parameters[-1]
+        if point.values is None:
+            if point.x is None:
+                point.values = (float("nan"), np.full(self.form.lbg.size, np.nan))
+            else:
+                out = self.derivatives_of.evaluate(point.x, self._parameters)
+                point.values = (float(out[0]), np.asarray(out[6]).ravel())
+        return point.values
+
+    def objective(self, y: np.ndarray) -> float:
+        """f = -(the mean objective) / scale."""
+        return -self._values(y)[0] / self._parameters[-1]
 
     def constraints(self, y: np.ndarray) -> np.ndarray:
-        point = self._at(y)
-        if point.x is None:
-            return np.full(self.limit_rows.size, np.nan)
-        return np.asarray(self.form.evaluate(point.x, self._parameters)[6]).ravel()[
-            self.limit_rows]
+        return self._values(y)[1][self.limit_rows]
 
     def gradient(self, y: np.ndarray) -> np.ndarray:
         point = self._derived(self._at(y))
