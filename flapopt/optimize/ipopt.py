@@ -16,7 +16,7 @@ from flapopt.compiled import Compiler
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.expanded import ExpandedForm
 from flapopt.optimize.kernels import KernelForm
-from flapopt.optimize.solve_limits import STATUS, SolveDeadline, SolveLimits
+from flapopt.optimize.solve_limits import SolveDeadline, SolveLimits, stopped_by
 
 #: IPOPT's iteration limit of every solve (a multi-start start may have a smaller budget)
 MAX_ITERATIONS = 500
@@ -118,11 +118,6 @@ class Ipopt:
         interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
         wall = time.perf_counter() - start
         stats = dict(solver.stats())
-        stopped_by = None
-        if self._deadline.expired:   # the callback's stop, by its reason
-            stopped_by = "time_limit"
-            stats.update(return_status=STATUS[stopped_by], success=False)
-        elif stats["return_status"] == STATUS["iteration_budget"]:
-            stopped_by = "iteration_budget"
-        return Run({k: np.asarray(v).ravel() for k, v in result.items()}, stats, stopped_by,
-                   wall, inputs)
+        stop = stopped_by(stats, self._deadline)
+        return Run({k: np.asarray(v).ravel() for k, v in result.items()}, stats, stop, wall,
+                   inputs)

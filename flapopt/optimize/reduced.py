@@ -35,7 +35,7 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.optimize.formulation import EXTRAS
 from flapopt.optimize.ipopt import OPTIONS
 from flapopt.optimize.kernels import KernelForm
-from flapopt.optimize.solve_limits import STATUS, SolveDeadline, SolveLimits
+from flapopt.optimize.solve_limits import SolveDeadline, SolveLimits, stopped_by
 
 
 class _Point:
@@ -283,18 +283,13 @@ class ReducedSpace:
         interrupts.check()
         wall = time.perf_counter() - start
         stats = dict(nlp.stats())
-        stopped_by = None
-        if deadline.expired:
-            stopped_by = "time_limit"
-            stats.update(return_status=STATUS[stopped_by], success=False)
-        elif stats["return_status"] == STATUS["iteration_budget"]:
-            stopped_by = "iteration_budget"
+        stop = stopped_by(stats, deadline)
         y = np.asarray(result["x"]).ravel()
         point = self._at(y)
         x = point.x if point.x is not None else np.full(self.layout.size, np.nan)
         lam_g = np.zeros(self.form.lbg.size)
         lam_g[self.limit_rows] = np.asarray(result["lam_g"]).ravel()
-        return {"x": x, "lam_g": lam_g}, stats, stopped_by, wall
+        return {"x": x, "lam_g": lam_g}, stats, stop, wall
 
 
 class _Callback(ca.Callback):

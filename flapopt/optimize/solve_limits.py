@@ -63,3 +63,13 @@ class SolveDeadline(ca.Callback):
         if self.deadline is not None and time.perf_counter() > self.deadline:
             self.expired = True
         return [1 if self.expired else 0]
+
+
+def stopped_by(stats: dict, deadline: SolveDeadline) -> Stop | None:
+    """Which limit stopped a solve (its statistics' status set to the limit's)."""
+    if deadline.expired:   # the callback's stop, by its reason
+        stats.update(return_status=STATUS["time_limit"], success=False)
+        return "time_limit"
+    if stats["return_status"] == STATUS["iteration_budget"]:
+        return "iteration_budget"
+    return None
