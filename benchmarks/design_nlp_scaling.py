@@ -5,7 +5,8 @@ with its derivatives assembled from per-interval kernels (`optimize.kernels`), o
 CasADi's virtual machine and compiled (a warm cache), in one run.
 
 The hover study's model, 24 design variables and limits (configs/studies/hover.yaml),
-degree-4 Legendre meshes of 20-160 intervals; K = 1, 4, 8, 16 scenarios on 40 intervals,
+degree-4 Legendre meshes of 20-160 intervals; K = 4, 8, 16 scenarios on 40 intervals
+(in the full space and in the reduced space of `optimize.reduced`),
 scenario k the device with its air density, PZT modulus and d31 spread by up to +-3 %.
 Every solve starts from the study's initial design (the best orbit of its start sweep;
 each scenario's orbit by Newton at its own parameters). For each case: the build, one
@@ -42,13 +43,14 @@ from flapopt.study import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
 SPREAD = ("environment.air_density", "materials.PZT-5H.youngs_modulus", "actuator.d31")
-#: each form: (derivatives, FLAPOPT_COMPILE)
-FORMS = {"expanded": ("expanded", "off"), "kernels_vm": ("kernels", "off"),
-         "kernels_compiled": ("kernels", "on")}
+#: each form: (derivatives, FLAPOPT_COMPILE, the scenario NLP's space)
+FORMS = {"expanded": ("expanded", "off", "full"), "kernels_vm": ("kernels", "off", "full"),
+         "kernels_compiled": ("kernels", "on", "full"),
+         "reduced_compiled": ("kernels", "on", "reduced")}
 
 
 def problem_of(form: str, case, scenarios: int):
-    derivatives, mode = FORMS[form]
+    derivatives, mode, _ = FORMS[form]
     os.environ[compiled.MODE_ENV] = mode
     arguments = dict(solver=case.solver, providers=case.providers, derivatives=derivatives)
     if scenarios == 1:
@@ -131,7 +133,9 @@ def run_case(case: Case, form: str, scenarios: int) -> dict:
         drives = [case.drive] * scenarios
         x0 = problem.initial_x(case.start.values, zs)
         parameters = problem.parameters(bases, drives, 1.0)
-        row = measure(problem, x0, parameters, lambda: problem.solve(x0, bases, drives))
+        space = FORMS[form][2]
+        row = measure(problem, x0, parameters,
+                      lambda: problem.solve(x0, bases, drives, space=space))
     row["build_s"] = build
     print(f"  {form:17s} build {build:7.2f} s  Hessian {row['hessian_ms']:8.2f} ms  solve "
           f"{row['solve_s']:7.2f} s, {row['iterations']} iterations ("
@@ -167,13 +171,16 @@ def main() -> None:
     for intervals in (20, 40, 80, 160):
         print(f"== {intervals} intervals", flush=True)
         case = Case(intervals)
-        forms = list(FORMS) if intervals <= 80 or full else ["kernels_vm",
-                                                             "kernels_compiled"]
+        forms = ["kernels_vm", "kernels_compiled"]
+        if intervals <= 80 or full:
+            forms.insert(0, "expanded")
         results[f"intervals_{intervals}"] = {form: run_case(case, form, 1) for form in forms}
     case = Case(40)
     for K in (4, 8, 16):
         print(f"== {K} scenarios, 40 intervals", flush=True)
-        forms = list(FORMS) if K <= 4 or (full and K <= 8) else ["kernels_compiled"]
+        forms = ["kernels_compiled", "reduced_compiled"]
+        if K <= 4 or (full and K <= 8):
+            forms.insert(0, "expanded")
         results[f"scenarios_{K}"] = {form: run_case(case, form, K) for form in forms}
     ratios, seconds = {}, {"compile_cold": cold}
     for name, rows in results.items():
@@ -185,9 +192,12 @@ def main() -> None:
             for key in ("build_s", "hessian_ms", "solve_s"):
                 ratios[f"{name}_{key.rsplit('_', 1)[0]}_expanded_over_compiled"] = (
                     rows["expanded"][key] / rows["kernels_compiled"][key])
-        ratios[f"{name}_hessian_vm_over_compiled"] = (
-            rows["kernels_vm"]["hessian_ms"] / rows["kernels_compiled"]["hessian_ms"]) \
-            if "kernels_vm" in rows else float("nan")
+        if "kernels_vm" in rows:
+            ratios[f"{name}_hessian_vm_over_compiled"] = (
+                rows["kernels_vm"]["hessian_ms"] / rows["kernels_compiled"]["hessian_ms"])
+        if "reduced_compiled" in rows:
+            ratios[f"{name}_solve_full_over_reduced"] = (
+                rows["kernels_compiled"]["solve_s"] / rows["reduced_compiled"]["solve_s"])
     print(json.dumps({"benchmark": "design_nlp_scaling", "ratios": ratios,
                       "seconds": seconds}))
 

@@ -62,6 +62,7 @@ class Ipopt:
             if isinstance(form, KernelForm) else None
         self._graph = form
         self._use_compiled_kernels()
+        self._solver(None)   # built now: a problem's build time includes IPOPT's
 
     @property
     def graph(self) -> KernelForm | ExpandedForm:
