@@ -16,16 +16,22 @@ from flapopt.compiled import Compiler
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.expanded import ExpandedForm
 from flapopt.optimize.kernels import KernelForm
-from flapopt.optimize.solve_limits import STATUS, SolveDeadline, SolveLimits
+from flapopt.optimize.solve_limits import SolveDeadline, SolveLimits, stopped_by
 
 #: IPOPT's iteration limit of every solve (a multi-start start may have a smaller budget)
 MAX_ITERATIONS = 500
 # bound multipliers start at mu / slack rather than at 1 (IPOPT's default): from the same
 # 9 starts, 42 % fewer iterations on the redesign study (6 of them reaching its best
 # optimum instead of 2) and 12 % fewer on the hover study (benchmarks/ipopt_options.py)
+# A step that needs the Hessian perturbed by more than 1e10 (IPOPT's default allows 1e20)
+# ends the solve (Restoration_Failed): hover's start 17 wanders at lg(rg) 9-11, a second
+# or more an iteration (MUMPS refactorising), never converging — with the limit it stops
+# after 194 iterations on any machine instead of at a wall-clock limit, while each of the
+# 19 converging starts of hover.yaml takes exactly the same iterations as without it.
 OPTIONS = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
            "ipopt.tol": 1e-8, "ipopt.max_iter": MAX_ITERATIONS,
            "ipopt.mu_strategy": "adaptive", "ipopt.bound_mult_init_method": "mu-based",
+           "ipopt.max_hessian_perturbation": 1e10,
            "ipopt.linear_solver": "mumps", "show_eval_warnings": False}
 
 
@@ -56,6 +62,13 @@ class Ipopt:
             if isinstance(form, KernelForm) else None
         self._graph = form
         self._use_compiled_kernels()
+        self._solver(None)   # built now: a problem's build time includes IPOPT's
+
+    @property
+    def graph(self) -> KernelForm | ExpandedForm:
+        """What the nlpsols' derivatives come from: the form, or its compiled graph."""
+        self._use_compiled_kernels()
+        return self._graph
 
     @property
     def nlp(self) -> ca.Function:
@@ -106,11 +119,6 @@ class Ipopt:
         interrupts.check()   # IPOPT turns Ctrl-C into a status; stop the run instead
         wall = time.perf_counter() - start
         stats = dict(solver.stats())
-        stopped_by = None
-        if self._deadline.expired:   # the callback's stop, by its reason
-            stopped_by = "time_limit"
-            stats.update(return_status=STATUS[stopped_by], success=False)
-        elif stats["return_status"] == STATUS["iteration_budget"]:
-            stopped_by = "iteration_budget"
-        return Run({k: np.asarray(v).ravel() for k, v in result.items()}, stats, stopped_by,
-                   wall, inputs)
+        stop = stopped_by(stats, self._deadline)
+        return Run({k: np.asarray(v).ravel() for k, v in result.items()}, stats, stop, wall,
+                   inputs)
