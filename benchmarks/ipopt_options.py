@@ -1,16 +1,21 @@
-"""Benchmark: IPOPT's initial bound multipliers in the design NLP, over multi-start runs.
+"""Benchmark: IPOPT's start in the design NLP — its initial bound multipliers and barrier
+parameter — over multi-start runs.
 
 The design NLP starts IPOPT's bound multipliers at mu / slack (`bound_mult_init_method:
-mu-based`, `optimize.nlp`) instead of IPOPT's default, 1 for every bound (`constant`).
-This runs the same starts of two studies with each setting and compares the iterations,
-the solve time (IPOPT alone, without the start sweeps) and how many starts reach the
-study's best optimum:
+mu-based`, `optimize.ipopt`) instead of IPOPT's default, 1 for every bound (`constant`),
+and keeps IPOPT's initial barrier parameter, 0.1. A smaller one (`mu_init` 1e-3) keeps the
+first iterates nearer a start that is already a converged orbit (a barrier of 0.1 on ~1000
+inequality rows outweighs the scaled objective, 1), but it was not adopted: measured here
+(2026-12-21) it saved 14 % of the redesign's iterations but brought 5 of hover's 9 starts
+to its best optimum against 7. This runs the same starts of two studies with each setting
+and compares the iterations, the solve time (IPOPT alone, without the start sweeps) and
+how many starts reach the study's best optimum, each against the first setting:
 
   max_lift_per_weight  the initial design and the study's 8 random starts (no time limit);
   hover                the initial design and 8 of its Latin-hypercube starts, each with
-                       the study's per-start time limit (10 s).
+                       the study's iteration budget and safety net (`start_limits`).
 
-Run (about 2 minutes here):
+Run (about 10 minutes here):
 
     python benchmarks/ipopt_options.py
 """
@@ -28,8 +33,10 @@ from flapopt.study import load_study
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "configs" / "studies"
 CASES = (("max_lift_per_weight", 8), ("hover", 8))
-SETTINGS = {"constant": {"ipopt.bound_mult_init_method": "constant"},
-            "mu-based": {"ipopt.bound_mult_init_method": "mu-based"}}
+SETTINGS = {"constant": {"ipopt.bound_mult_init_method": "constant", "ipopt.mu_init": 0.1},
+            "mu-based": {"ipopt.bound_mult_init_method": "mu-based", "ipopt.mu_init": 0.1},
+            "mu 1e-3": {"ipopt.bound_mult_init_method": "mu-based", "ipopt.mu_init": 1e-3}}
+BASELINE = "constant"
 
 
 def run_starts(study, options: dict, starts: int) -> list:
@@ -63,11 +70,13 @@ def main() -> None:
             print(f"   {label:10s} {iterations[f'{name}_{label}']:10d} "
                   f"{seconds[f'{name}_{label}']:10.2f} {sum(r.success for r in done):10d} "
                   f"{at_best:8d}")
-        ratios[f"{name}_iterations"] = iterations[f"{name}_constant"] / iterations[
-            f"{name}_mu-based"]
-        ratios[f"{name}_seconds"] = seconds[f"{name}_constant"] / seconds[f"{name}_mu-based"]
-        print(f"   constant / mu-based: {ratios[f'{name}_iterations']:.2f}x iterations, "
-              f"{ratios[f'{name}_seconds']:.2f}x IPOPT time")
+        for label in list(SETTINGS)[1:]:
+            key = f"{name}_{BASELINE}/{label}"
+            ratios[f"{key}_iterations"] = (iterations[f"{name}_{BASELINE}"]
+                                           / iterations[f"{name}_{label}"])
+            ratios[f"{key}_seconds"] = seconds[f"{name}_{BASELINE}"] / seconds[f"{name}_{label}"]
+            print(f"   {BASELINE} / {label}: {ratios[f'{key}_iterations']:.2f}x iterations, "
+                  f"{ratios[f'{key}_seconds']:.2f}x IPOPT time")
     print(json.dumps({"benchmark": "ipopt_options", "ratios": ratios, "seconds": seconds,
                       "iterations": iterations, "starts_at_best": best_counts}))
 

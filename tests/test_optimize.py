@@ -107,8 +107,13 @@ def lf1203_optimum():
                                 log=True),
                  DesignVariable("drive.frequency", 25.0, 50.0, 37.0, 37.0)]
     limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
+    # IPOPT's initial barrier parameter (0.1) on these ~1000 inequality rows outweighs the
+    # scaled objective and throws the first iterates far from the start orbit; where they
+    # land then depends on rounding (one summation order led to the bound corner 5 um,
+    # 50 Hz at L/W 8e-4). Started at 1e-3 the path stays near the start and reaches the
+    # interior optimum in both summation orders tried (benchmarks/ipopt_options.py).
     problem = DesignProblem(model, variables, "lift_per_weight", limits,
-                            providers=device.kind.constraints)
+                            providers=device.kind.constraints, ipopt={"ipopt.mu_init": 1e-3})
     optimizer = DesignOptimizer(problem, p, Drive(37.0, 75.0, 75.0))
     start = optimizer.start({v.name: v.initial for v in variables}, (25.0, 50.0, 26))
     return problem, optimizer, optimizer.solve(start)
@@ -127,8 +132,9 @@ def test_lf1203_optimum_satisfies_kkt(lf1203_optimum):
 
 
 def test_no_feasible_neighbour_of_the_lf1203_optimum_is_better(lf1203_optimum):
-    """Each neighbour on a 3 x 3 grid (+-1 % in each variable) is solved on its own by
-    Newton; none that satisfies the pitch bound lifts more per weight."""
+    """Each neighbour on a 3 x 3 grid (+-1 % in each variable) within the design bounds is
+    solved on its own by Newton; none that satisfies the pitch bound lifts more per
+    weight."""
     problem, optimizer, solution = lf1203_optimum
     orbit = optimizer.orbit_of(solution)
     best = solution.objective
@@ -139,6 +145,8 @@ def test_no_feasible_neighbour_of_the_lf1203_optimum_is_better(lf1203_optimum):
             continue
         values = {name: value * f for (name, value), f in
                   zip(solution.values.items(), factors, strict=True)}
+        if not all(v.lower <= values[v.name] <= v.upper for v in problem.variables):
+            continue    # outside the design bounds: not a feasible neighbour
         p, drive = optimizer.parameters_of(values), optimizer.drive_of(values)
         neighbour = optimizer.solver.solve(drive, p, orbit.z)
         assert neighbour.converged, neighbour.status
