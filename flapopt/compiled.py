@@ -11,7 +11,9 @@ the hash, so a process never loads two versions of one symbol. An entry is compi
 temporary file and renamed into place under its lock (`filelock`), with a record of the
 library's SHA-256 beside it; a library that does not match its record, or does not load,
 is rebuilt. A compiler that is missing or fails leaves the Function to the virtual
-machine, with a note, never an error.
+machine, with a note, never an error. A Function whose user differentiates it (CVODES
+takes the Jacobian of its right-hand side) is compiled with its Jacobian, which the
+loaded Function then provides (`jac_<symbol>` in the same library).
 
 `FLAPOPT_COMPILE`:
 - `off`: the virtual machine only;
@@ -89,6 +91,8 @@ class Entry:
     function: ca.Function
     key: str
     directory: Path
+    #: the library also exports the Function's Jacobian (`Function.jacobian`)
+    with_jacobian: bool = False
 
     @property
     def symbol(self) -> str:
@@ -138,6 +142,8 @@ class Entry:
                 source = f"{self.symbol}.c"
                 generator = ca.CodeGenerator(source, {"with_header": False})
                 generator.add(renamed)
+                if self.with_jacobian:
+                    generator.add(renamed.jacobian())   # jac_<symbol>, found by external
                 generator.generate(f"{work}/")
                 built = work_path / f"{self.symbol}.so"
                 result = subprocess.run([cc, *FLAGS, source, "-o", built.name, "-lm"],
@@ -150,6 +156,7 @@ class Entry:
                 record = work_path / "record.json"
                 record.write_text(json.dumps({"key": self.key, "sha256": digest,
                                               "function": self.function.name(),
+                                              "jacobian": self.with_jacobian,
                                               "casadi": ca.__version__,
                                               "flags": list(FLAGS)}))
                 os.replace(record, self.record)
@@ -166,11 +173,12 @@ def _renamed(function: ca.Function, name: str) -> ca.Function:
                        function.name_out())
 
 
-def key_of(function: ca.Function, cc: str) -> str:
-    """The hash naming a Function's library: its graph, CasADi, the compiler, the flags."""
+def key_of(function: ca.Function, cc: str, with_jacobian: bool = False) -> str:
+    """The hash naming a Function's library: its graph, CasADi, the compiler, the flags,
+    whether the library has the Jacobian too."""
     digest = hashlib.sha256()
     for part in (ca.__version__, _compiler_identity(cc), " ".join(FLAGS),
-                 function.serialize()):
+                 "with jacobian" if with_jacobian else "", function.serialize()):
         data = part.encode()
         digest.update(len(data).to_bytes(8, "little"))
         digest.update(data)
@@ -195,10 +203,12 @@ def _compiler_identity(cc: str) -> str:
 class Compiler:
     """Compiled copies of a set of SX Functions by name, as the mode allows: `ready()`
     returns those whose libraries exist (`on`: all of them, compiled now if need be;
-    `auto`: those in the cache, the others handed to a background process once; `off`:
-    none). `notes` says what happened."""
+    `auto`: those in the cache, the others handed to a background process once a
+    process; `off`: none). `notes` says what happened. The Functions named in
+    `with_jacobian` are compiled with their Jacobians."""
 
     functions: dict[str, ca.Function]
+    with_jacobian: frozenset[str] = frozenset()
     mode: Mode = field(default_factory=mode)
     directory: Path = field(default_factory=cache_directory)
     notes: list[str] = field(default_factory=list)
@@ -215,8 +225,11 @@ class Compiler:
             self._say("no C compiler found (cc or $CC): the kernels run on CasADi's "
                       "virtual machine")
             return
-        self._entries = {name: Entry(function, key_of(function, self._cc), self.directory)
-                         for name, function in self.functions.items()}
+        self._entries = {}
+        for name, function in self.functions.items():
+            jacobian = name in self.with_jacobian
+            self._entries[name] = Entry(function, key_of(function, self._cc, jacobian),
+                                        self.directory, jacobian)
         self._load_cached()
         missing = [name for name in self._entries if name not in self._loaded]
         if missing and self.mode == "on":
@@ -263,6 +276,9 @@ class Compiler:
     def _start_background(self, names: list[str]) -> None:
         """Hand the named Functions to `python -m flapopt.compiled`, which waits for this
         process to exit and compiles them at nice 19."""
+        names = [name for name in names if self._entries[name].symbol not in _HANDED_OVER]
+        if not names:
+            return      # this process has already handed them over
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
             jobs = []
@@ -272,7 +288,7 @@ class Compiler:
                 if not job.exists():
                     with tempfile.NamedTemporaryFile("w", dir=self.directory, delete=False,
                                                      suffix=".tmp") as handle:
-                        json.dump({"key": entry.key,
+                        json.dump({"key": entry.key, "jacobian": entry.with_jacobian,
                                    "function": entry.function.serialize()}, handle)
                     os.replace(handle.name, job)
                 jobs.append(str(job))
@@ -286,6 +302,7 @@ class Compiler:
             self._say(f"could not start compiling the kernels ({error}); they run on "
                       "CasADi's virtual machine")
             return
+        _HANDED_OVER.update(self._entries[name].symbol for name in names)
         self._say(f"{len(names)} kernels run on CasADi's virtual machine; they will be "
                   "compiled for the next runs once this one ends (FLAPOPT_COMPILE=on "
                   "compiles them now)")
@@ -293,6 +310,10 @@ class Compiler:
     def _say(self, message: str) -> None:
         self.notes.append(message)
         _note(message)
+
+
+#: the entries this process has handed to a background compiler
+_HANDED_OVER: set[str] = set()
 
 
 def _wait_for_exit(pid: int, poll: float = 0.5) -> None:
@@ -322,7 +343,7 @@ def _compile_jobs(paths: list[str]) -> int:
         except (OSError, ValueError, KeyError, RuntimeError):
             continue   # another process took it
         try:
-            Entry(function, spec["key"], job.parent).build(cc)
+            Entry(function, spec["key"], job.parent, bool(spec.get("jacobian"))).build(cc)
         except (RuntimeError, OSError, filelock.Timeout):
             failed += 1
         job.unlink(missing_ok=True)

@@ -154,3 +154,44 @@ def test_the_design_nlp_with_compiled_kernels_takes_the_same_steps(cache, monkey
     assert solutions["on"].success
     np.testing.assert_array_equal(solutions["on"].x, solutions["off"].x)
     assert solutions["on"].iterations == solutions["off"].iterations
+
+
+def test_a_function_compiled_with_its_jacobian_provides_it(cache):
+    """The library of a Function named in `with_jacobian` exports its Jacobian, which the
+    loaded Function gives bitwise as the virtual machine's; it is another entry than the
+    Function compiled alone."""
+    plain = compiled.Compiler({"k": function()}, mode="on").ready()["k"]
+    with_jacobian = compiled.Compiler({"k": function()}, frozenset({"k"}),
+                                      mode="on").ready()["k"]
+    assert len(libraries(cache)) == 2 and plain.name() != with_jacobian.name()
+    reference = function().jacobian()
+    arguments = [*ARGS, *(np.asarray(v.full()) for v in function()(*ARGS))]
+    for a, b in zip(with_jacobian.jacobian()(*arguments), reference(*arguments),
+                    strict=True):
+        np.testing.assert_array_equal(np.asarray(a.full()), np.asarray(b.full()))
+
+
+def test_the_period_map_on_compiled_dynamics_agrees_with_the_virtual_machine(
+        cache, monkeypatch):
+    """The closure check and the period map integrated on the compiled right-hand side
+    and Jacobian (the cache warm) agree with the virtual machine's within the
+    integration tolerance: only CVODES's rounding of its Newton matrix differs."""
+    from flapopt.analysis.simulation import PeriodIntegrator
+
+    model, p = oscillator()
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    drive = Drive(31.0, 0.5, 40.0)
+    orbit = solver.solve(drive, p, np.zeros(solver.size))
+    assert orbit.converged, orbit.status
+    monkeypatch.setenv(compiled.MODE_ENV, "off")
+    machine = PeriodIntegrator(model)
+    monkeypatch.setenv(compiled.MODE_ENV, "on")
+    native = PeriodIntegrator(model)
+    assert machine.compiled is None and native.compiled is not None
+    z0 = orbit.z[:2]
+    swing = np.ptp(machine.run(z0, drive, p), axis=1).max()
+    np.testing.assert_allclose(native.run(z0, drive, p), machine.run(z0, drive, p),
+                               rtol=0, atol=1e-8 * swing)
+    assert native.closure_error(orbit) == pytest.approx(machine.closure_error(orbit),
+                                                        abs=1e-8)
+    assert native.closure_error(orbit) < 1e-5

@@ -4,7 +4,12 @@ simulating from rest to steady state (Sec. 4.3.1).
 
 The integrated equations are the same scaled, tau-time equations as the collocation
 (`periodic.scaled_dynamics`), so an orbit and a simulation differ only by the
-discretisation.
+discretisation. Where a compiled copy of them is in the cache (`flapopt.compiled`,
+FLAPOPT_COMPILE), the period map and the closure check integrate it with its compiled
+Jacobian: the same right-hand side to the last bit, CVODES's steps then differ only by
+the rounding of its Newton matrix, far below the integration tolerance (about 2x faster
+on LF1203, benchmarks/closure_check.py); the variational monodromy keeps the virtual
+machine (it needs the right-hand side's forward derivatives).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import numpy as np
 
 from flapopt import interrupts
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, scaled_dynamics
+from flapopt.compiled import Compiler
 from flapopt.models import Model
 
 
@@ -67,15 +73,22 @@ class PeriodIntegrator:
         theta = ca.SX.sym("theta", 3 + len(model.parameter_names))
         rate = scaled_dynamics(model)(z, tau, theta, model.derived_parameters(theta[3:]))
         self.tau = np.linspace(0.0, 1.0, samples + 1)
-        dae = {"x": z, "t": tau, "p": theta, "ode": rate}
+        unused, empty = ca.SX.sym("unused", 0), ca.SX(0, 1)
+        dynamics = ca.Function("period_dynamics", [tau, z, unused, theta, unused],
+                               [rate, empty, empty, empty], ca.dyn_in(), ca.dyn_out())
+        #: the compiled right-hand side and Jacobian, when the cache has them
+        self.compiled = Compiler({"period_dynamics": dynamics},
+                                 frozenset({"period_dynamics"})).ready().get("period_dynamics")
+        stepped = self.compiled or dynamics
+
         def options(relative: float) -> dict:
             return {"abstol": 1e-2 * relative, "reltol": relative, "max_num_steps": 100000,
                     "disable_internal_warnings": True}   # failures are reported by status
-        self._integrator = ca.integrator("period", "cvodes", dae, 0.0, self.tau[1:],
+        self._integrator = ca.integrator("period", "cvodes", stepped, 0.0, self.tau[1:],
                                          options(tolerance))
-        final = ca.integrator("period_end", "cvodes", dae, 0.0, 1.0, options(tolerance))
+        final = ca.integrator("period_end", "cvodes", dynamics, 0.0, 1.0, options(tolerance))
         self._monodromy = final.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
-        self._final = ca.integrator("period_closure", "cvodes", dae, 0.0, 1.0,
+        self._final = ca.integrator("period_closure", "cvodes", stepped, 0.0, 1.0,
                                     options(max(tolerance, closure_tolerance)))
 
     def run(self, z0: np.ndarray, drive: Drive, p: np.ndarray) -> np.ndarray:
