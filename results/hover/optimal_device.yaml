@@ -1,36 +1,36 @@
 # LF1203-redesign: the optimum of flapopt study hover (problem optimize)
-# objective lift_per_weight = 0.6876616974772175, lift-to-weight 0.6876616974772175; IPOPT Solve_Succeeded; verified: yes
+# objective lift_per_weight = 0.6876616973559893, lift-to-weight 0.6876616973559893; IPOPT Solve_Succeeded; verified: yes
 # study config sha256 cd266174fd7af5fa5dc78fc073a59a92e13e2502ed9a9d9d710f7243df125944
 # input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
-# the optimal drive (a study's, not a device value): frequency 97.65106531404935 Hz, dc 2.6493949924925328e-09 V, ac 165.16650305410067 V
+# the optimal drive (a study's, not a device value): frequency 97.65105555957568 Hz, dc 7.596613419013093e-09 V, ac 165.16643546199583 V
 # designed values (written below in SI, to round-trip exactly):
 #   wing.planform.span_scale = 0.6
-#   wing.planform.chord_scale = 0.6919159146
+#   wing.planform.chord_scale = 0.6919157312
 #   wing.mass_properties.membrane_thickness = 1 um
 #   wing.mass_properties.vein_thickness = 20 um
-#   wing.leading_edge_spar.width = 161.3389595 um
+#   wing.leading_edge_spar.width = 161.3388512 um
 #   wing.leading_edge_spar.thickness = 250 um
-#   wing.pitch_hinge.thickness = 16.6977448 um
-#   wing.pitch_hinge.width = 1372.776934 um
-#   wing.pitch_hinge.length = 426.9797599 um
+#   wing.pitch_hinge.thickness = 16.69863907 um
+#   wing.pitch_hinge.width = 1372.628529 um
+#   wing.pitch_hinge.length = 427.0026315 um
 #   transmission.crank_length = 0.3 mm
 #   transmission.coupler_link_length = 1000 um
 #   transmission.vertical_offset = 2 mm
-#   flexures.O.thickness = 40.37342585 um
-#   flexures.A.thickness = 40.37342585 um (tied to flexures.O.thickness)
-#   flexures.B.thickness = 40.37342585 um (tied to flexures.O.thickness)
-#   flexures.O.width = 1830.756039 um
-#   flexures.O.length = 777.6091667 um
-#   flexures.A.width = 782.1574943 um
-#   flexures.A.length = 1774.62846 um
+#   flexures.O.thickness = 40.37350971 um
+#   flexures.A.thickness = 40.37350971 um (tied to flexures.O.thickness)
+#   flexures.B.thickness = 40.37350971 um (tied to flexures.O.thickness)
+#   flexures.O.width = 1830.74632 um
+#   flexures.O.length = 777.6107891 um
+#   flexures.A.width = 782.1598014 um
+#   flexures.A.length = 1774.637387 um
 #   flexures.B.width = 500 um
-#   flexures.B.length = 1939.725553 um
-#   actuator.free_length = 19712.43519 um
+#   flexures.B.length = 1939.674654 um
+#   actuator.free_length = 19712.43277 um
 #   actuator.width = 1000 um
-#   actuator.piezo_thickness = 137.6387521 um
+#   actuator.piezo_thickness = 137.6386958 um
 #   actuator.shim_thickness = 50 um
-#   transmission.frame_rated_load = 28.0799991 mN
+#   transmission.frame_rated_load = 28.079983 mN
 # everything else as in lf1203_redesign.yaml with the study's device_overrides
 name: LF1203-redesign
 description: Model-based redesign of the LionFly (Sec. 4.4) - light wing, 45 deg,
@@ -47,10 +47,10 @@ flexure_model:
   characteristic_radius_factor: 0.8517
   stiffness_coefficient: 2.6762
 actuator:
-  piezo_thickness: 0.00013763875209012752 m
+  piezo_thickness: 0.00013763869576645764 m
   shim_thickness: 4.9999999999999996e-05 m
   width: 0.001 m
-  free_length: 0.01971243519230356 m
+  free_length: 0.01971243277308082 m
   mass: null
   d31: -274 pm/V
   d31_field_coefficient: 4.5e-22 m^3/V^3
@@ -67,19 +67,19 @@ transmission:
   initial_flap_angle: 45 deg
   link_thickness: 250 um
   frame_mass_per_load: 0.1682 mg/mN
-  frame_rated_load: 0.028079999096970173 N
+  frame_rated_load: 0.028079983001253053 N
 flexures:
   O:
-    length: 0.0007776091666797725 m
-    thickness: 4.037342584901739e-05 m
-    width: 0.0018307560393599702 m
+    length: 0.0007776107891497429 m
+    thickness: 4.037350970501073e-05 m
+    width: 0.0018307463203327897 m
   A:
-    length: 0.0017746284600805035 m
-    thickness: 4.037342584901739e-05 m
-    width: 0.0007821574943127146 m
+    length: 0.0017746373874107726 m
+    thickness: 4.037350970501073e-05 m
+    width: 0.0007821598014260249 m
   B:
-    length: 0.0019397255528328483 m
-    thickness: 4.037342584901739e-05 m
+    length: 0.001939674653692049 m
+    thickness: 4.037350970501073e-05 m
     width: 0.0005 m
 wing:
   root_offset_x: 3.00 mm
@@ -153,7 +153,7 @@ wing:
     - -1.990 mm
     - -2.095 mm
     span_scale: 0.6
-    chord_scale: 0.6919159146282063
+    chord_scale: 0.691915731245726
   mass_properties:
     kind: layers
     membrane_thickness: 1e-06 m
@@ -166,15 +166,15 @@ wing:
     inertia_xy: -37.29 mg*mm^2
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
-    length: 0.00042697975992143455 m
-    thickness: 1.6697744795302868e-05 m
-    width: 0.0013727769340153905 m
+    length: 0.00042700263147292197 m
+    thickness: 1.669863907395012e-05 m
+    width: 0.0013726285288627655 m
   spar:
     mass: 8.62 mg
     inertia_yy: 170.82 mg*mm^2
     added_inertia_yy: 1.40 mg*mm^2
   leading_edge_spar:
-    width: 0.0001613389594923126 m
+    width: 0.00016133885121275384 m
     thickness: 0.00025 m
     material: SUEX
 aerodynamics:

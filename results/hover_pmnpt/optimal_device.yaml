@@ -1,37 +1,37 @@
 # LF1203-redesign: the optimum of flapopt study hover_pmnpt (problem optimize)
-# objective lift_per_weight = 0.38833546656016854, lift-to-weight 0.38833546656016854; IPOPT Solve_Succeeded; verified: yes
+# objective lift_per_weight = 0.3883354665463498, lift-to-weight 0.3883354665463498; IPOPT Solve_Succeeded; verified: yes
 # study config sha256 65f77acd3cc7663c3a1daad672e9057f395f0fbabe25566fd6b427ee94c67c60
 # input hover_pmnpt.yaml sha256 1098e696ad76168a378ed5930a9774ce6d51ed11eebbe743646838949de9864b
 # input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
-# the optimal drive (a study's, not a device value): frequency 95.092060084728 Hz, dc -1.171400748441947e-10 V, ac 127.0009748533377 V
+# the optimal drive (a study's, not a device value): frequency 95.09205963094203 Hz, dc -5.789731906138278e-10 V, ac 127.00097361457212 V
 # designed values (written below in SI, to round-trip exactly):
 #   wing.planform.span_scale = 0.6
 #   wing.planform.chord_scale = 0.6
 #   wing.mass_properties.membrane_thickness = 1 um
 #   wing.mass_properties.vein_thickness = 20 um
-#   wing.leading_edge_spar.width = 129.9695069 um
+#   wing.leading_edge_spar.width = 129.9695034 um
 #   wing.leading_edge_spar.thickness = 250 um
-#   wing.pitch_hinge.thickness = 14.29274067 um
-#   wing.pitch_hinge.width = 1169.237547 um
-#   wing.pitch_hinge.length = 365.4811524 um
+#   wing.pitch_hinge.thickness = 14.28629722 um
+#   wing.pitch_hinge.width = 1170.292481 um
+#   wing.pitch_hinge.length = 365.3163883 um
 #   transmission.crank_length = 0.3 mm
 #   transmission.coupler_link_length = 1000 um
 #   transmission.vertical_offset = 2 mm
-#   flexures.O.thickness = 39.59692067 um
-#   flexures.A.thickness = 39.59692067 um (tied to flexures.O.thickness)
-#   flexures.B.thickness = 39.59692067 um (tied to flexures.O.thickness)
-#   flexures.O.width = 1916.278397 um
-#   flexures.O.length = 761.5061441 um
-#   flexures.A.width = 500 um
-#   flexures.A.length = 1857.616878 um
+#   flexures.O.thickness = 39.59692259 um
+#   flexures.A.thickness = 39.59692259 um (tied to flexures.O.thickness)
+#   flexures.B.thickness = 39.59692259 um (tied to flexures.O.thickness)
+#   flexures.O.width = 1916.278149 um
+#   flexures.O.length = 761.5061818 um
+#   flexures.A.width = 500.000002 um
+#   flexures.A.length = 1857.616905 um
 #   flexures.B.width = 500 um
-#   flexures.B.length = 1287.646183 um
+#   flexures.B.length = 1287.646184 um
 #   actuator.free_length = 20000 um
 #   actuator.width = 1000 um
-#   actuator.piezo_thickness = 225.7795104 um
+#   actuator.piezo_thickness = 225.7795081 um
 #   actuator.shim_thickness = 50 um
-#   transmission.frame_rated_load = 20.10705444 mN
+#   transmission.frame_rated_load = 20.10705409 mN
 # everything else as in lf1203_redesign.yaml with the study's device_overrides
 name: LF1203-redesign
 description: Model-based redesign of the LionFly (Sec. 4.4) - light wing, 45 deg,
@@ -48,7 +48,7 @@ flexure_model:
   characteristic_radius_factor: 0.8517
   stiffness_coefficient: 2.6762
 actuator:
-  piezo_thickness: 0.00022577951035055702 m
+  piezo_thickness: 0.0002257795081479618 m
   shim_thickness: 4.9999999999999996e-05 m
   width: 0.001 m
   free_length: 0.02 m
@@ -69,19 +69,19 @@ transmission:
   initial_flap_angle: 45 deg
   link_thickness: 250 um
   frame_mass_per_load: 0.1682 mg/mN
-  frame_rated_load: 0.020107054436117912 N
+  frame_rated_load: 0.020107054085196533 N
 flexures:
   O:
-    length: 0.000761506144115101 m
-    thickness: 3.9596920673213406e-05 m
-    width: 0.0019162783968018487 m
+    length: 0.0007615061818487603 m
+    thickness: 3.9596922589444265e-05 m
+    width: 0.0019162781485714225 m
   A:
-    length: 0.0018576168779484152 m
-    thickness: 3.9596920673213406e-05 m
-    width: 0.0005 m
+    length: 0.0018576169048376708 m
+    thickness: 3.9596922589444265e-05 m
+    width: 0.000500000001964795 m
   B:
-    length: 0.0012876461825277639 m
-    thickness: 3.9596920673213406e-05 m
+    length: 0.0012876461838938766 m
+    thickness: 3.9596922589444265e-05 m
     width: 0.0005 m
 wing:
   root_offset_x: 3.00 mm
@@ -168,15 +168,15 @@ wing:
     inertia_xy: -37.29 mg*mm^2
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
-    length: 0.00036548115244890134 m
-    thickness: 1.4292740667220725e-05 m
-    width: 0.0011692375465449157 m
+    length: 0.0003653163883210157 m
+    thickness: 1.4286297216421649e-05 m
+    width: 0.001170292480797676 m
   spar:
     mass: 8.62 mg
     inertia_yy: 170.82 mg*mm^2
     added_inertia_yy: 1.40 mg*mm^2
   leading_edge_spar:
-    width: 0.00012996950686523857 m
+    width: 0.00012996950336917302 m
     thickness: 0.00025 m
     material: SUEX
 aerodynamics:

@@ -1,9 +1,9 @@
 # LF1203-redesign: the optimum of flapopt study max_lift_per_weight (problem optimize)
-# objective lift_per_weight = 0.9568058924184993, lift-to-weight 0.9568058924184993; IPOPT Solve_Succeeded; verified: yes
+# objective lift_per_weight = 0.9568058924185109, lift-to-weight 0.9568058924185109; IPOPT Solve_Succeeded; verified: yes
 # study config sha256 472ade878750e9b969617872f7ba760df0c9e6e297b7addcb8940a270efa2079
 # input max_lift_per_weight.yaml sha256 dc5326e89a3d6acb3e5016414ba7fe55a1d64b6f6f52dc3367f3d8fc5c18ee61
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
-# the optimal drive (a study's, not a device value): frequency 147.9256870195813 Hz, dc 0.0 V, ac 300.0 V
+# the optimal drive (a study's, not a device value): frequency 147.92568701957913 Hz, dc 0.0 V, ac 300.0 V
 # designed values (written below in SI, to round-trip exactly):
 #   wing.mass_properties.membrane_thickness = 1 um
 #   wing.mass_properties.vein_thickness = 20 um
@@ -35,7 +35,7 @@ actuator:
   rated_voltage: 300 V
 transmission:
   coupler_link_length: 3.25 mm
-  crank_length: 0.0005266376014413321 m
+  crank_length: 0.0005266376014413079 m
   vertical_offset: 0.77 mm
   mass: 21.62 mg
   reference: operating
@@ -137,7 +137,7 @@ wing:
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
     length: 352 um
-    thickness: 2.256190469378334e-05 m
+    thickness: 2.256190469378333e-05 m
     width: 4.857 mm
   spar:
     mass: 8.62 mg

@@ -1,9 +1,9 @@
 # LF1203: the optimum of flapopt study max_lift_per_weight_suex (problem optimize)
-# objective lift_per_weight = 0.02676985937238587, lift-to-weight 0.02676985937238587; IPOPT Solve_Succeeded; verified: yes
+# objective lift_per_weight = 0.02676985937238785, lift-to-weight 0.02676985937238785; IPOPT Solve_Succeeded; verified: yes
 # study config sha256 dd4502e1f36b090fa4f55e0d6d1edbccc84b3afde43ae3cea7f3ab0b3ecae293
 # input max_lift_per_weight_suex.yaml sha256 4fa9cca80509adf5230f6224dbe6154efd3e3c0ecf6ed08e5961063f9058a962
 # input ../devices/lf1203.yaml sha256 4a82ed2daf026763b06667a8cea02f5849f200197f742d687570b13a43e80225
-# the optimal drive (a study's, not a device value): frequency 90.59912246085811 Hz, dc 75.0 V, ac 75.0 V
+# the optimal drive (a study's, not a device value): frequency 90.59912246085803 Hz, dc 75.0 V, ac 75.0 V
 # designed values (written below in SI, to round-trip exactly):
 #   wing.mass_properties.membrane_thickness = 20 um
 #   wing.mass_properties.vein_thickness = 20 um
@@ -135,7 +135,7 @@ wing:
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
     length: 1.00 mm
-    thickness: 2.7901186547253596e-05 m
+    thickness: 2.790118654725355e-05 m
     width: 4.857 mm
   spar:
     mass: 8.62 mg

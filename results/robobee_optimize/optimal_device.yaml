@@ -1,11 +1,11 @@
 # RoboBee-like: the optimum of flapopt study robobee_optimize (problem optimize)
-# objective lift_per_weight = 0.9944910712769293, lift-to-weight 0.9944910712769293; IPOPT Solve_Succeeded; verified: yes
+# objective lift_per_weight = 1.069068229467121, lift-to-weight 1.069068229467121; IPOPT Solve_Succeeded; verified: yes
 # study config sha256 1cd2097a96f7163e7eb00568eb55b7e5548216ee7f04e9a28966b98b77ff5790
 # input robobee_optimize.yaml sha256 32026718871f3d800223ac0fa859063504f83031952e21666065be8f9e1e35ff
 # input ../devices/robobee_like.yaml sha256 5c102c3aae83f492c4a55acdd06692aa6feef64aeb20727c0155def9b832914d
-# the optimal drive (a study's, not a device value): frequency 168.14704685566986 Hz, dc 0.0 V, ac 250.0 V
+# the optimal drive (a study's, not a device value): frequency 150.87458749693056 Hz, dc 0.0 V, ac 250.0 V
 # designed values (written below in SI, to round-trip exactly):
-#   wing.pitch_hinge.thickness = 19.19444884 um
+#   wing.pitch_hinge.thickness = 19.30908613 um
 # everything else as in robobee_like.yaml with the study's device_overrides
 name: RoboBee-like
 description: RoboBee-class flap-pitch device with a lumped actuator and a constant-ratio
@@ -43,7 +43,7 @@ wing:
   added_inertia: computed
   pitch_hinge:
     length: 0.1 mm
-    thickness: 1.919444883787729e-05 m
+    thickness: 1.930908612933581e-05 m
     width: 1.9 mm
     material: PI-2525
   spar:
