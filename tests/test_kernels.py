@@ -50,13 +50,14 @@ def relative_error(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def random_points(form, bounds, base_z, rng, count):
-    """Decision vectors with the design uniform within its bounds, the orbit about a
-    solved one (scaled states perturbed by 10 %) and the flap bounds about its extremes."""
+    """Decision vectors with the design uniform within its bounds (each scenario's
+    recourse drawn on its own), the orbit about a solved one (scaled states perturbed by
+    10 %) and the flap bounds about its extremes."""
     layout = form.layout
     for _ in range(count):
         x = np.empty(layout.size)
-        x[:layout.n_design] = [rng.uniform(lo, hi) for lo, hi in bounds]
         for k in range(layout.scenarios):
+            x[layout.design(k)] = [rng.uniform(lo, hi) for lo, hi in bounds]
             x[layout.orbit(k)] = base_z * (1 + 0.1 * rng.normal(size=base_z.size))
             x[layout.extras(k)] = rng.normal(size=2)
         yield x
@@ -80,16 +81,24 @@ def hover_case():
     return bound, variables, limits, solver, drive, orbit.z, device.kind.constraints
 
 
-@pytest.mark.parametrize("scenarios, objective",
-                         [(1, "lift_per_weight"), (2, "lift_per_weight"),
-                          (2, "lift_per_power")])
+@pytest.mark.parametrize("scenarios, objective, recourse",
+                         [(1, "lift_per_weight", ()), (2, "lift_per_weight", ()),
+                          (2, "lift_per_power", ()),
+                          (2, "lift_per_weight", ("drive.frequency", "drive.ac"))])
 def test_kernel_derivatives_equal_the_expanded_nlp_at_random_points(hover_case, scenarios,
-                                                                    objective):
+                                                                    objective, recourse):
+    """With recourse, each scenario's own frequency and amplitude (issue 27) enter its
+    kernels' design vector in place of the shared ones."""
     bound, variables, limits, solver, drive, z, providers = hover_case
     model, mesh = bound.model, solver.mesh
-    kernels = KernelForm(model, mesh, variables, objective, limits, providers, scenarios)
+    own = [j for j, v in enumerate(variables) if v.name in recourse]
+    assert len(own) == len(recourse)
+    kernels = KernelForm(model, mesh, variables, objective, limits, providers, scenarios,
+                         own)
     expanded = ExpandedForm(model, mesh, variables, objective, limits, providers,
-                            solver.residual, scenarios)
+                            solver.residual, scenarios, own)
+    assert kernels.layout.size == expanded.layout.size == (
+        len(variables) + scenarios * (z.size + 2 + len(own)) - len(own))
     assert [(g.name, g.start, g.stop, g.design_only, g.scenario) for g in kernels.groups] \
         == [(g.name, g.start, g.stop, g.design_only, g.scenario) for g in expanded.groups]
     np.testing.assert_array_equal(kernels.lbg, expanded.lbg)

@@ -3,6 +3,7 @@ full space and with the orbits eliminated (reduced space): with the design fixed
 scenarios decouple, so each scenario's orbit and objective are those of its own design
 NLP; with the design free, identical scenarios reach the one device's optimum."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -139,3 +140,64 @@ def test_reduced_space_derivatives_match_central_differences():
         np.testing.assert_allclose(
             (lagrangian_gradient(y + step) - lagrangian_gradient(y - step)) / (2 * h),
             H[:, j], rtol=0, atol=1e-6 * np.max(np.abs(H)))
+
+
+def test_with_the_design_fixed_each_scenarios_recourse_is_its_own_tuned_drive(lf1203):
+    """Three LF1203 devices (pitch-hinge width, air density and flexure thickness spread)
+    sharing a fixed pitch-hinge thickness, each with its own frequency and AC amplitude
+    (recourse): each scenario's drive, orbit and objective equal its own drive tuning (a
+    design NLP of that device with only the drive free), and the tuned frequencies differ
+    (a shared frequency could not give them)."""
+    model = build_model(lf1203, "air", "linearised")
+    base = model.parameter_vector(lf1203.parameters)
+    names = model.parameter_names
+    spreads = [{"wing.pitch_hinge.width": 0.9}, {},
+               {"environment.air_density": 1.05, "flexures.O.thickness": 1.04}]
+    p_bases = []
+    for spread in spreads:
+        p = base.copy()
+        for name, factor in spread.items():
+            p[names.index(name)] *= factor
+        p_bases.append(p)
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
+                                25e-6, log=True),
+                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0),
+                 DesignVariable("drive.ac", 10.0, 75.0, 60.0, 75.0)]
+    values = {v.name: v.initial for v in variables}
+    drive = Drive(37.0, 75.0, 60.0)
+    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    single = DesignProblem(model, variables, "lift_per_weight", limits, solver=solver,
+                           providers=lf1203.kind.constraints)
+    tuned, zs = [], []
+    for p in p_bases:
+        orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
+        assert orbit.converged
+        solution = single.solve(single.initial_x(values, orbit.z), p, drive)
+        assert solution.success, solution.status
+        tuned.append(solution)
+        zs.append(orbit.z)
+    problem = ScenarioProblem(model, variables, 3, "lift_per_weight", limits, solver=solver,
+                              providers=lf1203.kind.constraints,
+                              recourse=("drive.frequency", "drive.ac"))
+    result = problem.solve(problem.initial_x(values, zs), p_bases, [drive] * 3)
+    assert result.success, result.status
+    assert list(result.values) == ["wing.pitch_hinge.thickness"]
+    for k, alone in enumerate(tuned):
+        assert result.recourse_values[k] == pytest.approx(
+            {"drive.frequency": alone.drive.frequency, "drive.ac": alone.drive.ac}, rel=1e-7)
+        assert dataclasses.astuple(result.drives[k]) == pytest.approx(
+            dataclasses.astuple(alone.drive), rel=1e-7)
+        np.testing.assert_allclose(result.z[k], alone.z, rtol=0, atol=1e-6)
+        assert result.objectives[k] == pytest.approx(alone.objective, rel=1e-9)
+    assert result.objective == pytest.approx(np.mean([a.objective for a in tuned]), rel=1e-9)
+    frequencies = sorted(a.drive.frequency for a in tuned)
+    assert np.min(np.diff(frequencies)) > 0.1 and 30 < frequencies[0] < frequencies[-1] < 45
+
+
+def test_recourse_is_a_drive_variable():
+    model, _ = oscillator()
+    variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True)]
+    with pytest.raises(ValueError, match="recourse 'k': not a drive variable"):
+        ScenarioProblem(model, variables, 2, "lift", recourse=("k",),
+                        solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))

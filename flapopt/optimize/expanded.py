@@ -44,18 +44,24 @@ class ExpandedForm:
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
                  providers: Sequence[ConstraintProvider], residual: ca.Function,
-                 scenarios: int = 1):
+                 scenarios: int = 1, recourse: Sequence[int] = ()):
         interval_rows(model, mesh, limits, providers)   # the rows' scopes checked alike
         n_p = len(model.parameter_names)
-        self.layout = layout = Layout(len(variables), 2 * model.n * mesh.size, n_p, scenarios)
-        u = ca.MX.sym("u", layout.n_design)
+        self.layout = layout = Layout(len(variables), 2 * model.n * mesh.size, n_p, scenarios,
+                                      tuple(recourse))
+        u = ca.MX.sym("u", layout.n_shared)
         P = ca.MX.sym("P", layout.parameter_size)
         parts, g, results = [u], [], []
         for k in range(scenarios):
             w, e = ca.MX.sym(f"w_{k}", layout.n_orbit), ca.MX.sym(f"e_{k}", EXTRAS)
-            parts += [w, e]
+            own = ca.MX.sym(f"r_{k}", len(layout.recourse))
+            parts += [w, e, own]
+            # scenario k's design vector: the shared entries and its own recourse
+            shared, mine = iter(range(layout.n_shared)), iter(range(len(layout.recourse)))
+            u_k = ca.vertcat(*(own[next(mine)] if j in layout.recourse else u[next(shared)]
+                               for j in range(layout.n_design)))
             P_k = P[layout.parameters(k)]
-            p, drive = design_in_place(model, variables, u, P_k[:n_p], P_k[n_p:])
+            p, drive = design_in_place(model, variables, u_k, P_k[:n_p], P_k[n_p:])
             derived = model.derived_parameters(p)
             size = mesh.size
             q, qd = states_on_mesh(model, w, drive[0], list(range(size)))

@@ -4,9 +4,11 @@ reference): the layout of the decision and parameter vectors for K scenarios, th
 put in place, the objective, the drive and performance rows every device has, and the
 numbering of the constraint groups.
 
-Decision vector x = [u, w_1, e_1, ..., w_K, e_K]: the scaled design variables u, shared
+Decision vector x = [u, w_1, e_1, r_1, ..., w_K, e_K, r_K]: the scaled design variables u, shared
 by the K scenarios (devices built to one design), and per scenario the orbit's scaled
-collocation unknowns w_k and its flap bounds e_k = [phi_hi, phi_lo]. Parameters
+collocation unknowns w_k and its flap bounds e_k = [phi_hi, phi_lo], and its recourse
+variables r_k, if any (its own copies of named design variables: a built device's tuned
+drive, `Layout`). Parameters
 P = [p_base_1, drive_1, ..., p_base_K, drive_K, objective scale]. Rows: scenario by
 scenario, each in the order of its groups. The objective (maximised) is the mean of the
 scenarios' objectives; IPOPT minimises f = -mean / scale. With K = 1 this is the design
@@ -33,28 +35,59 @@ EXTRAS = 2
 
 @dataclass(frozen=True)
 class Layout:
-    """Sizes and positions of the decision vector, the NLP parameters and the rows."""
+    """Sizes and positions of the decision vector, the NLP parameters and the rows.
 
-    n_design: int
+    `recourse` lists the design variables (by index) that every scenario has its own copy
+    of (a built device's own tuned drive): they sit at the end of each scenario's block
+    (in the variables' order),
+    x = [u_shared, w_1, e_1, r_1, ..., w_K, e_K, r_K], and scenario k's design vector u_k
+    (every variable, in order) takes the shared entries and its own r_k (`design`)."""
+
+    n_design: int           # design variables, shared and recourse
     n_orbit: int
     n_parameters: int       # of the model
     scenarios: int = 1
+    recourse: tuple[int, ...] = ()
+
+    @property
+    def n_shared(self) -> int:
+        return self.n_design - len(self.recourse)
 
     @property
     def scenario_size(self) -> int:
-        return self.n_orbit + EXTRAS
+        return self.n_orbit + EXTRAS + len(self.recourse)
 
     @property
     def size(self) -> int:
-        return self.n_design + self.scenarios * self.scenario_size
+        return self.n_shared + self.scenarios * self.scenario_size
 
     def orbit(self, k: int) -> slice:
-        start = self.n_design + k * self.scenario_size
+        start = self.n_shared + k * self.scenario_size
         return slice(start, start + self.n_orbit)
 
     def extras(self, k: int) -> slice:
-        start = self.n_design + k * self.scenario_size + self.n_orbit
+        start = self.n_shared + k * self.scenario_size + self.n_orbit
         return slice(start, start + EXTRAS)
+
+    def recourse_of(self, k: int) -> slice:
+        """Scenario k's own copies of the recourse variables."""
+        start = self.extras(k).stop
+        return slice(start, start + len(self.recourse))
+
+    def design(self, k: int) -> np.ndarray:
+        """The positions in x of scenario k's design vector u_k."""
+        own, shared = iter(range(self.recourse_of(k).start, self.recourse_of(k).stop)), \
+            iter(range(self.n_shared))
+        return np.array([next(own) if j in self.recourse else next(shared)
+                         for j in range(self.n_design)], dtype=int)
+
+    def bounds(self, variables: Sequence[DesignVariable]) -> tuple[np.ndarray, np.ndarray]:
+        """lbx, ubx: every copy of a design variable within its bounds, the rest free."""
+        lbx, ubx = np.full(self.size, -np.inf), np.full(self.size, np.inf)
+        for k in range(self.scenarios):
+            for v, i in zip(variables, self.design(k), strict=True):
+                lbx[i], ubx[i] = v.nlp_bounds
+        return lbx, ubx
 
     @property
     def scenario_parameters(self) -> int:

@@ -103,11 +103,9 @@ class Ipopt:
 
     def run(self, x0: np.ndarray, parameters: np.ndarray, variables: list[DesignVariable],
             lbg: np.ndarray, ubg: np.ndarray, limits: SolveLimits | None = None) -> Run:
-        """Solve from x0 with the design variables within their bounds (the rest of x
-        free), stopped by `limits` if given."""
-        lbx, ubx = np.full(x0.size, -np.inf), np.full(x0.size, np.inf)
-        for k, v in enumerate(variables):
-            lbx[k], ubx[k] = v.nlp_bounds
+        """Solve from x0 with the design variables (every scenario's copy of a recourse
+        variable) within their bounds, the rest of x free, stopped by `limits` if given."""
+        lbx, ubx = self.form.layout.bounds(variables)
         inputs = {"x0": x0, "p": parameters, "lbx": lbx, "ubx": ubx, "lbg": lbg,
                   "ubg": ubg}
         limits = limits or SolveLimits()

@@ -202,11 +202,13 @@ class KernelForm:
 
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
-                 providers: Sequence[ConstraintProvider], scenarios: int = 1):
+                 providers: Sequence[ConstraintProvider], scenarios: int = 1,
+                 recourse: Sequence[int] = ()):
         self.model, self.mesh, self.variables = model, mesh, list(variables)
         n_p = len(model.parameter_names)
         self.ns = 2 * model.n
-        self.layout = layout = Layout(len(self.variables), self.ns * mesh.size, n_p, scenarios)
+        self.layout = layout = Layout(len(self.variables), self.ns * mesh.size, n_p, scenarios,
+                                      tuple(recourse))
         interval = interval_rows(model, mesh, limits, providers)
         self.kernels: dict[str, Kernel] = {}
         self._design_level(interval, objective, limits)
@@ -359,15 +361,15 @@ class KernelForm:
         nu = ca.SX.sym("nu", n_s)
         curvature = ca.hessian(ca.dot(nu, s), u)[0]
         D_ext = ca.diagcat(Ds, ca.SX.eye(EXTRAS))
-        # the design u (input 0, 2) is the same for every scenario
+        # u is each scenario's design vector u_k (the shared design and its recourse)
         self.kernels.update(
             design_shared=Kernel(ca.Function("design_shared", [u, Pk],
                                              [s, ca.jacobian(s, u)], ["u", "P_k"],
-                                             ["s", "D"]), "scenarios", (0,)),
+                                             ["s", "D"]), "scenarios"),
             design_hessian=Kernel(ca.Function(
                 "design_hessian", [Hs, Ds, u, Pk, nu],
                 [ca.triu(ca.mtimes([D_ext.T, Hs, D_ext])
-                         + ca.diagcat(curvature, ca.SX(EXTRAS, EXTRAS)))]), "scenarios", (2,)))
+                         + ca.diagcat(curvature, ca.SX(EXTRAS, EXTRAS)))]), "scenarios"))
 
     # -- where the kernels' entries go -------------------------------------------------
 
@@ -406,7 +408,7 @@ class KernelForm:
                 local_columns[k, i] = np.concatenate([
                     base + i * nv + np.arange(nv),
                     base + ((i + 1) % N) * nv + np.arange(ns)])
-            design_columns[k] = np.r_[np.arange(layout.n_design),
+            design_columns[k] = np.r_[layout.design(k),
                                       np.arange(layout.extras(k).start,
                                                 layout.extras(k).stop)]
         self.local_columns = local_columns.reshape(K * N, self.n_local)
@@ -478,7 +480,9 @@ class KernelGraph:
         layout, mesh, ns = form.layout, form.mesh, form.ns
         K, N = layout.scenarios, mesh.intervals
         points = mesh.points_per_interval
-        u = x[:layout.n_design]
+        # every scenario's design vector u_k (n_design x K)
+        u = ca.reshape(x[np.concatenate([layout.design(k) for k in range(K)]).tolist()],
+                       layout.n_design, K)
         P_k = ca.reshape(P[:K * layout.scenario_parameters], layout.scenario_parameters, K)
         s, D = self._mapped["design_shared"](u, P_k)
         starts = (np.arange(N) * points).tolist()

@@ -1,7 +1,10 @@
 """K devices built to one design — the scenarios of a robust design (fabrication spread,
 drives, environments): each scenario has its own base parameters and fixed drive, its
 own periodic orbit and every limit at its own mesh points, and the design variables are
-shared; the NLP maximises the mean of the scenarios' objectives. It is the design NLP of
+shared — but for the recourse variables: drive settings that each scenario sets for
+itself (a built device driven at its own tuned frequency and amplitude, issue 27), each
+scenario's copy within the variable's bounds. The NLP maximises the mean of the
+scenarios' objectives. It is the design NLP of
 `optimize.formulation` with K scenarios, its derivatives from the kernels mapped over the
 intervals and the scenarios (`optimize.kernels`), so its build and evaluation grow
 linearly in K.
@@ -19,7 +22,7 @@ from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.models import Model
 from flapopt.optimize.constraints import ConstraintProvider, Limits
-from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 from flapopt.optimize.expanded import ExpandedForm
 from flapopt.optimize.formulation import (
     Objective,
@@ -37,8 +40,10 @@ from flapopt.optimize.solve_limits import SolveLimits
 
 @dataclass
 class ScenarioSolution:
-    """One solve of the scenario NLP, in SI: the shared design, and per scenario its
-    objective, mean lift, weight, mean input power, parameters, drive and orbit."""
+    """One solve of the scenario NLP, in SI: the shared design (`values`, every design
+    variable but the recourse ones), and per scenario its objective, mean lift, weight,
+    mean input power, parameters, drive (with its recourse settings), orbit and recourse
+    values (`recourse_values`, empty dicts without recourse)."""
 
     values: dict[str, float]
     objective: float            # the mean of the scenarios'
@@ -58,19 +63,28 @@ class ScenarioSolution:
     lam_g: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     #: IPOPT's statistics of the solve (calls and seconds of each Function)
     stats: dict = field(default_factory=dict, repr=False)
+    recourse_values: list[dict[str, float]] = field(default_factory=list)
 
 
 class ScenarioProblem:
     """The design NLP of `scenarios` devices sharing the design variables (the arguments
-    as `nlp.DesignProblem`'s)."""
+    as `nlp.DesignProblem`'s); `recourse` names the drive variables among them that each
+    scenario has its own copy of (its tuned drive)."""
 
     def __init__(self, model: Model, variables: list[DesignVariable], scenarios: int,
                  objective: Objective = "lift_per_weight", limits: Limits | None = None,
                  mesh: CollocationMesh | None = None,
                  solver: PeriodicOrbitSolver | None = None, ipopt: dict | None = None,
                  providers: Sequence[ConstraintProvider] = (),
-                 derivatives: str = "kernels"):
+                 derivatives: str = "kernels", recourse: Sequence[str] = ()):
         self.model, self.variables, self.scenarios = model, list(variables), scenarios
+        names = [v.name for v in self.variables]
+        for name in recourse:
+            if name not in names or name not in DRIVE_VARIABLES:
+                raise ValueError(f"recourse {name!r}: not a drive variable among the design "
+                                 f"variables (recourse is a scenario's own drive: "
+                                 f"{[n for n in names if n in DRIVE_VARIABLES]})")
+        own = tuple(j for j, name in enumerate(names) if name in recourse)
         self.objective = objective
         limits = limits or Limits()
         solver = solver or PeriodicOrbitSolver(model, mesh)
@@ -78,19 +92,40 @@ class ScenarioProblem:
         self.flap_index = flap_index(model)
         self.form = form = (
             KernelForm(model, self.mesh, self.variables, objective, limits, providers,
-                       scenarios) if derivatives == "kernels" else
+                       scenarios, own) if derivatives == "kernels" else
             ExpandedForm(model, self.mesh, self.variables, objective, limits, providers,
-                         solver.residual, scenarios))
+                         solver.residual, scenarios, own))
         self.layout, self.groups = form.layout, form.groups
         self.lbg, self.ubg = form.lbg, form.ubg
         self.ipopt = Ipopt(form, ipopt)
         self.solver, self._options = solver, ipopt
         self._reduced_space: ReducedSpace | None = None
 
-    def initial_x(self, values: dict[str, float], zs: Sequence[np.ndarray]) -> np.ndarray:
-        """Decision vector from the design (SI) and each scenario's orbit (scaled)."""
-        return np.concatenate([design_part(self.variables, values),
-                               *(orbit_part(self.model, self.flap_index, z) for z in zs)])
+    def initial_x(self, values: dict[str, float], zs: Sequence[np.ndarray],
+                  recourse_values: Sequence[dict[str, float]] | None = None) -> np.ndarray:
+        """Decision vector from the design (SI), each scenario's orbit (scaled) and its
+        recourse values (SI; by default those in `values`)."""
+        layout = self.layout
+        own = recourse_values or [{}] * len(zs)
+        x = np.empty(layout.size)
+        for k, z in enumerate(zs):
+            x[layout.design(k)] = design_part(self.variables, {**values, **own[k]})
+            x[layout.orbit(k).start:layout.extras(k).stop] = orbit_part(
+                self.model, self.flap_index, z)
+        return x
+
+    def values_of(self, x: np.ndarray) -> dict[str, float]:
+        """The shared design (SI) in a decision vector."""
+        values = design_values(self.variables, x[self.layout.design(0)])
+        return {v.name: values[v.name] for j, v in enumerate(self.variables)
+                if j not in self.layout.recourse}
+
+    def recourse_values_of(self, x: np.ndarray) -> list[dict[str, float]]:
+        """Each scenario's recourse values (SI) in a decision vector."""
+        recourse = [self.variables[j].name for j in self.layout.recourse]
+        return [{name: value for name, value in
+                 design_values(self.variables, x[self.layout.design(k)]).items()
+                 if name in recourse} for k in range(self.scenarios)]
 
     def parameters(self, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
                    objective_scale: float = 1.0) -> np.ndarray:
@@ -132,10 +167,11 @@ class ScenarioProblem:
         K, layout = self.scenarios, self.layout
         lift, weight, power = lift.ravel(), weight.ravel(), power.ravel()
         return ScenarioSolution(
-            values=design_values(self.variables, x), objective=float(objective.ravel()[0]),
+            values=self.values_of(x), objective=float(objective.ravel()[0]),
             objectives=objective_value(self.objective, lift, weight, power),
             mean_lift=lift, weight=weight, mean_input_power=power, p=p.T,
             drives=[Drive(*(float(v) for v in drive[:, k])) for k in range(K)],
             z=[x[layout.orbit(k)] for k in range(K)], status=str(stats["return_status"]),
             success=bool(stats["success"]), iterations=int(stats["iter_count"]),
-            wall_time_s=wall, stopped_by=stopped_by, x=x, lam_g=lam_g, stats=stats)
+            wall_time_s=wall, stopped_by=stopped_by, x=x, lam_g=lam_g, stats=stats,
+            recourse_values=self.recourse_values_of(x))
