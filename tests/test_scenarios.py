@@ -195,6 +195,43 @@ def test_with_the_design_fixed_each_scenarios_recourse_is_its_own_tuned_drive(lf
     assert np.min(np.diff(frequencies)) > 0.1 and 30 < frequencies[0] < frequencies[-1] < 45
 
 
+@pytest.mark.parametrize("scenarios", [2, 5])
+def test_identical_scenarios_weigh_as_one_device_in_ipopts_barrier(lf1203, scenarios):
+    """K identical LF1203 devices with the shared design fixed and the drive as recourse
+    are K decoupled copies of one device's drive tuning; IPOPT minimises the sum of their
+    objectives over the mean's magnitude at the start, so each copy weighs against its
+    rows' log-barrier terms as the one device does and IPOPT takes the one device's path:
+    the same iterations to the same drive. (With the mean in its place the K-fold barrier
+    outweighed the objective: 24 and 10 iterations here, and the hover study's scenarios
+    in the reduced space ended at a design without flapping, L/W 6e-10, reported as
+    Solve_Succeeded.)"""
+    model = build_model(lf1203, "air", "linearised")
+    p = model.parameter_vector(lf1203.parameters)
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
+                                25e-6, log=True),
+                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0),
+                 DesignVariable("drive.ac", 10.0, 75.0, 60.0, 75.0)]
+    values = {v.name: v.initial for v in variables}
+    drive = Drive(37.0, 75.0, 60.0)
+    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
+    single = DesignProblem(model, variables, "lift_per_weight", limits, solver=solver,
+                           providers=lf1203.kind.constraints)
+    alone = single.solve(single.initial_x(values, orbit.z), p, drive)
+    problem = ScenarioProblem(model, variables, scenarios, "lift_per_weight", limits,
+                              solver=solver, providers=lf1203.kind.constraints,
+                              recourse=("drive.frequency", "drive.ac"))
+    copies = problem.solve(problem.initial_x(values, [orbit.z] * scenarios),
+                           [p] * scenarios, [drive] * scenarios)
+    assert alone.success and copies.success, copies.status
+    assert copies.iterations == alone.iterations
+    for own in copies.recourse_values:
+        assert own == pytest.approx({"drive.frequency": alone.drive.frequency,
+                                     "drive.ac": alone.drive.ac}, rel=1e-12)
+    np.testing.assert_allclose(copies.objectives, alone.objective, rtol=1e-12)
+
+
 def test_recourse_is_a_drive_variable():
     model, _ = oscillator()
     variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True)]

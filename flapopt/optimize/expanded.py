@@ -101,7 +101,7 @@ class ExpandedForm:
                                                for column in zip(*results, strict=True))
         mean_value = ca.sum2(value) / scenarios
         self.g = ca.vertcat(*g)
-        self.f = -mean_value / P[layout.scale_index]
+        self.f = -ca.sum2(value) / P[layout.scale_index]
         self.evaluate = ca.Function(
             "design_evaluate", [self.x, P], [mean_value, lift, weight, power, p, drive, self.g],
             ["x", "parameters"],

@@ -11,8 +11,13 @@ variables r_k, if any (its own copies of named design variables: a built device'
 drive, `Layout`). Parameters
 P = [p_base_1, drive_1, ..., p_base_K, drive_K, objective scale]. Rows: scenario by
 scenario, each in the order of its groups. The objective (maximised) is the mean of the
-scenarios' objectives; IPOPT minimises f = -mean / scale. With K = 1 this is the design
-NLP of one device.
+scenarios' objectives; IPOPT minimises f = -sum / scale (K times -mean / scale), the
+scale the mean's magnitude at the start: each scenario then weighs against its own
+rows' log-barrier terms as one device's objective does in its design NLP. (With
+-mean / scale the K-fold barrier outweighed the objective: the hover study's 4 scenarios
+in the reduced space followed IPOPT's central path at mu 2e-3 to designs without
+flapping, L/W 6e-10, where every derivative vanishes and IPOPT stopped with
+Solve_Succeeded.) With K = 1 this is the design NLP of one device.
 """
 
 from __future__ import annotations

@@ -270,7 +270,7 @@ class KernelForm:
         design = [ca.SX(r.expression) for r in rows if r.scope == "design"]
         gF = ca.vertcat(*design) if design else ca.SX(0, 1)
         value = objective_value(objective, mean_lift, weight, mean_power)
-        fk = -value / (layout.scenarios * scale)
+        fk = -value / scale
         inputs, names = [Q, s, e, Pk, scale], ["Q", "s", "e", "P", "scale"]
         zext = ca.vertcat(s, e)
         sigma, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", gF.shape[0])
@@ -509,8 +509,8 @@ class KernelGraph:
         objective = ca.sum2(value) / layout.scenarios
         # f from the means alone (IPOPT evaluates it on its own)
         means = mapped["interval_means"](*self._args)
-        f = -ca.sum2(mapped["design_level"](means, s, e, self._P_k, self._scale)[0]) / (
-            layout.scenarios * self._scale)
+        f = -ca.sum2(mapped["design_level"](means, s, e, self._P_k, self._scale)[0]) \
+            / self._scale
         n_p = layout.n_parameters
         return (f, g, [objective, lift, weight, power, s[3:3 + n_p, :], s[:3, :], g])
 

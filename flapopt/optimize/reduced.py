@@ -210,8 +210,8 @@ class ReducedSpace:
         return point.values
 
     def objective(self, y: np.ndarray) -> float:
-        """f = -(the mean objective) / scale."""
-        return -self._values(y)[0] / self._parameters[-1]
+        """f = -(the sum of the scenarios' objectives) / scale."""
+        return -self.layout.scenarios * self._values(y)[0] / self._parameters[-1]
 
     def constraints(self, y: np.ndarray) -> np.ndarray:
         return self._values(y)[1][self.limit_rows]
