@@ -20,6 +20,17 @@ from flapopt.optimize.scenarios import ScenarioProblem
 from .oscillator import MASS, oscillator
 
 
+def spread(model, base: np.ndarray, factors: list[dict[str, float]]) -> list[np.ndarray]:
+    """A device's parameters per scenario, each with the named ones multiplied."""
+    names, bases = model.parameter_names, []
+    for scenario in factors:
+        p = base.copy()
+        for name, factor in scenario.items():
+            p[names.index(name)] *= factor
+        bases.append(p)
+    return bases
+
+
 @pytest.mark.parametrize("space", ["full", "reduced"])
 def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space):
     """Three LF1203 devices (pitch-hinge width and air density spread, three drives) with
@@ -27,15 +38,9 @@ def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space
     and objective equal an independent solve of its design NLP; the objective is their
     mean."""
     model = build_model(lf1203, "air", "linearised")
-    base = model.parameter_vector(lf1203.parameters)
     names = model.parameter_names
-    spreads = [{"wing.pitch_hinge.width": 0.95}, {}, {"environment.air_density": 1.04}]
-    p_bases = []
-    for spread in spreads:
-        p = base.copy()
-        for name, factor in spread.items():
-            p[names.index(name)] *= factor
-        p_bases.append(p)
+    p_bases = spread(model, model.parameter_vector(lf1203.parameters),
+                     [{"wing.pitch_hinge.width": 0.95}, {}, {"environment.air_density": 1.04}])
     drives = [Drive(37.0, 75.0, 70.0), Drive(37.0, 75.0, 75.0), Drive(37.0, 70.0, 75.0)]
     fixed = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
                             25e-6, log=True),
@@ -142,33 +147,34 @@ def test_reduced_space_derivatives_match_central_differences():
             H[:, j], rtol=0, atol=1e-6 * np.max(np.abs(H)))
 
 
+def _drive_tuning(lf1203):
+    """LF1203 (linearised, 20 x 4 mesh) with its pitch-hinge thickness fixed and its
+    frequency (30-45 Hz) and AC amplitude (10-75 V) free: the model, base parameters,
+    variables, their start, the drive, limits, orbit solver and the one device's NLP."""
+    model = build_model(lf1203, "air", "linearised")
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
+                                25e-6, log=True),
+                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0),
+                 DesignVariable("drive.ac", 10.0, 75.0, 60.0, 75.0)]
+    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    single = DesignProblem(model, variables, "lift_per_weight", limits, solver=solver,
+                           providers=lf1203.kind.constraints)
+    return (model, model.parameter_vector(lf1203.parameters), variables,
+            {v.name: v.initial for v in variables}, Drive(37.0, 75.0, 60.0), limits, solver,
+            single)
+
+
 def test_with_the_design_fixed_each_scenarios_recourse_is_its_own_tuned_drive(lf1203):
     """Three LF1203 devices (pitch-hinge width, air density and flexure thickness spread)
     sharing a fixed pitch-hinge thickness, each with its own frequency and AC amplitude
     (recourse): each scenario's drive, orbit and objective equal its own drive tuning (a
     design NLP of that device with only the drive free), and the tuned frequencies differ
     (a shared frequency could not give them)."""
-    model = build_model(lf1203, "air", "linearised")
-    base = model.parameter_vector(lf1203.parameters)
-    names = model.parameter_names
-    spreads = [{"wing.pitch_hinge.width": 0.9}, {},
-               {"environment.air_density": 1.05, "flexures.O.thickness": 1.04}]
-    p_bases = []
-    for spread in spreads:
-        p = base.copy()
-        for name, factor in spread.items():
-            p[names.index(name)] *= factor
-        p_bases.append(p)
-    variables = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
-                                25e-6, log=True),
-                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0),
-                 DesignVariable("drive.ac", 10.0, 75.0, 60.0, 75.0)]
-    values = {v.name: v.initial for v in variables}
-    drive = Drive(37.0, 75.0, 60.0)
-    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
-    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
-    single = DesignProblem(model, variables, "lift_per_weight", limits, solver=solver,
-                           providers=lf1203.kind.constraints)
+    model, base, variables, values, drive, limits, solver, single = _drive_tuning(lf1203)
+    p_bases = spread(model, base, [{"wing.pitch_hinge.width": 0.9}, {},
+                                   {"environment.air_density": 1.05,
+                                    "flexures.O.thickness": 1.04}])
     tuned, zs = [], []
     for p in p_bases:
         orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
@@ -205,19 +211,8 @@ def test_identical_scenarios_weigh_as_one_device_in_ipopts_barrier(lf1203, scena
     outweighed the objective: 24 and 10 iterations here, and the hover study's scenarios
     in the reduced space ended at a design without flapping, L/W 6e-10, reported as
     Solve_Succeeded.)"""
-    model = build_model(lf1203, "air", "linearised")
-    p = model.parameter_vector(lf1203.parameters)
-    variables = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
-                                25e-6, log=True),
-                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0),
-                 DesignVariable("drive.ac", 10.0, 75.0, 60.0, 75.0)]
-    values = {v.name: v.initial for v in variables}
-    drive = Drive(37.0, 75.0, 60.0)
-    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
-    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    model, p, variables, values, drive, limits, solver, single = _drive_tuning(lf1203)
     orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
-    single = DesignProblem(model, variables, "lift_per_weight", limits, solver=solver,
-                           providers=lf1203.kind.constraints)
     alone = single.solve(single.initial_x(values, orbit.z), p, drive)
     problem = ScenarioProblem(model, variables, scenarios, "lift_per_weight", limits,
                               solver=solver, providers=lf1203.kind.constraints,
