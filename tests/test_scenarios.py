@@ -227,9 +227,15 @@ def test_identical_scenarios_weigh_as_one_device_in_ipopts_barrier(lf1203, scena
     np.testing.assert_allclose(copies.objectives, alone.objective, rtol=1e-12)
 
 
-def test_recourse_is_a_drive_variable():
-    model, _ = oscillator()
+def test_recourse_is_a_drive_variable_of_the_full_space():
+    model, p = oscillator()
     variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True)]
     with pytest.raises(ValueError, match="recourse 'k': not a drive variable"):
         ScenarioProblem(model, variables, 2, "lift", recourse=("k",),
                         solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
+    problem = ScenarioProblem(model, [*variables, DesignVariable("drive.ac", 0, 50, 40, 40)],
+                              2, "lift", recourse=("drive.ac",),
+                              solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
+    with pytest.raises(ValueError, match="the reduced space has no recourse"):
+        problem.solve(np.zeros(problem.layout.size), [p, p], [Drive(31.0, 0.0, 40.0)] * 2,
+                      space="reduced")

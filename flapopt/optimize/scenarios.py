@@ -137,16 +137,20 @@ class ScenarioProblem:
     def solve(self, x0: np.ndarray, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
               limits: SolveLimits | None = None,
               space: Literal["full", "reduced"] = "full") -> ScenarioSolution:
-        """Solve from x0 (the objective scaled by its magnitude there): IPOPT on the whole
+        """Solve from x0 (IPOPT minimising minus the sum of the scenarios' objectives over
+        the magnitude of their mean there, `optimize.formulation`): IPOPT on the whole
         NLP (`full`), or on the design and flap bounds with each scenario's orbit
         eliminated by Newton (`reduced`, `optimize.reduced`: the same NLP, for many
-        scenarios, whose full KKT matrix MUMPS factorises slowly)."""
+        scenarios, whose full KKT matrix MUMPS factorises slowly; without recourse)."""
         scale = abs(float(self.form.evaluate(x0, self.parameters(p_bases, drives))[0])) or 1.0
         parameters = self.parameters(p_bases, drives, scale)
         if space == "full":
             run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
             return self._solution(run.result["x"], run.result["lam_g"], parameters,
                                   run.stats, run.stopped_by, run.wall_time_s)
+        if self.layout.recourse:
+            raise ValueError("the reduced space has no recourse variables: solve a scenario "
+                             "NLP with recourse in the full space")
         reduced = self._reduced()
         result, stats, stopped_by, wall = reduced.solve(
             x0[reduced.y_in_x], [x0[self.layout.orbit(k)] for k in range(self.scenarios)],
