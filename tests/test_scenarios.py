@@ -3,6 +3,7 @@ full space and with the orbits eliminated (reduced space): with the design fixed
 scenarios decouple, so each scenario's orbit and objective are those of its own design
 NLP; with the design free, identical scenarios reach the one device's optimum."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -19,6 +20,17 @@ from flapopt.optimize.scenarios import ScenarioProblem
 from .oscillator import MASS, oscillator
 
 
+def spread(model, base: np.ndarray, factors: list[dict[str, float]]) -> list[np.ndarray]:
+    """A device's parameters per scenario, each with the named ones multiplied."""
+    names, bases = model.parameter_names, []
+    for scenario in factors:
+        p = base.copy()
+        for name, factor in scenario.items():
+            p[names.index(name)] *= factor
+        bases.append(p)
+    return bases
+
+
 @pytest.mark.parametrize("space", ["full", "reduced"])
 def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space):
     """Three LF1203 devices (pitch-hinge width and air density spread, three drives) with
@@ -26,15 +38,9 @@ def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space
     and objective equal an independent solve of its design NLP; the objective is their
     mean."""
     model = build_model(lf1203, "air", "linearised")
-    base = model.parameter_vector(lf1203.parameters)
     names = model.parameter_names
-    spreads = [{"wing.pitch_hinge.width": 0.95}, {}, {"environment.air_density": 1.04}]
-    p_bases = []
-    for spread in spreads:
-        p = base.copy()
-        for name, factor in spread.items():
-            p[names.index(name)] *= factor
-        p_bases.append(p)
+    p_bases = spread(model, model.parameter_vector(lf1203.parameters),
+                     [{"wing.pitch_hinge.width": 0.95}, {}, {"environment.air_density": 1.04}])
     drives = [Drive(37.0, 75.0, 70.0), Drive(37.0, 75.0, 75.0), Drive(37.0, 70.0, 75.0)]
     fixed = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
                             25e-6, log=True),
@@ -139,3 +145,97 @@ def test_reduced_space_derivatives_match_central_differences():
         np.testing.assert_allclose(
             (lagrangian_gradient(y + step) - lagrangian_gradient(y - step)) / (2 * h),
             H[:, j], rtol=0, atol=1e-6 * np.max(np.abs(H)))
+
+
+def _drive_tuning(lf1203):
+    """LF1203 (linearised, 20 x 4 mesh) with its pitch-hinge thickness fixed and its
+    frequency (30-45 Hz) and AC amplitude (10-75 V) free: the model, base parameters,
+    variables, their start, the drive, limits, orbit solver and the one device's NLP."""
+    model = build_model(lf1203, "air", "linearised")
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
+                                25e-6, log=True),
+                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0),
+                 DesignVariable("drive.ac", 10.0, 75.0, 60.0, 75.0)]
+    limits = Limits(yield_safety_factor=1.0, max_pitch=math.radians(60))
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    single = DesignProblem(model, variables, "lift_per_weight", limits, solver=solver,
+                           providers=lf1203.kind.constraints)
+    return (model, model.parameter_vector(lf1203.parameters), variables,
+            {v.name: v.initial for v in variables}, Drive(37.0, 75.0, 60.0), limits, solver,
+            single)
+
+
+def test_with_the_design_fixed_each_scenarios_recourse_is_its_own_tuned_drive(lf1203):
+    """Three LF1203 devices (pitch-hinge width, air density and flexure thickness spread)
+    sharing a fixed pitch-hinge thickness, each with its own frequency and AC amplitude
+    (recourse): each scenario's drive, orbit and objective equal its own drive tuning (a
+    design NLP of that device with only the drive free), and the tuned frequencies differ
+    (a shared frequency could not give them)."""
+    model, base, variables, values, drive, limits, solver, single = _drive_tuning(lf1203)
+    p_bases = spread(model, base, [{"wing.pitch_hinge.width": 0.9}, {},
+                                   {"environment.air_density": 1.05,
+                                    "flexures.O.thickness": 1.04}])
+    tuned, zs = [], []
+    for p in p_bases:
+        orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
+        assert orbit.converged
+        solution = single.solve(single.initial_x(values, orbit.z), p, drive)
+        assert solution.success, solution.status
+        tuned.append(solution)
+        zs.append(orbit.z)
+    problem = ScenarioProblem(model, variables, 3, "lift_per_weight", limits, solver=solver,
+                              providers=lf1203.kind.constraints,
+                              recourse=("drive.frequency", "drive.ac"))
+    result = problem.solve(problem.initial_x(values, zs), p_bases, [drive] * 3)
+    assert result.success, result.status
+    assert list(result.values) == ["wing.pitch_hinge.thickness"]
+    for k, alone in enumerate(tuned):
+        assert result.recourse_values[k] == pytest.approx(
+            {"drive.frequency": alone.drive.frequency, "drive.ac": alone.drive.ac}, rel=1e-7)
+        assert dataclasses.astuple(result.drives[k]) == pytest.approx(
+            dataclasses.astuple(alone.drive), rel=1e-7)
+        np.testing.assert_allclose(result.z[k], alone.z, rtol=0, atol=1e-6)
+        assert result.objectives[k] == pytest.approx(alone.objective, rel=1e-9)
+    assert result.objective == pytest.approx(np.mean([a.objective for a in tuned]), rel=1e-9)
+    frequencies = sorted(a.drive.frequency for a in tuned)
+    assert np.min(np.diff(frequencies)) > 0.1 and 30 < frequencies[0] < frequencies[-1] < 45
+
+
+@pytest.mark.parametrize("scenarios", [2, 5])
+def test_identical_scenarios_weigh_as_one_device_in_ipopts_barrier(lf1203, scenarios):
+    """K identical LF1203 devices with the shared design fixed and the drive as recourse
+    are K decoupled copies of one device's drive tuning; IPOPT minimises the sum of their
+    objectives over the mean's magnitude at the start, so each copy weighs against its
+    rows' log-barrier terms as the one device does and IPOPT takes the one device's path:
+    the same iterations to the same drive. (With the mean in its place the K-fold barrier
+    outweighed the objective: 24 and 10 iterations here, and the hover study's scenarios
+    in the reduced space ended at a design without flapping, L/W 6e-10, reported as
+    Solve_Succeeded.)"""
+    model, p, variables, values, drive, limits, solver, single = _drive_tuning(lf1203)
+    orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
+    alone = single.solve(single.initial_x(values, orbit.z), p, drive)
+    problem = ScenarioProblem(model, variables, scenarios, "lift_per_weight", limits,
+                              solver=solver, providers=lf1203.kind.constraints,
+                              recourse=("drive.frequency", "drive.ac"))
+    copies = problem.solve(problem.initial_x(values, [orbit.z] * scenarios),
+                           [p] * scenarios, [drive] * scenarios)
+    assert alone.success and copies.success, copies.status
+    assert copies.iterations == alone.iterations
+    for own in copies.recourse_values:
+        assert own == pytest.approx({"drive.frequency": alone.drive.frequency,
+                                     "drive.ac": alone.drive.ac}, rel=1e-12)
+    np.testing.assert_allclose(copies.objectives, alone.objective, rtol=1e-12)
+
+
+def test_recourse_is_a_drive_variable_of_the_full_space():
+    model, p = oscillator()
+    variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True)]
+    with pytest.raises(ValueError, match="recourse 'k': not a drive variable"):
+        ScenarioProblem(model, variables, 2, "lift", recourse=("k",),
+                        solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
+    problem = ScenarioProblem(model, [*variables, DesignVariable("drive.ac", 0, 50, 40, 40)],
+                              2, "lift", recourse=("drive.ac",),
+                              solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
+    with pytest.raises(ValueError, match="the reduced space has no recourse"):
+        problem.solve(np.zeros(problem.layout.size), [p, p], [Drive(31.0, 0.0, 40.0)] * 2,
+                      space="reduced")
