@@ -25,14 +25,13 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from typing import Annotated, Literal
+from typing import Annotated
 
 import numpy as np
 from flapopt.problems import tolerance_draws as draws
 from flapopt.problems.inner import (
     Analyses,
     ExecutorSetting,
-    Value,
     analysis_of,
     device_point,
     executor_of,
@@ -45,8 +44,8 @@ from flapopt.problems.tolerance_draws import (
     Correlation,
     Tolerance,
     factor_count,
-    matrix_problem,
 )
+from flapopt.problems.tolerance_settings import CorrelationSetting, ToleranceSetting
 from flapopt.problems.tuned_point import TuneSetting
 from pydantic import Field, model_validator
 
@@ -60,64 +59,6 @@ from flapopt.units import excerpt
 
 NEEDS_DEVICE = True
 CHECKPOINTS = True     # every finished point is kept; --resume continues
-
-
-class ToleranceSetting(StrictModel):
-    """A tolerance of one `path`, or one draw applied to several `paths` (the hinges of
-    one exposure dose: one film, one thickness error); `name` (default: the path, or the
-    paths joined by '+') names it in correlations and in the Sobol and Morris indices."""
-
-    path: str | None = None
-    paths: Annotated[list[str], Field(min_length=2, max_length=40)] | None = None
-    name: str | None = None
-    distribution: Literal["normal", "uniform"] = "normal"
-    sigma: Value | None = None
-    half_width: Value | None = None
-    why: str = ""
-
-    @model_validator(mode="after")
-    def _width(self) -> ToleranceSetting:
-        if (self.path is None) == (self.paths is None):
-            raise ValueError("expected `path` or `paths` (one draw applied to several), "
-                             "not both" if self.path else "expected `path` or `paths`")
-        needed = "sigma" if self.distribution == "normal" else "half_width"
-        other = "half_width" if needed == "sigma" else "sigma"
-        if getattr(self, needed) is None:
-            raise ValueError(f"a {self.distribution} tolerance needs `{needed}`")
-        if getattr(self, other) is not None:
-            raise ValueError(f"a {self.distribution} tolerance takes `{needed}`, not `{other}`")
-        return self
-
-    @property
-    def targets(self) -> list[str]:
-        """The paths the tolerance's draw sets."""
-        return [self.path] if self.path is not None else list(self.paths or [])
-
-    @property
-    def label(self) -> str:
-        return self.name or "+".join(self.targets)
-
-
-class CorrelationSetting(StrictModel):
-    """Normal tolerances (by name) whose draws are correlated, with their correlation
-    matrix (symmetric, unit diagonal, positive semi-definite); `name` (default: the names
-    joined by ' & ') names the group, one factor of the Sobol and Morris indices."""
-
-    tolerances: Annotated[list[str], Field(min_length=2, max_length=40)]
-    matrix: list[list[float]]
-    name: str | None = None
-    why: str = ""
-
-    @model_validator(mode="after")
-    def _a_correlation_matrix(self) -> CorrelationSetting:
-        problem = matrix_problem(self.matrix, len(self.tolerances))
-        if problem:
-            raise FieldError("matrix", problem)
-        return self
-
-    @property
-    def label(self) -> str:
-        return self.name or " & ".join(self.tolerances)
 
 
 class SpecSetting(StrictModel):
@@ -277,14 +218,18 @@ def _tolerance(study, analysis, t: ToleranceSetting, field: str) -> Tolerance:
                      tuple(widths), tuple(units), t.why)
 
 
-def _correlations(study, tolerances: list[Tolerance]) -> list[Correlation]:
-    """The correlation groups, each of distinct normal tolerances named in the study, no
-    tolerance in two groups; errors name the field."""
+def _correlations(study, tolerances: list[Tolerance],
+                  settings: list[CorrelationSetting] | None = None,
+                  where_given: str = "settings.correlations") -> list[Correlation]:
+    """The correlation groups (`settings`, default the study's `correlations`, given at
+    `where_given`), each of distinct normal tolerances named in the study, no tolerance
+    in two groups; errors name the field."""
     names = [t.name for t in tolerances]
     grouped: dict[str, int] = {}
     groups = []
-    for k, c in enumerate(study.settings.correlations):
-        field = f"{study.path}: settings.correlations.{k}"
+    given = study.settings.correlations if settings is None else settings
+    for k, c in enumerate(given):
+        field = f"{study.path}: {where_given}.{k}"
         members = []
         for j, name in enumerate(c.tolerances):
             where = f"{field}.tolerances.{j}"
@@ -295,7 +240,7 @@ def _correlations(study, tolerances: list[Tolerance]) -> list[Correlation]:
                 raise ConfigError(f"{where}: {excerpt(name)} appears twice")
             if name in grouped:
                 raise ConfigError(f"{where}: {excerpt(name)} is correlated in "
-                                  f"settings.correlations.{grouped[name]} already; give one "
+                                  f"{where_given}.{grouped[name]} already; give one "
                                   "matrix over all of them")
             if tolerances[names.index(name)].distribution != "normal":
                 raise ConfigError(f"{where}: {excerpt(name)} is uniform; a correlation "

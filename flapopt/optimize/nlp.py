@@ -207,21 +207,25 @@ class DesignProblem:
     # -- solving ----------------------------------------------------------------------
 
     def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive,
-              upper: dict[str, float] | None = None,
-              limits: SolveLimits | None = None) -> DesignSolution:
+              upper: dict[str, float | np.ndarray] | None = None,
+              limits: SolveLimits | None = None,
+              lower: dict[str, float | np.ndarray] | None = None) -> DesignSolution:
         """Solve from x0; `drive` gives the drive settings that are not design variables;
         `upper` replaces the upper bound of named constraint groups for this solve (e.g.
-        the epsilon of `max_mean_power`); `limits` stop this solve after a number of
+        the epsilon of `max_mean_power`; a value, or one per row of the group), `lower`
+        their lower bound (a robust design's back-off); `limits` stop this solve after a number of
         IPOPT iterations (status Maximum_Iterations_Exceeded) or at a wall time
         (Maximum_WallTime_Exceeded), `stopped_by` saying which. The objective is scaled by
         its magnitude at x0."""
         scale = abs(self.objective_at(x0, p_base, drive)) or 1.0
         parameters = self.parameters(p_base, drive, scale)
         ubg = self.ubg.copy()
-        for name, bound in (upper or {}).items():
-            group = self.group(name)
-            ubg[group.start:group.stop] = bound
-        run = self.ipopt.run(x0, parameters, self.variables, self.lbg, ubg, limits)
+        lbg = self.lbg.copy()
+        for bounds, new in ((ubg, upper), (lbg, lower)):
+            for name, bound in (new or {}).items():
+                group = self.group(name)
+                bounds[group.start:group.stop] = bound
+        run = self.ipopt.run(x0, parameters, self.variables, lbg, ubg, limits)
         result, stats = run.result, run.stats
         x, lam_g, lam_x = result["x"], result["lam_g"], result["lam_x"]
         objective, lift, weight, power, p, drive_values, g = (
