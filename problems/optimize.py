@@ -13,6 +13,7 @@ import numpy as np
 from flapopt.problems import device_file
 from flapopt.problems.inner import ExecutorSetting, executor_of
 from flapopt.problems.periodic import MeshSettings, check_mesh, sweep_drive
+from flapopt.problems.robust_settings import RobustSetting
 from flapopt.problems.settings import (
     DriveSetting,
     Force,
@@ -147,6 +148,8 @@ class Settings(ModelOptions):
     #: exact sensitivities of the optimal objective to every device parameter
     sensitivities: bool = False
     pareto: ParetoSetting | None = None
+    #: robust design under fabrication tolerances, verified by Monte-Carlo (`robust`)
+    robust: RobustSetting | None = None
 
 
 # -- validation against the device -----------------------------------------------------
@@ -258,6 +261,15 @@ def check(study) -> None:
     if settings.check_exact_kinematics and settings.kinematics == "exact":
         raise ConfigError(f"{source}: settings.check_exact_kinematics: the study's "
                           "kinematics are exact already; it checks a linearised optimum")
+    if settings.robust is not None:
+        from flapopt.problems import robust
+
+        if limits_of(settings, device, variables).rated_voltage_per is not None:
+            raise ConfigError(f"{source}: settings.robust: a rated field (the voltage rating "
+                              f"following a designed {RATED_FIELD_PARAMETER}) is not "
+                              "supported by robust design; limit the layer fields "
+                              "(limits.piezo_field_safety_factor) instead")
+        robust.check(study, model)
     if settings.start is not None and start_window(settings, variables) is None:
         raise ConfigError(f"{source}: settings.start: a start sweep needs drive.frequency "
                           "among the design variables")
@@ -439,6 +451,12 @@ def run(study) -> Result:
                   and r.objective > solution.objective * (1 + 1e-9)]
         if better:
             solution = max(better, key=lambda r: r.objective)
+    nominal, robust_entry = solution, None
+    if s.robust is not None:
+        from flapopt.problems import robust
+
+        backoff, robust_entry = robust.backoff_design(study, built, solution)
+        solution = backoff.solution
     verification, orbit = optimizer.verify(solution)
     say(f"verification: {'passed' if verification['verified'] else 'FAILED'} "
           f"(re-solve {verification['newton_status']}, closure "
@@ -500,6 +518,11 @@ def run(study) -> Result:
                       "objective": None if r is None else r.objective,
                       "design": None if r is None else r.values} for values, r in runs]}
 
+    if robust_entry is not None:
+        robust_entry["verification"] = robust.monte_carlo(study, {
+            "robust": robust.design_coordinates(variables, solution),
+            "nominal": robust.design_coordinates(variables, nominal)})
+        summary["robust"] = robust_entry
     compare_range = s.compare or window_range
     comparison = _compare(compare_range, optimizer, start.values,
                           solution) if compare_range else {}
@@ -511,6 +534,8 @@ def run(study) -> Result:
         header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
         result.table("orbit.csv", header, rows.tolist())
         result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
+    if robust_entry is not None:
+        result.table("robust_limits.csv", *robust.limits_table(robust_entry))
     if runs and summary["multistart"]["local_optima"]:
         result.figure("local_optima.png", _optima_figure(study, summary["multistart"]))
     if "_sensitivity_table" in extras:
@@ -763,6 +788,7 @@ def headline(summary: dict) -> list[str]:
             f"{p['lift_to_weight']:.3g} at {p['mean_input_power_uW']:.4g} uW"
             + ("" if p["success"] else " (not converged)") for p in summary["pareto"])]
           if summary.get("pareto") else []),
+        *(robust_headline(summary["robust"]) if summary.get("robust") else []),
         *([f"multi-start ({summary['multistart']['sampling']}): "
            f"{summary['multistart']['succeeded']} of {summary['multistart']['starts']} "
            "starts succeeded; local optima (objective x starts): " + ", ".join(
@@ -771,3 +797,8 @@ def headline(summary: dict) -> list[str]:
           if summary.get("multistart") else []),
     ]
 
+
+def robust_headline(entry: dict) -> list[str]:
+    from flapopt.problems import robust
+
+    return robust.headline(entry)

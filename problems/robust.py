@@ -1,0 +1,433 @@
+"""Robust design in the optimize kind (`robust:`): the optimum's limits held for the devices
+that get built, under the fabrication tolerances of the tolerance kind, and verified by
+an independent Monte-Carlo.
+
+`method: backoff` (`optimize.backoff`): every limit row g <= ub (and g >= lb) is held k
+sigma_g inside its bound, sigma_g the first-order spread of the row over the tolerances
+(exact sensitivities, the orbit through the implicit function theorem, the design and
+the drive held at the design's: the spread of the devices built to the design and driven
+at its drive), k = Phi^-1(confidence) per limit (`confidence`: one value, or one per
+limit group by name with `default` for the rest); solved, the back-offs recomputed at
+the solution and solved again, warm, until they change by less than `change` (1 %) of
+each group's largest.
+
+Verification (`verify`): `devices` Monte-Carlo devices drawn from the tolerances with
+their own `seed` (a draw of its own: the back-off uses no random numbers), built to the
+robust design and, beside it, to the nominal optimum (the same draws), each device's
+orbit solved by Newton at the design's drive (from the design's orbit) and every design
+limit checked at its mesh points (the NLP's rows, to the optimize kind's verification
+tolerance), its orbit's stability too (Floquet multipliers inside the unit circle). A
+device whose orbit does not converge, or whose design the device schema refuses, meets
+no limit and is counted. The yield is given with its 95 % Wilson score interval
+(scipy.stats.binomtest(...).proportion_ci(method='wilson')), every limit's too. The
+devices run on the study's executor (serial or Dask) as a tolerance study's do."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from flapopt.problems import tolerance as tolerance_kind
+from flapopt.problems import tolerance_draws as draws
+from flapopt.problems.inner import device_point, executor_of, run_plan
+from flapopt.problems.robust_settings import INTERVAL_LEVEL, INTERVAL_METHOD, MIN_DEVICES
+
+from flapopt.analysis.periodic import Drive
+from flapopt.console import say
+from flapopt.device import Device
+from flapopt.optimize.backoff import BackoffResult, LimitSpread, iterate_backoff
+from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable, parameter_values
+from flapopt.optimize.nlp import DesignProblem, DesignSolution
+from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS
+from flapopt.optimize.sweep import PointOutcome, sample_plan
+from flapopt.schema import ConfigError
+
+
+class _DevicePaths:
+    """What a toleranced path of a robust design may be: any numeric device parameter
+    (a designed one too: the device is built to the design, then off it)."""
+
+    @staticmethod
+    def designed_paths() -> list[str]:
+        return []
+
+    @staticmethod
+    def drive_paths() -> list[str]:
+        return []
+
+
+def tolerances_of(study) -> tuple[list[draws.Tolerance], list[draws.Correlation]]:
+    """The robust block's tolerances and correlation groups in SI, checked as a
+    tolerance study's (errors name the field under settings.robust)."""
+    robust = study.settings.robust
+    field = f"{study.path}: settings.robust.tolerances"
+    for k, t in enumerate(robust.tolerances):
+        for j, path in enumerate(t.targets):
+            if path in DRIVE_VARIABLES or path.startswith("drive."):
+                where = f"{field}.{k}.path" if t.path else f"{field}.{k}.paths.{j}"
+                raise ConfigError(f"{where}: {path} is a drive setting; a tolerance is of "
+                                  "a device parameter (the drive is the design's)")
+    tolerances = [tolerance_kind._tolerance(study, _DevicePaths, t, f"{field}.{k}")
+                  for k, t in enumerate(robust.tolerances)]
+    paths = [p for t in tolerances for p in t.paths]
+    repeated = sorted({p for p in paths if paths.count(p) > 1})
+    if repeated:
+        raise ConfigError(f"{field}: {repeated[0]!r} appears twice")
+    names = [t.name for t in tolerances]
+    if len(set(names)) < len(names):
+        k = next(k for k, n in enumerate(names) if names.index(n) < k)
+        raise ConfigError(f"{field}.{k}.name: {names[k]!r} names another tolerance too")
+    correlations = tolerance_kind._correlations(study, tolerances, robust.correlations,
+                                                "settings.robust.correlations")
+    return tolerances, correlations
+
+
+def check(study, model) -> None:
+    """The robust block against the study and the model; errors name the field."""
+    s = study.settings
+    for name in ("pareto", "sensitivities"):
+        if getattr(s, name):
+            raise ConfigError(f"{study.path}: settings.{name}: not computed for a robust "
+                              "design (its multipliers are those of the backed-off NLP); "
+                              "run it in a study of the nominal optimum")
+    tolerances, _ = tolerances_of(study)
+    for k, t in enumerate(tolerances):
+        for path in t.paths:
+            if path not in model.parameter_names:
+                raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
+                                  f"not a parameter of model {model.name}")
+
+
+def covariance(tolerances: Sequence[draws.Tolerance],
+               correlations: Sequence[draws.Correlation]) -> np.ndarray:
+    """Covariance of the standardised variates: 1 for a normal one, 1/3 for U(-1, 1), a
+    correlation group's block its matrix."""
+    sigma = np.diag([1.0 if t.distribution == "normal" else 1.0 / 3.0 for t in tolerances])
+    for group in correlations:
+        idx = np.array(group.members)
+        sigma[np.ix_(idx, idx)] = group.matrix
+    return sigma
+
+
+def directions(model, tolerances: Sequence[draws.Tolerance]) -> np.ndarray:
+    """D (n_p x m): each variate's move of the model's parameters, SI per unit variate."""
+    names = model.parameter_names
+    out = np.zeros((len(names), len(tolerances)))
+    for j, t in enumerate(tolerances):
+        for path, width in zip(t.paths, t.width, strict=True):
+            out[names.index(path), j] = width
+    return out
+
+
+def confidence_factors(study, problem: DesignProblem) -> tuple[dict[str, float],
+                                                                dict[str, float]]:
+    """(confidence, k = Phi^-1(confidence)) of each limit group; a group named in
+    `confidence` that the NLP does not have is refused."""
+    from scipy.stats import norm
+
+    given = study.settings.robust.confidence
+    names = [g.name for g in problem.groups if g.name != "orbit"]
+    if isinstance(given, dict):
+        unknown = [n for n in given if n != "default" and n not in names]
+        if unknown:
+            raise ConfigError(f"{study.path}: settings.robust.confidence.{unknown[0]}: not a "
+                              f"limit of this NLP; expected one of {names} or default")
+        default = given.get("default")
+        levels = {n: given.get(n, default) for n in names}
+        levels = {n: c for n, c in levels.items() if c is not None}
+    else:
+        levels = dict.fromkeys(names, given)
+    return levels, {n: float(norm.ppf(c)) for n, c in levels.items()}
+
+
+def backoff_design(study, built, nominal: DesignSolution
+                   ) -> tuple[BackoffResult, dict]:
+    """The back-off iteration from the nominal optimum, and its summary entry."""
+    s, device = study.settings, study.device
+    problem, optimizer = built.problem, built.optimizer
+    tolerances, correlations = tolerances_of(study)
+    levels, k = confidence_factors(study, problem)
+    clock = time.perf_counter()
+    spread = LimitSpread(problem, device.kind.constraints,
+                         directions(problem.model, tolerances),
+                         covariance(tolerances, correlations))
+    say(f"robust design (back-off): {len(tolerances)} tolerances, k = "
+        + ", ".join(f"{v:.3g}" for v in sorted(set(k.values()))))
+    result = iterate_backoff(problem, spread, nominal, optimizer.p_base, optimizer.drive, k,
+                             s.robust.max_iterations, s.robust.change, say)
+    wall = time.perf_counter() - clock
+    solution = result.solution
+    g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
+    limits = []
+    for grp in problem.groups:
+        if grp.name == "orbit":
+            continue
+        rows = slice(grp.start, grp.stop)
+        b, sig = result.backoff[rows], result.sigma[rows]
+        slack = np.minimum(grp.upper - b - g[rows], g[rows] - (grp.lower + b))
+        lam = np.abs(solution.lam_g[rows])
+        worst = int(np.argmin(slack))
+        limits.append({"limit": grp.name, "confidence": levels.get(grp.name),
+                       "k": k.get(grp.name, 0.0),
+                       "largest_sigma": float(np.max(sig)),
+                       "largest_backoff": float(np.max(b)),
+                       "least_slack": float(slack[worst]),
+                       "sigma_at_least_slack": float(sig[worst]),
+                       "binding": bool(np.any((slack <= 1e-5) & (lam > 1e-9)))})
+    entry = {
+        "method": "backoff",
+        "drive": "fixed at the design's drive (no per-device tuning in sigma)",
+        "tolerances": [tolerance_kind._tolerance_entry(t) for t in tolerances],
+        **({"correlations": [{"name": c.name, "tolerances": [tolerances[j].name
+                                                             for j in c.members],
+                              "matrix": c.matrix.tolist()} for c in correlations]}
+           if correlations else {}),
+        "iterations": len(result.steps) - 1, "converged": result.converged,
+        "change_tolerance": s.robust.change, "max_iterations": s.robust.max_iterations,
+        "wall_time_s": round(wall, 3),
+        "steps": [step.__dict__ for step in result.steps],
+        "limits": limits,
+        "binding": [e["limit"] for e in limits if e["binding"]],
+        "nominal": {"objective": nominal.objective,
+                    "lift_to_weight": nominal.mean_lift / nominal.weight,
+                    "mean_lift_uN": nominal.mean_lift * 1e6, "design": nominal.values,
+                    "status": nominal.status,
+                    "active_constraints": [a["constraint"] for a in
+                                           nominal.active_constraints]},
+        "robust": {"objective": solution.objective,
+                   "lift_to_weight": solution.mean_lift / solution.weight,
+                   "mean_lift_uN": solution.mean_lift * 1e6, "design": solution.values,
+                   "status": solution.status},
+    }
+    if not result.converged:
+        entry["note"] = (f"the back-offs did not settle within {s.robust.max_iterations} "
+                         "solves" if solution.success else
+                         f"a backed-off solve failed ({solution.status})")
+    return result, entry
+
+
+# -- independent Monte-Carlo verification ---------------------------------------------
+
+class LimitsPoint:
+    """A device built to a design, at a drive: its orbit (Newton) and every limit of the
+    design NLP at its mesh points, and its orbit's stability. Outputs: `meets_all` and
+    `meets.<limit>` (1 or 0), `excess.<limit>` (the largest excess over the bound, in
+    the limit's ratio; <= 0 met), `stable`, lift_to_weight and mean_lift_uN."""
+
+    UNUSED_SETTINGS: tuple[str, ...] = ()
+
+    def __init__(self, study, limits):
+        self.study, self.settings, self.limits = study, study.settings, limits
+        self._problems: dict[int, DesignProblem] = {}
+        problem = self.problem(self.settings.bound(study.device).model)
+        self.groups = [g.name for g in problem.groups if g.name != "orbit"]
+
+    def outputs(self) -> dict[str, str]:
+        return {"meets_all": "1", "stable": "1", "lift_to_weight": "1", "mean_lift_uN": "uN",
+                **{f"meets.{g}": "1" for g in self.groups},
+                **{f"excess.{g}": "1" for g in self.groups}}
+
+    def sensitivity_paths(self, device: Device) -> list[str]:
+        return []
+
+    def drive_paths(self) -> list[str]:
+        return list(DRIVE_VARIABLES)
+
+    def designed_paths(self) -> list[str]:
+        return []
+
+    def problem(self, model) -> DesignProblem:
+        """The limits of a fixed device of this model (built once per process)."""
+        if id(model) not in self._problems:
+            mesh = self.settings.mesh
+            from flapopt.analysis.collocation import CollocationMesh
+
+            self._problems[id(model)] = DesignProblem(
+                model, [], self.settings.objective, self.limits,
+                mesh=CollocationMesh(mesh.intervals, mesh.degree, mesh.scheme),
+                providers=self.study.device.kind.constraints)
+        return self._problems[id(model)]
+
+    def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
+                 wanted: Sequence[str]) -> PointOutcome:
+        bound = self.settings.bound(device)
+        problem = self.problem(bound.model)
+        solver = problem.solver
+        at = Drive(drive["drive.frequency"], drive["drive.dc"], drive["drive.ac"])
+        orbit = (solver.solve(at, bound.p, warm) if warm is not None else
+                 solver.solve_from_rest(at, bound.p, bound.reference))
+        if not orbit.converged:
+            return PointOutcome(False, f"no orbit: {orbit.status}", {})
+        x = problem.initial_x({}, orbit.z)
+        P = problem.parameters(bound.p, at)
+        _, lift, weight, *_, g = (np.asarray(v).ravel()
+                                  for v in problem.evaluate(x, P))
+        outputs: dict[str, float | None] = {"lift_to_weight": float(lift[0] / weight[0]),
+                                            "mean_lift_uN": float(lift[0]) * 1e6}
+        met = True
+        for grp in problem.groups:
+            if grp.name == "orbit":
+                continue
+            values = g[grp.start:grp.stop]
+            excess = float(np.max(np.maximum(values - grp.upper, grp.lower - values)))
+            ok = bool(np.isfinite(excess) and excess <= VERIFY_CONSTRAINT_EXCESS)
+            outputs[f"excess.{grp.name}"] = excess if np.isfinite(excess) else None
+            outputs[f"meets.{grp.name}"] = float(ok)
+            met &= ok
+        largest = float(np.max(np.abs(np.linalg.eigvals(solver.monodromy(orbit)))))
+        outputs["stable"] = float(largest < 1.0)
+        outputs["meets_all"] = float(met and largest < 1.0)
+        return PointOutcome(True, str(orbit.status), outputs, warm=orbit.z)
+
+
+def verification_context(study) -> tuple:
+    """What evaluates the verification devices, built from the study alone (any
+    process): (LimitsPoint, device at coordinates, no sensitivities)."""
+    from flapopt.problems.optimize import design_variables, limits_of
+
+    s = study.settings
+    limits = limits_of(s, study.device, design_variables(s, study.device, str(study.path)))
+    return LimitsPoint(study, limits), device_point(study, "settings.robust.verify"), []
+
+
+def design_coordinates(variables: Sequence[DesignVariable], solution: DesignSolution
+                       ) -> dict[str, float]:
+    """A design's device parameters (tied ones included) and its drive, by path."""
+    values = {v.name: min(max(solution.values[v.name], v.lower), v.upper) for v in variables}
+    return {**parameter_values(list(variables), values),
+            "drive.frequency": solution.drive.frequency, "drive.dc": solution.drive.dc,
+            "drive.ac": solution.drive.ac}
+
+
+def device_draws(study, design: Mapping[str, float], variates: np.ndarray
+                 ) -> list[dict[str, float]]:
+    """Each row of variates as the coordinates of a device built to `design`: each
+    toleranced path at the design's value (or the device's, when not designed) plus
+    width x variate, the rest of the design as it is."""
+    tolerances, _ = tolerances_of(study)
+    shifted = [draws.Tolerance(t.name, t.distribution, t.paths,
+                               tuple(design.get(p, n) for p, n in zip(t.paths, t.nominal,
+                                                                      strict=True)),
+                               t.width, t.units, t.why) for t in tolerances]
+    return [{**design, **row} for row in draws.parameter_values(shifted, variates)]
+
+
+def yield_entry(met: np.ndarray) -> dict:
+    """A yield of `met` (booleans) with its binomial interval."""
+    from scipy.stats import binomtest
+
+    n, k = int(met.size), int(np.sum(met))
+    if n == 0:
+        return {"devices": 0, "met": 0, "yield": None, "interval_95": None}
+    ci = binomtest(k, n).proportion_ci(confidence_level=INTERVAL_LEVEL,
+                                       method=INTERVAL_METHOD)
+    return {"devices": n, "met": k, "yield": k / n,
+            "interval_95": [float(ci.low), float(ci.high)]}
+
+
+def monte_carlo(study, designs: dict[str, dict[str, float]]) -> dict:
+    """The independent Monte-Carlo of each design (name -> coordinates) over the same
+    draws (see the module text)."""
+    s = study.settings
+    tolerances, correlations = tolerances_of(study)
+    verify = s.robust.verify
+    variates = draws.monte_carlo(tolerances, correlations, verify.devices, verify.seed)
+    executor = executor_of(s.executor, study.execution)
+    entry: dict = {"devices": verify.devices, "seed": verify.seed,
+                   "drive": "each device at its design's drive (not tuned)",
+                   "interval": f"{int(100 * INTERVAL_LEVEL)} % binomial, "
+                               f"{INTERVAL_METHOD} score",
+                   "limit_tolerance": VERIFY_CONSTRAINT_EXCESS,
+                   "executor": {"kind": executor.kind, "workers": executor.workers}}
+    if verify.devices < MIN_DEVICES:
+        entry["note"] = f"{verify.devices} devices: fewer than the {MIN_DEVICES} a " \
+                        "verification takes (allow_fewer)"
+    for name, design in designs.items():
+        say(f"verification of the {name} design: {verify.devices} devices")
+        plan = sample_plan(design, device_draws(study, design, variates),
+                           s.executor.chunk_size or 16)
+        clock = time.perf_counter()
+        # each design's devices are a plan of their own (their own checkpoint key)
+        records, _ = run_plan(dataclasses.replace(study, name=f"{study.name}:{name}"), plan,
+                              "flapopt.problems.robust.verification_context", executor,
+                              "devices")
+        wall = time.perf_counter() - clock
+        entry[name] = _tally(records[0], records[1:], wall)
+    return entry
+
+
+def _tally(nominal_record, records, wall: float) -> dict:
+    """Yields of one design's devices: every limit's and all of them, failures counted
+    as not met."""
+    ok = np.array([r.outcome.ok for r in records], dtype=bool)
+    outputs = [r.outcome.outputs for r in records]
+    names = [k for k in (nominal_record.outcome.outputs or {}) if k.startswith("meets.")]
+
+    def met(key: str) -> np.ndarray:
+        return np.array([bool(o.get(key)) if r_ok else False
+                         for o, r_ok in zip(outputs, ok, strict=True)], dtype=bool)
+
+    lw = np.array([o.get("lift_to_weight") for o, r_ok in zip(outputs, ok, strict=True)
+                   if r_ok], dtype=float)
+    return {
+        "design_device": {k: v for k, v in nominal_record.outcome.outputs.items()
+                          if k.startswith(("meets", "stable", "lift"))}
+        if nominal_record.outcome.ok else {"failed": nominal_record.outcome.status},
+        "failed": int((~ok).sum()),
+        "yield": yield_entry(met("meets_all")),
+        "stable": yield_entry(met("stable")),
+        "limits": {n.removeprefix("meets."): yield_entry(met(n)) for n in names},
+        "lift_to_weight": None if not lw.size else {
+            "mean": float(lw.mean()), "std": float(lw.std(ddof=1)) if lw.size > 1 else None,
+            "p5": float(np.quantile(lw, 0.05)), "p95": float(np.quantile(lw, 0.95))},
+        "wall_time_s": round(wall, 3),
+    }
+
+
+def headline(entry: dict) -> list[str]:
+    """The robust design's lines of the optimize headline."""
+    lines = [f"robust ({entry['method']}): {entry['iterations']} back-off solves, "
+             f"{'converged' if entry['converged'] else 'NOT converged'}; objective "
+             f"{entry['robust']['objective']:.4g} against the nominal "
+             f"{entry['nominal']['objective']:.4g}; binding: "
+             f"{', '.join(entry['binding']) or 'none'}"]
+    mc = entry.get("verification", {})
+    for name in ("robust", "nominal"):
+        if name in mc:
+            y = mc[name]["yield"]
+            if y["yield"] is not None:
+                lo, hi = y["interval_95"]
+                lines.append(f"  {name} design: yield {100 * y['yield']:.1f} % of "
+                             f"{y['devices']} devices (95 % {100 * lo:.1f}-{100 * hi:.1f} %), "
+                             f"{mc[name]['failed']} failed")
+    return lines
+
+
+
+
+def limits_table(entry: dict) -> tuple[list[str], list[list]]:
+    """robust_limits.csv: per limit, its confidence, k, largest sigma and back-off at the
+    robust design, whether it binds, and the verified yields of both designs."""
+    mc = entry.get("verification", {})
+    header = ["limit", "confidence", "k", "largest_sigma", "largest_backoff", "binding",
+              "robust_yield", "robust_yield_low", "robust_yield_high", "nominal_yield",
+              "nominal_yield_low", "nominal_yield_high"]
+    rows = []
+    for e in entry["limits"]:
+        row = [e["limit"], e["confidence"], e["k"], e["largest_sigma"], e["largest_backoff"],
+               int(e["binding"])]
+        for name in ("robust", "nominal"):
+            y = mc.get(name, {}).get("limits", {}).get(e["limit"], {})
+            row += [y.get("yield"), *(y.get("interval_95") or [None, None])]
+        rows.append(row)
+    for key in ("stable", "yield"):
+        row = ["all limits" if key == "yield" else "stable orbit", None, None, None, None,
+               None]
+        for name in ("robust", "nominal"):
+            y = mc.get(name, {}).get(key, {})
+            row += [y.get("yield"), *(y.get("interval_95") or [None, None])]
+        rows.append(row)
+    return header, rows
