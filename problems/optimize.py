@@ -455,8 +455,7 @@ def run(study) -> Result:
     if s.robust is not None:
         from flapopt.problems import robust
 
-        backoff, robust_entry = robust.backoff_design(study, built, solution)
-        solution = backoff.solution
+        solution, robust_entry = robust.robust_design(study, built, solution)
     verification, orbit = optimizer.verify(solution)
     say(f"verification: {'passed' if verification['verified'] else 'FAILED'} "
           f"(re-solve {verification['newton_status']}, closure "
@@ -521,7 +520,9 @@ def run(study) -> Result:
     if robust_entry is not None:
         robust_entry["verification"] = robust.monte_carlo(study, {
             "robust": robust.design_coordinates(variables, solution),
-            "nominal": robust.design_coordinates(variables, nominal)})
+            "nominal": robust.design_coordinates(variables, nominal),
+            "initial": robust.initial_coordinates(variables, base_drive)})
+        devices = robust_entry["verification"].pop("_devices")
         summary["robust"] = robust_entry
     compare_range = s.compare or window_range
     comparison = _compare(compare_range, optimizer, start.values,
@@ -536,6 +537,7 @@ def run(study) -> Result:
         result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
     if robust_entry is not None:
         result.table("robust_limits.csv", *robust.limits_table(robust_entry))
+        result.table("robust_devices.csv", *devices)
     if runs and summary["multistart"]["local_optima"]:
         result.figure("local_optima.png", _optima_figure(study, summary["multistart"]))
     if "_sensitivity_table" in extras:

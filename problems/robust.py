@@ -11,16 +11,23 @@ limit group by name with `default` for the rest); solved, the back-offs recomput
 the solution and solved again, warm, until they change by less than `change` (1 %) of
 each group's largest.
 
+`method: scenarios` (`optimize.scenario_design`): K devices of a Sobol' draw or the
+sigma points share the design in one scenario NLP, each driven at the design's drive,
+every limit held in every scenario, the objective their mean; the design reported is
+the nominal device's at the scenario design.
+
 Verification (`verify`): `devices` Monte-Carlo devices drawn from the tolerances with
-their own `seed` (a draw of its own: the back-off uses no random numbers), built to the
-robust design and, beside it, to the nominal optimum (the same draws), each device's
-orbit solved by Newton at the design's drive (from the design's orbit) and every design
-limit checked at its mesh points (the NLP's rows, to the optimize kind's verification
-tolerance), its orbit's stability too (Floquet multipliers inside the unit circle). A
-device whose orbit does not converge, or whose design the device schema refuses, meets
-no limit and is counted. The yield is given with its 95 % Wilson score interval
-(scipy.stats.binomtest(...).proportion_ci(method='wilson')), every limit's too. The
-devices run on the study's executor (serial or Dask) as a tolerance study's do."""
+their own `seed` (a draw of its own: the methods draw nothing from it), built to the
+robust design and, beside it under the same draws, to the nominal optimum and to the
+study's initial design; each device's orbit solved by Newton at the design's drive (from
+the design's orbit), or, with `verify.tune`, at the drive its own drive NLP chooses
+(`tuned_point`); then every design limit checked at its mesh points (the NLP's rows, to
+the optimize kind's verification tolerance) and its orbit's stability (Floquet
+multipliers inside the unit circle). A device whose orbit does not converge, or whose
+design the device schema refuses, meets no limit and is counted. The yield is given with
+its 95 % Wilson score interval (scipy.stats.binomtest(...).proportion_ci(method=
+'wilson')), every limit's too. The devices run on the study's executor (serial or Dask)
+as a tolerance study's do."""
 
 from __future__ import annotations
 
@@ -42,7 +49,16 @@ from flapopt.optimize.backoff import BackoffResult, LimitSpread, iterate_backoff
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable, parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS
+from flapopt.optimize.scenario_design import (
+    binding_scenarios,
+    nominal_device_solution,
+    sigma_points,
+    sobol_variates,
+    solve_scenarios,
+)
 from flapopt.optimize.sweep import PointOutcome, sample_plan
+from flapopt.optimize.sweep_output import tidy_table
+from flapopt.results import SolverError
 from flapopt.schema import ConfigError
 
 
@@ -93,12 +109,21 @@ def check(study, model) -> None:
             raise ConfigError(f"{study.path}: settings.{name}: not computed for a robust "
                               "design (its multipliers are those of the backed-off NLP); "
                               "run it in a study of the nominal optimum")
+    if s.robust.verify.tune:
+        tuned_point(study)      # its bounds and limits checked (the drive NLP built)
     tolerances, _ = tolerances_of(study)
+    designed = {path for item in s.design for path in [item.path, *item.tied]}
     for k, t in enumerate(tolerances):
         for path in t.paths:
             if path not in model.parameter_names:
                 raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
                                   f"not a parameter of model {model.name}")
+            if s.robust.method == "scenarios" and path in designed:
+                raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
+                                  "designed (or tied to a design variable); the scenario "
+                                  "NLP builds every scenario to the design's value of it, "
+                                  "so its tolerance would not enter: use method: backoff, "
+                                  "or take it out of the design")
 
 
 def covariance(tolerances: Sequence[draws.Tolerance],
@@ -209,6 +234,88 @@ def backoff_design(study, built, nominal: DesignSolution
     return result, entry
 
 
+def robust_design(study, built, nominal: DesignSolution) -> tuple[DesignSolution, dict]:
+    """The robust design of the study's method from the nominal optimum: (the nominal
+    device at the robust design, as a design solution; the summary entry)."""
+    if study.settings.robust.method == "backoff":
+        result, entry = backoff_design(study, built, nominal)
+        return result.solution, entry
+    return scenario_design(study, built, nominal)
+
+
+def _design_entry(solution: DesignSolution) -> dict:
+    return {"objective": solution.objective,
+            "lift_to_weight": solution.mean_lift / solution.weight,
+            "mean_lift_uN": solution.mean_lift * 1e6, "design": solution.values,
+            "status": solution.status,
+            "active_constraints": [a["constraint"] for a in solution.active_constraints]}
+
+
+def scenario_variates(study, tolerances, correlations) -> np.ndarray:
+    """The scenarios' standardised variates (`scenario_design`)."""
+    from scipy.stats import norm
+
+    setting = study.settings.robust.scenarios
+    if setting.sampling == "sigma_points":
+        return sigma_points(covariance(tolerances, correlations),
+                            float(norm.ppf(study.settings.robust.confidence)))
+    independent = sobol_variates(setting.devices, [t.distribution for t in tolerances],
+                                 setting.seed)
+    return draws.correlated(independent, correlations)
+
+
+def scenario_design(study, built, nominal: DesignSolution) -> tuple[DesignSolution, dict]:
+    """The scenario NLP from the nominal optimum, and its summary entry; the design
+    solution returned is the nominal device's at the scenario design."""
+    s, device = study.settings, study.device
+    problem, optimizer = built.problem, built.optimizer
+    tolerances, correlations = tolerances_of(study)
+    variates = scenario_variates(study, tolerances, correlations)
+    offsets = variates @ directions(problem.model, tolerances).T
+    say(f"robust design (scenarios): {len(offsets)} devices "
+        f"({s.robust.scenarios.sampling}) sharing the design")
+    design = solve_scenarios(problem, device.kind.constraints, optimizer.p_base,
+                             optimizer.drive, nominal, offsets,
+                             ipopt={"ipopt.tol": s.tolerance})
+    sol = design.solution
+    say(f"scenario NLP: IPOPT {sol.status} after {sol.iterations} iterations "
+        f"({sol.wall_time_s:.1f} s), mean objective {sol.objective:.5g}")
+    solution = nominal_device_solution(problem, optimizer.p_base, optimizer.drive,
+                                       sol.values, nominal.z, sol.status, sol.success,
+                                       sol.iterations, sol.wall_time_s)
+    if solution is None:
+        raise SolverError("the nominal device has no orbit at the scenario design")
+    entry = {
+        "method": "scenarios",
+        "drive": "the design's drive in every scenario (no recourse)",
+        "tolerances": [tolerance_kind._tolerance_entry(t) for t in tolerances],
+        **({"correlations": [{"name": c.name, "tolerances": [tolerances[j].name
+                                                             for j in c.members],
+                              "matrix": c.matrix.tolist()} for c in correlations]}
+           if correlations else {}),
+        "scenarios": {**s.robust.scenarios.model_dump(), "devices": len(offsets),
+                      "variates": variates.tolist()},
+        "objective_of_scenarios": "mean of the scenarios' objectives",
+        "solver": {"status": sol.status, "success": sol.success,
+                   "iterations": sol.iterations, "wall_time_s": sol.wall_time_s,
+                   "build_time_s": design.build_time_s,
+                   "start_time_s": design.start_time_s,
+                   "nlp_variables": int(sol.x.size),
+                   "nlp_constraints": int(design.problem.lbg.size)},
+        "scenario_objectives": sol.objectives.tolist(),
+        "scenario_mean_lift_uN": (sol.mean_lift * 1e6).tolist(),
+        "binding_in_scenarios": binding_scenarios(design),
+        "iterations": sol.iterations, "converged": sol.success,
+        "binding": sorted(binding_scenarios(design)),
+        "nominal": _design_entry(nominal),
+        "robust": {**_design_entry(solution), "scenario_mean_objective": sol.objective},
+        "limits": [],
+    }
+    if not sol.success:
+        entry["note"] = f"the scenario NLP did not converge ({sol.status})"
+    return solution, entry
+
+
 # -- independent Monte-Carlo verification ---------------------------------------------
 
 class LimitsPoint:
@@ -224,11 +331,15 @@ class LimitsPoint:
         self._problems: dict[int, DesignProblem] = {}
         problem = self.problem(self.settings.bound(study.device).model)
         self.groups = [g.name for g in problem.groups if g.name != "orbit"]
+        self.tuned = tuned_point(study) if self.settings.robust.verify.tune else None
 
     def outputs(self) -> dict[str, str]:
+        tuned = {} if self.tuned is None else {
+            name: unit for name, unit in self.tuned.outputs().items()
+            if name.startswith("tuned")}
         return {"meets_all": "1", "stable": "1", "lift_to_weight": "1", "mean_lift_uN": "uN",
                 **{f"meets.{g}": "1" for g in self.groups},
-                **{f"excess.{g}": "1" for g in self.groups}}
+                **{f"excess.{g}": "1" for g in self.groups}, **tuned}
 
     def sensitivity_paths(self, device: Device) -> list[str]:
         return []
@@ -254,14 +365,32 @@ class LimitsPoint:
     def evaluate(self, device: Device, drive: Mapping[str, float], warm: Any,
                  wanted: Sequence[str]) -> PointOutcome:
         bound = self.settings.bound(device)
-        problem = self.problem(bound.model)
-        solver = problem.solver
+        solver = self.problem(bound.model).solver
+        if self.tuned is not None:      # the drive NLP of the device, then its limits
+            tuned = self.tuned.evaluate(device, drive, warm, [])
+            if not tuned.ok:
+                return tuned
+            values, z = tuned.warm
+            at = {**drive, **values}
+            outcome = self._limits(bound, Drive(at["drive.frequency"], at["drive.dc"],
+                                                at["drive.ac"]), z)
+            outcome.outputs.update({k: v for k, v in tuned.outputs.items()
+                                    if k.startswith("tuned")})
+            outcome.status = tuned.status
+            outcome.warm = tuned.warm
+            return outcome
         at = Drive(drive["drive.frequency"], drive["drive.dc"], drive["drive.ac"])
         orbit = (solver.solve(at, bound.p, warm) if warm is not None else
                  solver.solve_from_rest(at, bound.p, bound.reference))
         if not orbit.converged:
             return PointOutcome(False, f"no orbit: {orbit.status}", {})
-        x = problem.initial_x({}, orbit.z)
+        return self._limits(bound, at, orbit.z)
+
+    def _limits(self, bound, at: Drive, z: np.ndarray) -> PointOutcome:
+        """Every limit of the device `bound` at the drive `at` with its orbit z, and the
+        orbit's stability."""
+        problem = self.problem(bound.model)
+        x = problem.initial_x({}, z)
         P = problem.parameters(bound.p, at)
         _, lift, weight, *_, g = (np.asarray(v).ravel()
                                   for v in problem.evaluate(x, P))
@@ -277,10 +406,33 @@ class LimitsPoint:
             outputs[f"excess.{grp.name}"] = excess if np.isfinite(excess) else None
             outputs[f"meets.{grp.name}"] = float(ok)
             met &= ok
-        largest = float(np.max(np.abs(np.linalg.eigvals(solver.monodromy(orbit)))))
+        orbit = problem.solver.solve(at, bound.p, z)    # z solves it: no Newton step
+        if not orbit.converged:
+            return PointOutcome(False, f"no orbit: {orbit.status}", {})
+        largest = float(np.max(np.abs(np.linalg.eigvals(problem.solver.monodromy(orbit)))))
         outputs["stable"] = float(largest < 1.0)
         outputs["meets_all"] = float(met and largest < 1.0)
-        return PointOutcome(True, str(orbit.status), outputs, warm=orbit.z)
+        return PointOutcome(True, str(orbit.status), outputs, warm=z)
+
+
+def tuned_point(study, field: str = "settings.robust.verify.tune"):
+    """The per-device drive tuning of the verification (`tuned_point.TunedOrbitPoint`):
+    a periodic analysis of the study's model and mesh at its drive, the drive settings
+    named tuned within their bounds under the study's limits and objective."""
+    from flapopt.problems.inner import InnerAnalysis, inner_study, point_analysis
+    from flapopt.problems.tuned_point import TunedOrbitPoint, TuneSetting
+
+    s = study.settings
+    periodic = {"environment": s.environment, "kinematics": s.kinematics,
+                "d31_model": s.d31_model, "air_model": s.air_model,
+                "drives": [{"dc": f"{s.drive.dc!r} V", "ac": f"{s.drive.ac!r} V"}],
+                "frequency": f"{s.frequency!r} Hz",
+                "mesh": {"intervals": s.mesh.intervals, "degree": s.mesh.degree,
+                         "scheme": s.mesh.scheme}}
+    inner = inner_study(study, InnerAnalysis(problem="periodic", settings=periodic), field)
+    tune = TuneSetting(variables=s.robust.verify.tune, objective=s.objective,
+                       limits=s.limits, tolerance=s.tolerance)
+    return TunedOrbitPoint(point_analysis(inner, field), tune, inner, field)
 
 
 def verification_context(study) -> tuple:
@@ -300,6 +452,17 @@ def design_coordinates(variables: Sequence[DesignVariable], solution: DesignSolu
     return {**parameter_values(list(variables), values),
             "drive.frequency": solution.drive.frequency, "drive.dc": solution.drive.dc,
             "drive.ac": solution.drive.ac}
+
+
+def initial_coordinates(variables: Sequence[DesignVariable], drive: Drive
+                        ) -> dict[str, float]:
+    """The study's initial design (its device, each variable at its initial value) and
+    drive, by path."""
+    values = {v.name: v.initial for v in variables}
+    return {**parameter_values(list(variables), values),
+            "drive.frequency": values.get("drive.frequency", drive.frequency),
+            "drive.dc": values.get("drive.dc", drive.dc),
+            "drive.ac": values.get("drive.ac", drive.ac)}
 
 
 def device_draws(study, design: Mapping[str, float], variates: np.ndarray
@@ -336,8 +499,11 @@ def monte_carlo(study, designs: dict[str, dict[str, float]]) -> dict:
     verify = s.robust.verify
     variates = draws.monte_carlo(tolerances, correlations, verify.devices, verify.seed)
     executor = executor_of(s.executor, study.execution)
+    tuned = [t.path for t in verify.tune or []]
     entry: dict = {"devices": verify.devices, "seed": verify.seed,
-                   "drive": "each device at its design's drive (not tuned)",
+                   "drive": (f"each device's {', '.join(tuned)} tuned by its drive NLP "
+                             "under the study's limits (tuned_point), from the design's"
+                             if tuned else "each device at its design's drive (not tuned)"),
                    "interval": f"{int(100 * INTERVAL_LEVEL)} % binomial, "
                                f"{INTERVAL_METHOD} score",
                    "limit_tolerance": VERIFY_CONSTRAINT_EXCESS,
@@ -345,18 +511,44 @@ def monte_carlo(study, designs: dict[str, dict[str, float]]) -> dict:
     if verify.devices < MIN_DEVICES:
         entry["note"] = f"{verify.devices} devices: fewer than the {MIN_DEVICES} a " \
                         "verification takes (allow_fewer)"
+    tables = []
     for name, design in designs.items():
         say(f"verification of the {name} design: {verify.devices} devices")
         plan = sample_plan(design, device_draws(study, design, variates),
                            s.executor.chunk_size or 16)
         clock = time.perf_counter()
-        # each design's devices are a plan of their own (their own checkpoint key)
-        records, _ = run_plan(dataclasses.replace(study, name=f"{study.name}:{name}"), plan,
+        # each design's devices are a plan of their own (their own checkpoint key), the
+        # design's drive the study's (where a tuning starts)
+        settings = s.model_copy(update={
+            "frequency": design["drive.frequency"],
+            "drive": s.drive.model_copy(update={"dc": design["drive.dc"],
+                                                "ac": design["drive.ac"]})})
+        records, _ = run_plan(dataclasses.replace(study, name=f"{study.name}:{name}",
+                                                  settings=settings), plan,
                               "flapopt.problems.robust.verification_context", executor,
                               "devices")
         wall = time.perf_counter() - clock
         entry[name] = _tally(records[0], records[1:], wall)
+        tables.append((name, records[1:]))
+    entry["_devices"] = devices_table(tolerances, tables)
     return entry
+
+
+def devices_table(tolerances, tables) -> tuple[list[str], list[list]]:
+    """robust_devices.csv: every verification device of each design: its toleranced
+    parameters, outputs (every limit met or not, its excess), ok and status."""
+    units = {p: u for t in tolerances for p, u in zip(t.paths, t.units, strict=True)}
+    names: dict[str, str] = {}
+    for _, records in tables:
+        for r in records:
+            names.update({k: ("uN" if k == "mean_lift_uN" else "Hz" if k.endswith("_hz")
+                              else "V" if k.endswith("_V") else "1")
+                          for k in r.outcome.outputs})
+    header, rows = [], []
+    for design, records in tables:
+        header, table = tidy_table(records, list(units), names, [], units)
+        rows += [[design, *row] for row in table]
+    return ["design", *header], rows
 
 
 def _tally(nominal_record, records, wall: float) -> dict:
@@ -383,19 +575,26 @@ def _tally(nominal_record, records, wall: float) -> dict:
         "lift_to_weight": None if not lw.size else {
             "mean": float(lw.mean()), "std": float(lw.std(ddof=1)) if lw.size > 1 else None,
             "p5": float(np.quantile(lw, 0.05)), "p95": float(np.quantile(lw, 0.95))},
+        **({"tuned": int(sum(bool(o.get("tuned")) for o, r_ok in zip(outputs, ok,
+                                                                      strict=True) if r_ok))}
+           if any("tuned" in o for o in outputs) else {}),
         "wall_time_s": round(wall, 3),
     }
 
 
 def headline(entry: dict) -> list[str]:
     """The robust design's lines of the optimize headline."""
-    lines = [f"robust ({entry['method']}): {entry['iterations']} back-off solves, "
-             f"{'converged' if entry['converged'] else 'NOT converged'}; objective "
+    done = (f"{entry['iterations']} back-off solves, "
+            f"{'converged' if entry['converged'] else 'NOT converged'}"
+            if entry["method"] == "backoff" else
+            f"{entry['scenarios']['devices']} scenarios ({entry['scenarios']['sampling']}),"
+            f" IPOPT {entry['solver']['status']}")
+    lines = [f"robust ({entry['method']}): {done}; objective "
              f"{entry['robust']['objective']:.4g} against the nominal "
              f"{entry['nominal']['objective']:.4g}; binding: "
              f"{', '.join(entry['binding']) or 'none'}"]
     mc = entry.get("verification", {})
-    for name in ("robust", "nominal"):
+    for name in ("robust", "nominal", "initial"):
         if name in mc:
             y = mc[name]["yield"]
             if y["yield"] is not None:
@@ -410,23 +609,28 @@ def headline(entry: dict) -> list[str]:
 
 def limits_table(entry: dict) -> tuple[list[str], list[list]]:
     """robust_limits.csv: per limit, its confidence, k, largest sigma and back-off at the
-    robust design, whether it binds, and the verified yields of both designs."""
+    robust design, whether it binds, and the verified yields of the robust design, the
+    nominal optimum and the study's initial design."""
     mc = entry.get("verification", {})
     header = ["limit", "confidence", "k", "largest_sigma", "largest_backoff", "binding",
               "robust_yield", "robust_yield_low", "robust_yield_high", "nominal_yield",
-              "nominal_yield_low", "nominal_yield_high"]
+              "nominal_yield_low", "nominal_yield_high", "initial_yield",
+              "initial_yield_low", "initial_yield_high"]
     rows = []
-    for e in entry["limits"]:
-        row = [e["limit"], e["confidence"], e["k"], e["largest_sigma"], e["largest_backoff"],
-               int(e["binding"])]
-        for name in ("robust", "nominal"):
+    limits = entry["limits"] or [
+        {"limit": name, "binding": name in entry.get("binding", [])}
+        for name in mc.get("robust", {}).get("limits", {})]
+    for e in limits:
+        row = [e["limit"], e.get("confidence"), e.get("k"), e.get("largest_sigma"),
+               e.get("largest_backoff"), int(e["binding"])]
+        for name in ("robust", "nominal", "initial"):
             y = mc.get(name, {}).get("limits", {}).get(e["limit"], {})
             row += [y.get("yield"), *(y.get("interval_95") or [None, None])]
         rows.append(row)
     for key in ("stable", "yield"):
         row = ["all limits" if key == "yield" else "stable orbit", None, None, None, None,
                None]
-        for name in ("robust", "nominal"):
+        for name in ("robust", "nominal", "initial"):
             y = mc.get(name, {}).get(key, {})
             row += [y.get("yield"), *(y.get("interval_95") or [None, None])]
         rows.append(row)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
+from flapopt.problems.settings import TunedDriveSetting
 from flapopt.problems.tolerance_settings import CorrelationSetting, ToleranceSetting
 from pydantic import Field, model_validator
 
@@ -21,11 +22,15 @@ Confidence = Annotated[float, Field(gt=0.5, lt=1.0)]
 
 class VerifySetting(StrictModel):
     """The independent Monte-Carlo: `devices` (at least MIN_DEVICES; fewer only with
-    `allow_fewer`, for tests and quick looks, and the summary says so) drawn with `seed`."""
+    `allow_fewer`, for tests and quick looks, and the summary says so) drawn with `seed`;
+    with `tune` each device's drive settings named are tuned within their bounds by its
+    own drive NLP under the study's limits and objective (`tuned_point`) before its
+    limits are checked."""
 
     devices: Annotated[int, Field(ge=2, le=100_000)] = MIN_DEVICES
     seed: Seed = 1
     allow_fewer: bool = False
+    tune: Annotated[list[TunedDriveSetting], Field(min_length=1, max_length=3)] | None = None
 
     @model_validator(mode="after")
     def _enough(self) -> VerifySetting:
@@ -36,11 +41,37 @@ class VerifySetting(StrictModel):
         return self
 
 
+class ScenarioSetting(StrictModel):
+    """The scenarios of `method: scenarios`: `devices` K drawn by `sampling` — a
+    scrambled Sobol' draw (`seed`; K a power of two) or the 2m + 1 `sigma_points` (the
+    nominal and +- k sigma along each of the m variates' covariance factor, k from the
+    confidence; `devices` not given)."""
+
+    sampling: Literal["sobol", "sigma_points"] = "sobol"
+    devices: Annotated[int, Field(ge=2, le=256)] | None = None
+    seed: Seed = 0
+
+    @model_validator(mode="after")
+    def _count(self) -> ScenarioSetting:
+        if self.sampling == "sigma_points":
+            if self.devices is not None:
+                raise FieldError("devices", "sigma points are 2m + 1 for m tolerances; "
+                                 "give devices only with sampling: sobol")
+        elif self.devices is None:
+            raise FieldError("devices", "expected the number of Sobol' scenarios (a power "
+                             "of two, e.g. 8)")
+        elif self.devices & (self.devices - 1):
+            raise FieldError("devices", f"expected a power of two (the balance of Sobol' "
+                             f"points needs one), got {self.devices}")
+        return self
+
+
 class RobustSetting(StrictModel):
     """`tolerances` and `correlations` as in a tolerance study; `method`; `confidence` of
-    each limit (one value, or by limit group with `default`); `objective` nominal (the
-    objective at the design's nominal device); the iteration's `max_iterations` and
-    `change`; `verify`."""
+    each limit (one value, or by limit group with `default`; for the sigma points their
+    k); `objective` nominal (the objective at the design's nominal device; the scenario
+    mean for method scenarios); the back-off iteration's `max_iterations` and `change`;
+    the `scenarios`; `verify`."""
 
     tolerances: Annotated[list[ToleranceSetting], Field(min_length=1, max_length=40)]
     correlations: list[CorrelationSetting] = []
@@ -50,12 +81,20 @@ class RobustSetting(StrictModel):
     max_iterations: Annotated[int, Field(ge=1, le=50)] = 10
     change: Annotated[float, Field(gt=0, lt=1)] = 0.01
     verify: VerifySetting = VerifySetting()
+    scenarios: ScenarioSetting | None = None
 
     @model_validator(mode="after")
     def _available(self) -> RobustSetting:
         if self.method == "scenarios":
-            raise FieldError("method", "the scenario NLP of robust design is not built yet; "
-                             "use method: backoff")
+            if self.scenarios is None:
+                raise FieldError("scenarios", "method: scenarios needs `scenarios: "
+                                 "{sampling: sobol, devices: K}` or `{sampling: "
+                                 "sigma_points}`")
+            if isinstance(self.confidence, dict):
+                raise FieldError("confidence", "the scenarios hold every limit in every "
+                                 "scenario; a confidence per limit is for method: backoff")
+        elif self.scenarios is not None:
+            raise FieldError("scenarios", "belongs to method: scenarios")
         if self.objective == "mean_minus_sigma":
             raise FieldError("objective", "mean_minus_sigma is not built yet; use nominal")
         if isinstance(self.confidence, dict) and not self.confidence:

@@ -9,6 +9,7 @@ from pydantic import Field, model_validator
 from flapopt.device import Device
 from flapopt.models import BoundModel, Model, ModelError, bind, build_model
 from flapopt.models.common import AirModel, Kinematics
+from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
 Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
@@ -91,3 +92,11 @@ def check_drives(drives: list[DriveSetting], device: Device, source: str) -> Non
     for i, drive in enumerate(drives):
         check_rated_voltage(abs(drive.dc) + abs(drive.ac), device,
                             f"{source}: settings.drives.{i}: |dc| + |ac|")
+
+
+class TunedDriveSetting(StrictModel):
+    """A drive setting tuned per device, within its bounds (with units)."""
+
+    path: Literal[DRIVE_VARIABLES]  # type: ignore[valid-type]
+    lower: str | float | int
+    upper: str | float | int

@@ -25,16 +25,16 @@ from collections.abc import Mapping, Sequence
 from typing import Annotated, Any, Literal
 
 from flapopt.problems import optimize as optimize_kind
-from flapopt.problems.inner import Value, si_value
+from flapopt.problems.inner import si_value
 from flapopt.problems.orbit_point import OrbitPoint
-from flapopt.problems.settings import DriveSetting
+from flapopt.problems.settings import DriveSetting, TunedDriveSetting
 from pydantic import Field, model_validator
 
 from flapopt.analysis.periodic import Drive
 from flapopt.device import Device
 from flapopt.models import Model
 from flapopt.optimize.constraints import ConstraintError, Limits, missing_providers
-from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
+from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS
 from flapopt.optimize.sweep import PointOutcome
@@ -47,14 +47,6 @@ _PROBLEMS: dict[tuple, DesignProblem] = {}
 #: output name of each tuned drive setting
 TUNED_OUTPUTS = {"drive.frequency": ("tuned_frequency_hz", "Hz"),
                  "drive.dc": ("tuned_dc_V", "V"), "drive.ac": ("tuned_ac_V", "V")}
-
-
-class TunedDriveSetting(StrictModel):
-    """A drive setting tuned per device, within its bounds (with units)."""
-
-    path: Literal[DRIVE_VARIABLES]  # type: ignore[valid-type]
-    lower: Value
-    upper: Value
 
 
 class TuneSetting(StrictModel):

@@ -70,7 +70,15 @@ def _tolerance(index: int, **changes):
     (_tolerance(2, sigma="1 s"), "settings.robust.tolerances.2.sigma", ""),
     (_tolerance(0, path="drive.frequency"), "settings.robust.tolerances.0.path",
      "drive setting"),
-    (_robust(method="scenarios"), "settings.robust.method", "not built"),
+    (_robust(method="scenarios"), "settings.robust.scenarios", "needs"),
+    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 6}),
+     "settings.robust.scenarios.devices", "power of two"),
+    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8}),
+     "settings.robust.tolerances.0", "designed"),
+    (_robust(objective="mean_minus_sigma"), "settings.robust.objective", "not built"),
+    (_robust(verify={"devices": 1000, "tune": [{"path": "drive.frequency",
+                                                 "lower": "38 Hz", "upper": "45 Hz"}]}),
+     "settings.robust.verify.tune.variables.0", "outside"),
     (_robust(confidence=1.2), "settings.robust.confidence", ""),
     (_robust(verify={"devices": 100}), "settings.robust.verify.devices", "at least 1000"),
     (_robust(correlations=[{"tolerances": ["film", "flexures.O.width"],
@@ -257,3 +265,96 @@ def test_verification_yield_and_interval_against_an_independent_count(tmp_path, 
         assert bending and min(bending) == 120   # the hinges hold in every device here
         assert tally["yield"]["met"] == every
         assert tally["yield"]["interval_95"] == pytest.approx(_wilson(every, 120), rel=1e-9)
+
+
+def test_scenarios_of_identical_devices_reach_the_nominal_optimum(lf1203_design, lf1203):
+    """Two scenarios with no offset are the one device twice: the scenario NLP reaches the
+    nominal optimum's design and objective, and its nominal-device solution is that
+    optimum's."""
+    from flapopt.optimize.scenario_design import nominal_device_solution, solve_scenarios
+
+    problem, optimizer, nominal, _, _ = lf1203_design
+    offsets = np.zeros((2, len(problem.model.parameter_names)))
+    start = dict(nominal.values)
+    design = solve_scenarios(problem, lf1203.kind.constraints, optimizer.p_base, DRIVE,
+                             nominal, offsets)
+    assert design.solution.success, design.solution.status
+    for name, value in start.items():
+        assert design.solution.values[name] == pytest.approx(value, rel=1e-6), name
+    assert design.solution.objective == pytest.approx(nominal.objective, rel=1e-8)
+    np.testing.assert_allclose(design.solution.objectives, nominal.objective, rtol=1e-8)
+    alone = nominal_device_solution(problem, optimizer.p_base, DRIVE, design.solution.values,
+                                    nominal.z, "", True, 0, 0.0)
+    assert alone.objective == pytest.approx(nominal.objective, rel=1e-8)
+    assert alone.mean_lift == pytest.approx(nominal.mean_lift, rel=1e-8)
+
+
+def test_sigma_points_and_sobol_scenarios_have_the_tolerances_spread():
+    """The 2m + 1 sigma points: the nominal and +- k L_j, so that their second moment
+    over the 2m others is k^2 Sigma / m exactly; the Sobol' variates are N(0, 1) and
+    U(-1, 1) to within the draw (256 points)."""
+    from flapopt.optimize.scenario_design import sigma_points, sobol_variates
+
+    points = sigma_points(COVARIANCE, 1.5)
+    assert points.shape == (7, 3) and np.all(points[0] == 0)
+    m = COVARIANCE.shape[0]
+    np.testing.assert_allclose(points[1:].T @ points[1:] / (2 * m), 1.5**2 * COVARIANCE / m,
+                               atol=1e-12)
+    draw = sobol_variates(256, ["normal", "normal", "uniform"], 3)
+    assert np.abs(draw[:, :2].mean(axis=0)).max() < 0.02
+    assert draw[:, :2].var(axis=0) == pytest.approx(1.0, abs=0.03)
+    assert draw[:, 2].min() >= -1 and draw[:, 2].max() <= 1
+    assert draw[:, 2].var() == pytest.approx(1 / 3, abs=0.01)
+
+
+def test_tuned_verification_checks_each_device_at_its_own_drive(tmp_path, lf1203):
+    """With verify.tune each device's frequency is chosen by its own drive NLP within
+    30-45 Hz; its limits are counted there: the lift floor and the pitch re-checked here
+    at the tuned frequency of robust_devices.csv, the orbit solved by Newton."""
+    import csv
+
+    def tuned(data):
+        data["settings"]["robust"]["confidence"] = {"default": 0.9, "min_lift": 0.6}
+        data["settings"]["robust"]["verify"].update(
+            devices=12, tune=[{"path": "drive.frequency", "lower": "30 Hz",
+                               "upper": "45 Hz"}])
+
+    path = _study(tmp_path, tuned)
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["run", str(path), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    mc = summary["robust"]["verification"]
+    assert "tuned" in mc["drive"]
+    rows = [r for r in csv.DictReader((out / "robust_devices.csv").open())
+            if r["design"] == "robust"]
+    assert len(rows) == 12 and mc["robust"]["tuned"] == sum(
+        float(r["tuned [1]"]) == 1.0 for r in rows) >= 10
+    frequencies = np.array([float(r["tuned_frequency_hz [Hz]"]) for r in rows])
+    assert np.all((frequencies >= 30) & (frequencies <= 45)) and np.ptp(frequencies) > 0.1
+    model = build_model(lf1203, "air", "linearised")
+    names = model.parameter_names
+    solver = DesignProblem(model, [], "lift_per_weight", Limits(),
+                           mesh=CollocationMesh(16, 4)).solver
+    psi = model.coordinates.index("psi")
+    study = load_study(path, KINDS)
+    tolerances, _ = robust.tolerances_of(study)
+    design = summary["design"]
+    for row in rows[:4]:
+        p = model.parameter_vector(lf1203.parameters)
+        for name, value in design.items():
+            for q in [name, *summary["tied"].get(name, [])]:
+                p[names.index(q)] = value
+        for t in tolerances:
+            for q, unit in zip(t.paths, t.units, strict=True):
+                p[names.index(q)] = float(row[f"{q} [{unit or '1'}]"])
+        drive = Drive(float(row["tuned_frequency_hz [Hz]"]), 75.0, 75.0)
+        orbit = solver.solve_from_rest(drive, p, np.asarray(
+            model.reference_coordinates(p)).ravel())
+        assert orbit.converged
+        lift = report(model, drive, p, *orbit_samples(orbit))["mean_lift_uN"]
+        peak = np.max(np.abs(model.coordinate_scales[psi]
+                             * orbit.z.reshape(-1, 2 * model.n)[:, psi]))
+        assert float(row["meets.min_lift [1]"]) == float(lift >= 10.0 * (1 - 1e-6))
+        assert float(row["meets.pitch [1]"]) == float(peak <= math.radians(60) * (1 + 1e-6))
+        assert float(row["mean_lift_uN [uN]"]) == pytest.approx(lift, rel=1e-6)
