@@ -88,14 +88,7 @@ def tolerances_of(study) -> tuple[list[draws.Tolerance], list[draws.Correlation]
                                   "a device parameter (the drive is the design's)")
     tolerances = [tolerance_kind._tolerance(study, _DevicePaths, t, f"{field}.{k}")
                   for k, t in enumerate(robust.tolerances)]
-    paths = [p for t in tolerances for p in t.paths]
-    repeated = sorted({p for p in paths if paths.count(p) > 1})
-    if repeated:
-        raise ConfigError(f"{field}: {repeated[0]!r} appears twice")
-    names = [t.name for t in tolerances]
-    if len(set(names)) < len(names):
-        k = next(k for k, n in enumerate(names) if names.index(n) < k)
-        raise ConfigError(f"{field}.{k}.name: {names[k]!r} names another tolerance too")
+    tolerance_kind.check_distinct(tolerances, field)
     correlations = tolerance_kind._correlations(study, tolerances, robust.correlations,
                                                 "settings.robust.correlations")
     return tolerances, correlations
@@ -168,6 +161,15 @@ def confidence_factors(study, problem: DesignProblem) -> tuple[dict[str, float],
     return levels, {n: float(norm.ppf(c)) for n, c in levels.items()}
 
 
+def tolerance_record(tolerances, correlations) -> dict:
+    """The tolerances (and correlation groups) in the summary, as a tolerance study's."""
+    return {"tolerances": [tolerance_kind._tolerance_entry(t) for t in tolerances],
+            **({"correlations": [{"name": c.name, "tolerances": [tolerances[j].name
+                                                                 for j in c.members],
+                                  "matrix": c.matrix.tolist()} for c in correlations]}
+               if correlations else {})}
+
+
 def backoff_design(study, built, nominal: DesignSolution
                    ) -> tuple[BackoffResult, dict]:
     """The back-off iteration from the nominal optimum, and its summary entry."""
@@ -205,11 +207,7 @@ def backoff_design(study, built, nominal: DesignSolution
     entry = {
         "method": "backoff",
         "drive": "fixed at the design's drive (no per-device tuning in sigma)",
-        "tolerances": [tolerance_kind._tolerance_entry(t) for t in tolerances],
-        **({"correlations": [{"name": c.name, "tolerances": [tolerances[j].name
-                                                             for j in c.members],
-                              "matrix": c.matrix.tolist()} for c in correlations]}
-           if correlations else {}),
+        **tolerance_record(tolerances, correlations),
         "iterations": len(result.steps) - 1, "converged": result.converged,
         "change_tolerance": s.robust.change, "max_iterations": s.robust.max_iterations,
         "wall_time_s": round(wall, 3),
@@ -288,11 +286,7 @@ def scenario_design(study, built, nominal: DesignSolution) -> tuple[DesignSoluti
     entry = {
         "method": "scenarios",
         "drive": "the design's drive in every scenario (no recourse)",
-        "tolerances": [tolerance_kind._tolerance_entry(t) for t in tolerances],
-        **({"correlations": [{"name": c.name, "tolerances": [tolerances[j].name
-                                                             for j in c.members],
-                              "matrix": c.matrix.tolist()} for c in correlations]}
-           if correlations else {}),
+        **tolerance_record(tolerances, correlations),
         "scenarios": {**s.robust.scenarios.model_dump(), "devices": len(offsets),
                       "variates": variates.tolist()},
         "objective_of_scenarios": "mean of the scenarios' objectives",

@@ -186,17 +186,22 @@ def prepared(study):
                               f" is not one of the outputs {names_out}")
     tolerances = [_tolerance(study, analysis, t, f"{study.path}: settings.tolerances.{k}")
                   for k, t in enumerate(s.tolerances)]
+    check_distinct(tolerances, f"{study.path}: settings.tolerances")
+    correlations = _correlations(study, tolerances)
+    return inners, analysis, {n: available[n] for n in names_out}, tolerances, correlations
+
+
+def check_distinct(tolerances: list[Tolerance], field: str) -> None:
+    """No path set by two tolerances, no name given to two; errors name the field."""
     paths = [path for t in tolerances for path in t.paths]
     repeated = sorted({p for p in paths if paths.count(p) > 1})
     if repeated:
-        raise ConfigError(f"{study.path}: settings.tolerances: {repeated[0]!r} appears twice")
+        raise ConfigError(f"{field}: {repeated[0]!r} appears twice")
     names = [t.name for t in tolerances]
     if len(set(names)) < len(names):
         k = next(k for k, n in enumerate(names) if names.index(n) < k)
-        raise ConfigError(f"{study.path}: settings.tolerances.{k}.name: {excerpt(names[k])} "
-                          "names another tolerance too")
-    correlations = _correlations(study, tolerances)
-    return inners, analysis, {n: available[n] for n in names_out}, tolerances, correlations
+        raise ConfigError(f"{field}.{k}.name: {excerpt(names[k])} names another tolerance "
+                          "too")
 
 
 def _tolerance(study, analysis, t: ToleranceSetting, field: str) -> Tolerance:

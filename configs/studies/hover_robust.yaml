@@ -14,8 +14,8 @@
 # The back-off's sigma holds the drive at the design's (no per-device tuning); the
 # Monte-Carlo verification drives every device at the design's drive too.
 # Cost: hover.yaml's 24-start multistart is about 15 min here; this study keeps the main
-# solve and a 4-start multistart (say so beside its numbers), then the back-off's
-# warm re-solves and 2 x 1000 verification orbits.
+# solve and a 4-start multistart (its summary says so: multistart.starts), then the
+# back-off's warm re-solves and 3 x 1000 verification orbits: 8.4 min here.
 name: hover_robust
 extends: hover.yaml
 description: Whole-device hover design held with 90 % confidence under fabrication tolerances (back-off)
