@@ -1,7 +1,7 @@
 # LF1203-redesign: the optimum of flapopt study hover_robust (problem optimize)
 # objective lift_per_weight = 0.5075335761260751, lift-to-weight 0.5075335761260751; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 9e3386ea80d5c40ca6d2760af299ea4aa6c95929b6871b77f324c2baf27e5185
-# input hover_robust.yaml sha256 353f477142b3287c4fef02a8c9d85ab54b90f7ce3f8c284a50e2d6d8f0222527
+# study config sha256 5560e2abec18f0fc930ab22ac7779a9fa34f9f4d8c0969b1b6f66e51ada0ea1a
+# input hover_robust.yaml sha256 cb3b8eb4ff3044e966577db032fa4877519094ae4b7ea749fe1cf8d528e61408
 # input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
 # the optimal drive (a study's, not a device value): frequency 99.23600715825832 Hz, dc -1.5232167434864826e-08 V, ac 163.96098218607597 V
