@@ -6,7 +6,7 @@ CasADi's virtual machine and compiled (a warm cache), in one run.
 
 The hover study's model, 24 design variables and limits (configs/studies/hover.yaml),
 degree-4 Legendre meshes of 20-160 intervals; K = 4, 8, 16 scenarios on 40 intervals
-(in the full space and in the reduced space of `optimize.reduced`),
+(the 16-scenario target and IPOPT's linear-solver options: benchmarks/scenario_nlp.py),
 scenario k the device with its air density, PZT modulus and d31 spread by up to +-3 %.
 Every solve starts from the study's initial design (the best orbit of its start sweep;
 each scenario's orbit by Newton at its own parameters). For each case: the build, one
@@ -43,14 +43,13 @@ from flapopt.study import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
 SPREAD = ("environment.air_density", "materials.PZT-5H.youngs_modulus", "actuator.d31")
-#: each form: (derivatives, FLAPOPT_COMPILE, the scenario NLP's space)
-FORMS = {"expanded": ("expanded", "off", "full"), "kernels_vm": ("kernels", "off", "full"),
-         "kernels_compiled": ("kernels", "on", "full"),
-         "reduced_compiled": ("kernels", "on", "reduced")}
+#: each form: (derivatives, FLAPOPT_COMPILE)
+FORMS = {"expanded": ("expanded", "off"), "kernels_vm": ("kernels", "off"),
+         "kernels_compiled": ("kernels", "on")}
 
 
 def problem_of(form: str, case, scenarios: int):
-    derivatives, mode, _ = FORMS[form]
+    derivatives, mode = FORMS[form]
     os.environ[compiled.MODE_ENV] = mode
     arguments = dict(solver=case.solver, providers=case.providers, derivatives=derivatives)
     if scenarios == 1:
@@ -133,9 +132,7 @@ def run_case(case: Case, form: str, scenarios: int) -> dict:
         drives = [case.drive] * scenarios
         x0 = problem.initial_x(case.start.values, zs)
         parameters = problem.parameters(bases, drives, 1.0)
-        space = FORMS[form][2]
-        row = measure(problem, x0, parameters,
-                      lambda: problem.solve(x0, bases, drives, space=space))
+        row = measure(problem, x0, parameters, lambda: problem.solve(x0, bases, drives))
     row["build_s"] = build
     print(f"  {form:17s} build {build:7.2f} s  Hessian {row['hessian_ms']:8.2f} ms  solve "
           f"{row['solve_s']:7.2f} s, {row['iterations']} iterations ("
@@ -178,7 +175,7 @@ def main() -> None:
     case = Case(40)
     for K in (4, 8, 16):
         print(f"== {K} scenarios, 40 intervals", flush=True)
-        forms = ["kernels_compiled", "reduced_compiled"]
+        forms = ["kernels_compiled"]
         if K <= 4 or (full and K <= 8):
             forms.insert(0, "expanded")
         results[f"scenarios_{K}"] = {form: run_case(case, form, K) for form in forms}
@@ -195,9 +192,6 @@ def main() -> None:
         if "kernels_vm" in rows:
             ratios[f"{name}_hessian_vm_over_compiled"] = (
                 rows["kernels_vm"]["hessian_ms"] / rows["kernels_compiled"]["hessian_ms"])
-        if "reduced_compiled" in rows:
-            ratios[f"{name}_solve_full_over_reduced"] = (
-                rows["kernels_compiled"]["solve_s"] / rows["reduced_compiled"]["solve_s"])
     print(json.dumps({"benchmark": "design_nlp_scaling", "ratios": ratios,
                       "seconds": seconds}))
 

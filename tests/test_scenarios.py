@@ -1,7 +1,7 @@
-"""The scenario NLP (K devices sharing one design) against K independent solves, in the
-full space and with the orbits eliminated (reduced space): with the design fixed the
-scenarios decouple, so each scenario's orbit and objective are those of its own design
-NLP; with the design free, identical scenarios reach the one device's optimum."""
+"""The scenario NLP (K devices sharing one design) against K independent solves: with the
+design fixed the scenarios decouple, so each scenario's orbit and objective are those of
+its own design NLP; with the design free, identical scenarios reach the one device's
+optimum; with the drive as recourse each scenario's equals its own tuning."""
 
 import dataclasses
 import math
@@ -31,8 +31,7 @@ def spread(model, base: np.ndarray, factors: list[dict[str, float]]) -> list[np.
     return bases
 
 
-@pytest.mark.parametrize("space", ["full", "reduced"])
-def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space):
+def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203):
     """Three LF1203 devices (pitch-hinge width and air density spread, three drives) with
     the pitch-hinge thickness and the frequency fixed: each scenario's orbit, mean lift
     and objective equal an independent solve of its design NLP; the objective is their
@@ -61,7 +60,7 @@ def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space
         zs.append(orbit.z)
     problem = ScenarioProblem(model, fixed, 3, "lift_per_weight", limits, solver=solver,
                               providers=lf1203.kind.constraints)
-    result = problem.solve(problem.initial_x(values, zs), p_bases, drives, space=space)
+    result = problem.solve(problem.initial_x(values, zs), p_bases, drives)
     assert result.success, result.status
     for k, alone in enumerate(independent):
         np.testing.assert_allclose(result.z[k], alone.z, rtol=0, atol=1e-9)
@@ -76,8 +75,7 @@ def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203, space
     assert len({round(a.objective, 9) for a in independent}) == 3
 
 
-@pytest.mark.parametrize("space", ["full", "reduced"])
-def test_identical_scenarios_reach_the_one_devices_optimum(space):
+def test_identical_scenarios_reach_the_one_devices_optimum():
     model, p = oscillator()
     solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
     # the stiffness for most mean 'lift' at a fixed frequency: k = m omega^2, inside
@@ -88,63 +86,13 @@ def test_identical_scenarios_reach_the_one_devices_optimum(space):
     one = DesignProblem(model, variables, "lift", Limits(), solver=solver)
     alone = one.solve(one.initial_x(values, orbit.z), p, drive)
     two = ScenarioProblem(model, variables, 2, "lift", Limits(), solver=solver)
-    both = two.solve(two.initial_x(values, [orbit.z, orbit.z]), [p, p], [drive, drive],
-                     space=space)
+    both = two.solve(two.initial_x(values, [orbit.z, orbit.z]), [p, p], [drive, drive])
     assert alone.success and both.success
     assert both.values["k"] == pytest.approx(alone.values["k"], rel=1e-8)
     assert both.values["k"] == pytest.approx(MASS * (2 * np.pi * drive.frequency) ** 2,
                                              rel=1e-6)
     assert both.objective == pytest.approx(alone.objective, rel=1e-10)
     np.testing.assert_allclose(both.objectives, alone.objective, rtol=1e-10)
-
-
-def test_reduced_space_derivatives_match_central_differences():
-    """The reduced gradient, Jacobian and Lagrangian Hessian (the implicit function
-    theorem and the orbit rows' adjoint multipliers) against central differences of the
-    reduced functions themselves: two oscillators of different damping, the stiffness
-    and the frequency shared, rows on the mean lift and mean power."""
-    model, p = oscillator()
-    solver = PeriodicOrbitSolver(model, CollocationMesh(12, 3))
-    variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True),
-                 DesignVariable("drive.frequency", 10.0, 60.0, 31.0, 30.0)]
-    bases = [p, p * np.array([1.0, 1.0, 1.3, 1.0])]
-    drives = [Drive(31.0, 0.0, 40.0), Drive(31.0, 0.0, 30.0)]
-    problem = ScenarioProblem(model, variables, 2, "lift",
-                              Limits(min_mean_lift=1e-12, power_scale=1e-6), solver=solver)
-    zs = [solver.solve(d, b, np.zeros(solver.size)).z for b, d in zip(bases, drives,
-                                                                        strict=True)]
-    x0 = problem.initial_x({"k": 5e-5, "drive.frequency": 31.0}, zs)
-    space = problem._reduced()
-    space._parameters = problem.parameters(bases, drives, 1.3)
-    space._start_w, space._point, space._good = zs, None, None
-    y = x0[space.y_in_x] + np.array([0.1, -0.05, 0.01, -0.02, 0.015, 0.0])
-    rng = np.random.default_rng(7)
-    lam, sigma = rng.normal(size=space.limit_rows.size), 0.6
-
-    def jacobian(at):
-        values, full = space.jacobian(at), np.zeros((space.limit_rows.size, space.n_y))
-        nd = space.layout.n_design
-        for i, k in enumerate(space.limit_scenario):
-            full[i, :nd] = values[i, :nd]
-            full[i, nd + 2 * k:nd + 2 * k + 2] = values[i, nd:]
-        return full
-
-    def lagrangian_gradient(at):
-        return sigma * space.gradient(at) + jacobian(at).T @ lam
-
-    gradient, J, H = space.gradient(y), jacobian(y), space.hessian(y, sigma, lam)
-    h = 1e-6
-    for j in range(space.n_y):
-        step = np.zeros(space.n_y)
-        step[j] = h
-        assert (space.objective(y + step) - space.objective(y - step)) / (2 * h) == \
-            pytest.approx(gradient[j], abs=1e-6 * np.max(np.abs(gradient)))
-        np.testing.assert_allclose(
-            (space.constraints(y + step) - space.constraints(y - step)) / (2 * h), J[:, j],
-            rtol=0, atol=1e-6 * np.max(np.abs(J)))
-        np.testing.assert_allclose(
-            (lagrangian_gradient(y + step) - lagrangian_gradient(y - step)) / (2 * h),
-            H[:, j], rtol=0, atol=1e-6 * np.max(np.abs(H)))
 
 
 def _drive_tuning(lf1203):
@@ -209,7 +157,7 @@ def test_identical_scenarios_weigh_as_one_device_in_ipopts_barrier(lf1203, scena
     rows' log-barrier terms as the one device does and IPOPT takes the one device's path:
     the same iterations to the same drive. (With the mean in its place the K-fold barrier
     outweighed the objective: 24 and 10 iterations here, and the hover study's scenarios
-    in the reduced space ended at a design without flapping, L/W 6e-10, reported as
+    in the since removed reduced space ended at a design without flapping, L/W 6e-10, reported as
     Solve_Succeeded.)"""
     model, p, variables, values, drive, limits, solver, single = _drive_tuning(lf1203)
     orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
@@ -227,15 +175,9 @@ def test_identical_scenarios_weigh_as_one_device_in_ipopts_barrier(lf1203, scena
     np.testing.assert_allclose(copies.objectives, alone.objective, rtol=1e-12)
 
 
-def test_recourse_is_a_drive_variable_of_the_full_space():
-    model, p = oscillator()
+def test_recourse_is_a_drive_variable():
+    model, _ = oscillator()
     variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True)]
     with pytest.raises(ValueError, match="recourse 'k': not a drive variable"):
         ScenarioProblem(model, variables, 2, "lift", recourse=("k",),
                         solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
-    problem = ScenarioProblem(model, [*variables, DesignVariable("drive.ac", 0, 50, 40, 40)],
-                              2, "lift", recourse=("drive.ac",),
-                              solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
-    with pytest.raises(ValueError, match="the reduced space has no recourse"):
-        problem.solve(np.zeros(problem.layout.size), [p, p], [Drive(31.0, 0.0, 40.0)] * 2,
-                      space="reduced")

@@ -15,8 +15,8 @@ scenarios' objectives; IPOPT minimises f = -sum / scale (K times -mean / scale),
 scale the mean's magnitude at the start: each scenario then weighs against its own
 rows' log-barrier terms as one device's objective does in its design NLP. (With
 -mean / scale the K-fold barrier outweighed the objective: the hover study's 4 scenarios
-in the reduced space followed IPOPT's central path at mu 2e-3 to designs without
-flapping, L/W 6e-10, where every derivative vanishes and IPOPT stopped with
+in the since removed reduced space followed IPOPT's central path at mu 2e-3 to designs
+without flapping, L/W 6e-10, where every derivative vanishes and IPOPT stopped with
 Solve_Succeeded.) With K = 1 this is the design NLP of one device.
 """
 

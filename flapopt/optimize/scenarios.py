@@ -34,7 +34,6 @@ from flapopt.optimize.formulation import (
 )
 from flapopt.optimize.ipopt import Ipopt
 from flapopt.optimize.kernels import KernelForm, flap_index
-from flapopt.optimize.reduced import ReducedSpace
 from flapopt.optimize.solve_limits import SolveLimits
 
 
@@ -98,8 +97,7 @@ class ScenarioProblem:
         self.layout, self.groups = form.layout, form.groups
         self.lbg, self.ubg = form.lbg, form.ubg
         self.ipopt = Ipopt(form, ipopt)
-        self.solver, self._options = solver, ipopt
-        self._reduced_space: ReducedSpace | None = None
+        self.solver = solver
 
     def initial_x(self, values: dict[str, float], zs: Sequence[np.ndarray],
                   recourse_values: Sequence[dict[str, float]] | None = None) -> np.ndarray:
@@ -136,33 +134,19 @@ class ScenarioProblem:
 
     def solve(self, x0: np.ndarray, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
               limits: SolveLimits | None = None,
-              space: Literal["full", "reduced"] = "full") -> ScenarioSolution:
-        """Solve from x0 (IPOPT minimising minus the sum of the scenarios' objectives over
-        the magnitude of their mean there, `optimize.formulation`): IPOPT on the whole
-        NLP (`full`), or on the design and flap bounds with each scenario's orbit
-        eliminated by Newton (`reduced`, `optimize.reduced`: the same NLP, for many
-        scenarios, whose full KKT matrix MUMPS factorises slowly; without recourse)."""
+              space: Literal["full"] = "full") -> ScenarioSolution:
+        """IPOPT on the whole NLP from x0, minimising minus the sum of the scenarios'
+        objectives over the magnitude of their mean there (`optimize.formulation`).
+        `space` stays for callers of the earlier reduced space (each scenario's orbit
+        eliminated by Newton), removed: on the hover study at K = 4 it took 8.8 s an
+        iteration against the full space's 0.43 s (benchmarks/scenario_nlp.py)."""
+        if space != "full":
+            raise ValueError(f"space {space!r}: the scenario NLP is solved in the full space")
         scale = abs(float(self.form.evaluate(x0, self.parameters(p_bases, drives))[0])) or 1.0
         parameters = self.parameters(p_bases, drives, scale)
-        if space == "full":
-            run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
-            return self._solution(run.result["x"], run.result["lam_g"], parameters,
-                                  run.stats, run.stopped_by, run.wall_time_s)
-        if self.layout.recourse:
-            raise ValueError("the reduced space has no recourse variables: solve a scenario "
-                             "NLP with recourse in the full space")
-        reduced = self._reduced()
-        result, stats, stopped_by, wall = reduced.solve(
-            x0[reduced.y_in_x], [x0[self.layout.orbit(k)] for k in range(self.scenarios)],
-            parameters, self.lbg, self.ubg, limits, self._options)
-        return self._solution(result["x"], result["lam_g"], parameters, stats, stopped_by,
-                              wall)
-
-    def _reduced(self) -> ReducedSpace:
-        graph = self.ipopt.graph
-        if self._reduced_space is None or self._reduced_space.derivatives_of is not graph:
-            self._reduced_space = ReducedSpace(self.form, self.solver, self.variables, graph)
-        return self._reduced_space
+        run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
+        return self._solution(run.result["x"], run.result["lam_g"], parameters, run.stats,
+                              run.stopped_by, run.wall_time_s)
 
     def _solution(self, x: np.ndarray, lam_g: np.ndarray, parameters: np.ndarray,
                   stats: dict, stopped_by: str | None, wall: float) -> ScenarioSolution:
