@@ -1,13 +1,13 @@
 # LF1203: the optimum of flapopt study lf1203_robust_scenarios (problem optimize)
-# objective lift_per_weight = 0.021904499430487882, lift-to-weight 0.021904499430487882; IPOPT Solve_Succeeded; verified: yes
+# objective lift_per_weight = 0.02190449938669912, lift-to-weight 0.02190449938669912; IPOPT Solve_Succeeded; verified: yes
 # study config sha256 d9adc2789c4361f393bc4e22851810845d0f000bd622b7934a07481cf31d585d
 # input lf1203_robust_scenarios.yaml sha256 2d86d8e9acc27d197a68063abbe5a63287791d3e22087cf119a9f2d8138836f8
 # input ../devices/lf1203.yaml sha256 4a82ed2daf026763b06667a8cea02f5849f200197f742d687570b13a43e80225
 # the optimal drive (a study's, not a device value): frequency 37.0 Hz, dc 75.0 V, ac 75.0 V
 # designed values (written below in SI, to round-trip exactly):
-#   wing.pitch_hinge.length = 1797.535025 um
+#   wing.pitch_hinge.length = 1797.535029 um
 #   flexures.O.length = 2000 um
-#   transmission.crank_length = 0.4257017139 mm
+#   transmission.crank_length = 0.4257017079 mm
 # everything else as in lf1203.yaml with the study's device_overrides
 name: LF1203
 description: SUEX slider-rocker LionFly with a compliant wing pitch hinge (Chapter
@@ -34,7 +34,7 @@ actuator:
   rated_voltage: 150 V
 transmission:
   coupler_link_length: 3.25 mm
-  crank_length: 0.0004257017139189186 m
+  crank_length: 0.0004257017078903288 m
   vertical_offset: 0.77 mm
   mass: 21.62 mg
   reference: operating
@@ -134,7 +134,7 @@ wing:
     inertia_xy: -37.29 mg*mm^2
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
-    length: 0.0017975350249009613 m
+    length: 0.001797535028911612 m
     thickness: 25.74 um
     width: 4.857 mm
   spar:
