@@ -63,8 +63,7 @@ class ScenarioDesign:
 
 def solve_scenarios(problem: DesignProblem, providers: Sequence[ConstraintProvider],
                     p_base: np.ndarray, drive: Drive, nominal: DesignSolution,
-                    offsets: np.ndarray, ipopt: dict | None = None,
-                    space: str = "full") -> ScenarioDesign:
+                    offsets: np.ndarray, ipopt: dict | None = None) -> ScenarioDesign:
     """The scenario NLP of the design NLP `problem` for devices p_base + offsets[k] at the
     fixed `drive`, started from the nominal optimum (each scenario's orbit by Newton at
     the nominal design, from the nominal orbit, or from rest if that fails)."""
@@ -95,8 +94,7 @@ def solve_scenarios(problem: DesignProblem, providers: Sequence[ConstraintProvid
         zs.append(orbit.z)
     start = time.perf_counter() - clock
     drives = [drive] * K
-    solution = scenarios.solve(scenarios.initial_x(nominal.values, zs), p_bases, drives,
-                               space=space)
+    solution = scenarios.solve(scenarios.initial_x(nominal.values, zs), p_bases, drives)
     return ScenarioDesign(scenarios, solution, p_bases, drives, built, start)
 
 

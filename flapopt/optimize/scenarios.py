@@ -14,7 +14,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 
@@ -133,15 +132,9 @@ class ScenarioProblem:
                                [objective_scale]])
 
     def solve(self, x0: np.ndarray, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
-              limits: SolveLimits | None = None,
-              space: Literal["full"] = "full") -> ScenarioSolution:
+              limits: SolveLimits | None = None) -> ScenarioSolution:
         """IPOPT on the whole NLP from x0, minimising minus the sum of the scenarios'
-        objectives over the magnitude of their mean there (`optimize.formulation`).
-        `space` stays for callers of the earlier reduced space (each scenario's orbit
-        eliminated by Newton), removed: on the hover study at K = 4 it took 8.8 s an
-        iteration against the full space's 0.43 s (benchmarks/scenario_nlp.py)."""
-        if space != "full":
-            raise ValueError(f"space {space!r}: the scenario NLP is solved in the full space")
+        objectives over the magnitude of their mean there (`optimize.formulation`)."""
         scale = abs(float(self.form.evaluate(x0, self.parameters(p_bases, drives))[0])) or 1.0
         parameters = self.parameters(p_bases, drives, scale)
         run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
