@@ -15,7 +15,7 @@ optimum has path constraints active (hinge bending, buckling). Prints wall times
 iterations, orbit solves, the two optima and the ratio. A single start flatters one method
 or the other (from some starts SLSQP stops at a worse optimum), so the redesign study is
 also run from every start of its multi-start (0: the initial design, k: its k-th draw),
-and so is the hover study (24 design variables):
+and so is the hover study (27 design variables):
 each method's optimum and time per start, the ratio where both reach the same optimum,
 the total time and the time per start that reaches the best optimum, with and without each
 method's one-off builds (collocation; the NLP, its compiled kernels from the cache). Run

@@ -4,7 +4,7 @@ one SX graph (`derivatives="expanded"`, the form before issue 29) beside the sam
 with its derivatives assembled from per-interval kernels (`optimize.kernels`), on
 CasADi's virtual machine and compiled (a warm cache), in one run.
 
-The hover study's model, 24 design variables and limits (configs/studies/hover.yaml),
+The hover study's model, 27 design variables and limits (configs/studies/hover.yaml),
 degree-4 Legendre meshes of 20-160 intervals; K = 4, 8, 16 scenarios on 40 intervals
 (the 16-scenario target and IPOPT's linear-solver options: benchmarks/scenario_nlp.py),
 scenario k the device with its air density, PZT modulus and d31 spread by up to +-3 %.

@@ -1,7 +1,7 @@
 """Benchmark: the scenario NLP of the hover study against the number of scenarios K, and
 issue 29's target for it — a 16-scenario hover NLP built in <= 2 s and solved in <= 60 s.
 
-The hover study's model, 24 design variables and limits (configs/studies/hover.yaml) on
+The hover study's model, 27 design variables and limits (configs/studies/hover.yaml) on
 its 40 x 4 mesh, compiled kernels (FLAPOPT_COMPILE=on, the cache warmed first), scenario
 k the device with its air density, PZT modulus and d31 spread by up to +-3 % (as in
 design_nlp_scaling.py), every solve from the study's initial design. For K = 4, 8, 16
