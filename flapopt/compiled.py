@@ -303,9 +303,9 @@ class Compiler:
                       "CasADi's virtual machine")
             return
         _HANDED_OVER.update(self._entries[name].symbol for name in names)
-        self._say(f"{len(names)} kernels run on CasADi's virtual machine; they will be "
-                  "compiled for the next runs once this one ends (FLAPOPT_COMPILE=on "
-                  "compiles them now)")
+        count = "1 kernel runs" if len(names) == 1 else f"{len(names)} kernels run"
+        self._say(f"{count} on CasADi's virtual machine; compiled for the next runs once "
+                  "this one ends (FLAPOPT_COMPILE=on compiles now)")
 
     def _say(self, message: str) -> None:
         self.notes.append(message)
