@@ -177,8 +177,10 @@ def key_of(function: ca.Function, cc: str, with_jacobian: bool = False) -> str:
     """The hash naming a Function's library: its graph, CasADi, the compiler, the flags,
     whether the library has the Jacobian too."""
     digest = hashlib.sha256()
-    for part in (ca.__version__, _compiler_identity(cc), " ".join(FLAGS),
-                 "with jacobian" if with_jacobian else "", function.serialize()):
+    parts = [ca.__version__, _compiler_identity(cc), " ".join(FLAGS), function.serialize()]
+    if with_jacobian:     # (a Function alone keeps the key it had before this option)
+        parts.insert(3, "with jacobian")
+    for part in parts:
         data = part.encode()
         digest.update(len(data).to_bytes(8, "little"))
         digest.update(data)
