@@ -12,9 +12,14 @@ the solution and solved again, warm, until they change by less than `change` (1 
 each group's largest.
 
 `method: scenarios` (`optimize.scenario_design`): K devices of a Sobol' draw or the
-sigma points share the design in one scenario NLP, each driven at the design's drive,
-every limit held in every scenario, the objective their mean; the design reported is
-the nominal device's at the scenario design.
+sigma points share the design in one scenario NLP, each driven at the design's drive
+but for the `recourse` drive settings (designed drive variables that each scenario
+tunes for itself: a built device driven at its own frequency or amplitude), every limit
+held in every scenario, the objective their mean; the design reported is the nominal
+device's at the scenario design (with recourse, its own drive tuned for it by a design
+NLP of that device with only the recourse free). With recourse the verification must
+tune the same settings (`verify.tune`), or it would judge the devices at a drive the
+design never meant them to run at.
 
 Verification (`verify`): `devices` Monte-Carlo devices drawn from the tolerances with
 their own `seed` (a draw of its own: the methods draw nothing from it), built to the
@@ -55,6 +60,7 @@ from flapopt.optimize.scenario_design import (
     sigma_points,
     sobol_variates,
     solve_scenarios,
+    tuned_device_solution,
 )
 from flapopt.optimize.sweep import PointOutcome, sample_plan
 from flapopt.optimize.sweep_output import tidy_table
@@ -104,6 +110,7 @@ def check(study, model) -> None:
                               "run it in a study of the nominal optimum")
     if s.robust.verify.tune:
         tuned_point(study)      # its bounds and limits checked (the drive NLP built)
+    check_recourse(study)
     tolerances, _ = tolerances_of(study)
     designed = {path for item in s.design for path in [item.path, *item.tied]}
     for k, t in enumerate(tolerances):
@@ -117,6 +124,25 @@ def check(study, model) -> None:
                                   "NLP builds every scenario to the design's value of it, "
                                   "so its tolerance would not enter: use method: backoff, "
                                   "or take it out of the design")
+
+
+def check_recourse(study) -> None:
+    """Each recourse setting a designed drive variable (its bounds the scenarios' copies'),
+    and tuned in the verification too: the devices the scenarios stand for are driven at
+    their own drive, so the Monte-Carlo devices must be (`verify.tune` naming it)."""
+    robust = study.settings.robust
+    designed = [item.path for item in study.settings.design]
+    tuned = [t.path for t in robust.verify.tune or []]
+    for j, path in enumerate(robust.recourse):
+        if path not in designed:
+            raise ConfigError(f"{study.path}: settings.robust.recourse.{j}: {path} is not a "
+                              "design variable; a scenario's own drive is a copy of a "
+                              "designed drive setting (add it to settings.design with its "
+                              "bounds)")
+        if path not in tuned:
+            raise ConfigError(f"{study.path}: settings.robust.verify.tune: {path} is "
+                              "recourse (each scenario's own), so each verification device "
+                              f"must tune it too: expected tune to name {path}")
 
 
 def covariance(tolerances: Sequence[draws.Tolerance],
@@ -272,20 +298,33 @@ def scenario_design(study, built, nominal: DesignSolution) -> tuple[DesignSoluti
     offsets = variates @ directions(problem.model, tolerances).T
     say(f"robust design (scenarios): {len(offsets)} devices "
         f"({s.robust.scenarios.sampling}) sharing the design")
+    recourse = list(s.robust.recourse)
+    ipopt = {"ipopt.tol": s.tolerance}
     design = solve_scenarios(problem, device.kind.constraints, optimizer.p_base,
-                             optimizer.drive, nominal, offsets,
-                             ipopt={"ipopt.tol": s.tolerance})
+                             optimizer.drive, nominal, offsets, ipopt=ipopt,
+                             recourse=recourse)
     sol = design.solution
     say(f"scenario NLP: IPOPT {sol.status} after {sol.iterations} iterations "
         f"({sol.wall_time_s:.1f} s), mean objective {sol.objective:.5g}")
-    solution = nominal_device_solution(problem, optimizer.p_base, optimizer.drive,
-                                       sol.values, nominal.z, sol.status, sol.success,
-                                       sol.iterations, sol.wall_time_s)
+    if recourse:    # the nominal device at the scenario design, its own drive tuned
+        solution = tuned_device_solution(problem, device.kind.constraints, optimizer.p_base,
+                                         optimizer.drive, {**nominal.values, **sol.values},
+                                         recourse, nominal.z, ipopt)
+    else:
+        solution = nominal_device_solution(problem, optimizer.p_base, optimizer.drive,
+                                           sol.values, nominal.z, sol.status, sol.success,
+                                           sol.iterations, sol.wall_time_s)
     if solution is None:
-        raise SolverError("the nominal device has no orbit at the scenario design")
+        raise SolverError("the nominal device has no orbit (or no tuned drive) at the "
+                          "scenario design")
     entry = {
         "method": "scenarios",
-        "drive": "the design's drive in every scenario (no recourse)",
+        "drive": (f"each scenario's own {', '.join(recourse)} (recourse), the nominal "
+                  "device's tuned for it at the scenario design" if recourse else
+                  "the design's drive in every scenario (no recourse)"),
+        "recourse": recourse,
+        "scenario_drives": [{"frequency_hz": d.frequency, "voltage_dc_V": d.dc,
+                             "voltage_ac_V": d.ac} for d in sol.drives],
         **tolerance_record(tolerances, correlations),
         "scenarios": {**s.robust.scenarios.model_dump(), "devices": len(offsets),
                       "variates": variates.tolist()},

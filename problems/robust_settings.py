@@ -10,6 +10,7 @@ from flapopt.problems.settings import TunedDriveSetting
 from flapopt.problems.tolerance_settings import CorrelationSetting, ToleranceSetting
 from pydantic import Field, model_validator
 
+from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.schema import FieldError, Seed, StrictModel
 
 #: the least number of verification devices (the issue's independent Monte-Carlo)
@@ -82,6 +83,8 @@ class RobustSetting(StrictModel):
     change: Annotated[float, Field(gt=0, lt=1)] = 0.01
     verify: VerifySetting = VerifySetting()
     scenarios: ScenarioSetting | None = None
+    recourse: Annotated[list[Literal[DRIVE_VARIABLES]],  # type: ignore[valid-type]
+                        Field(max_length=3)] = []
 
     @model_validator(mode="after")
     def _available(self) -> RobustSetting:
@@ -95,6 +98,11 @@ class RobustSetting(StrictModel):
                                  "scenario; a confidence per limit is for method: backoff")
         elif self.scenarios is not None:
             raise FieldError("scenarios", "belongs to method: scenarios")
+        elif self.recourse:
+            raise FieldError("recourse", "a scenario's own tuned drive belongs to method: "
+                             "scenarios (the back-off holds the design's drive)")
+        if len(set(self.recourse)) < len(self.recourse):
+            raise FieldError("recourse", f"a drive setting named twice: {self.recourse}")
         if self.objective == "mean_minus_sigma":
             raise FieldError("objective", "mean_minus_sigma is not built yet; use nominal")
         if isinstance(self.confidence, dict) and not self.confidence:

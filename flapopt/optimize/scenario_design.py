@@ -4,8 +4,10 @@ periodic orbit and every limit at its own mesh points, the objective the scenari
 mean. Each scenario's device is the design's base device moved by a fixed offset of its
 parameters (p_k = p_base + D e_k); the design variables put their values in place in
 every scenario, so a tolerance of a designed parameter cannot enter here (the robust
-kind refuses it). The drive is the design's in every scenario (the scenario NLP of
-today fixes each scenario's drive; the drive variables, if designed, are shared).
+kind refuses it). The drive is the design's in every scenario, but for the `recourse`
+drive variables: each scenario has its own copy of those (a built device driven at its
+own tuned frequency or amplitude, within the variable's bounds), the rest of the
+designed drive shared.
 
 The scenario variates e_k: a scrambled Sobol' draw of K points (scipy.stats.qmc, seeded,
 K a power of two), turned into N(0, 1) or U(-1, 1) variates and correlated groups as a
@@ -63,15 +65,17 @@ class ScenarioDesign:
 
 def solve_scenarios(problem: DesignProblem, providers: Sequence[ConstraintProvider],
                     p_base: np.ndarray, drive: Drive, nominal: DesignSolution,
-                    offsets: np.ndarray, ipopt: dict | None = None) -> ScenarioDesign:
+                    offsets: np.ndarray, ipopt: dict | None = None,
+                    recourse: Sequence[str] = ()) -> ScenarioDesign:
     """The scenario NLP of the design NLP `problem` for devices p_base + offsets[k] at the
-    fixed `drive`, started from the nominal optimum (each scenario's orbit by Newton at
-    the nominal design, from the nominal orbit, or from rest if that fails)."""
+    fixed `drive` (its `recourse` drive variables each scenario's own), started from the
+    nominal optimum (each scenario's orbit by Newton at the nominal design, from the
+    nominal orbit, or from rest if that fails; every recourse copy at the nominal's)."""
     clock = time.perf_counter()
     K = offsets.shape[0]
     scenarios = ScenarioProblem(problem.model, problem.variables, K, problem.objective_name,
                                 problem.limits, solver=problem.solver, ipopt=ipopt,
-                                providers=providers)
+                                providers=providers, recourse=tuple(recourse))
     built = time.perf_counter() - clock
     clock = time.perf_counter()
     names = problem.model.parameter_names
@@ -114,6 +118,34 @@ def binding_scenarios(design: ScenarioDesign, tolerance: float = 1e-5,
         if np.any(near & (np.abs(sol.lam_g[rows]) > multiplier)):
             found.setdefault(grp.name, []).append(grp.scenario)
     return found
+
+
+def tuned_device_solution(problem: DesignProblem, providers: Sequence[ConstraintProvider],
+                          p_base: np.ndarray, drive: Drive, values: dict[str, float],
+                          recourse: Sequence[str], z_start: np.ndarray,
+                          ipopt: dict | None = None) -> DesignSolution | None:
+    """The nominal device at a design chosen elsewhere with its `recourse` drive tuned for
+    it: the design NLP of that one device with the rest of the design fixed (put in
+    place) and only the recourse variables free within their bounds, from their values
+    in `values`; as a solution of `problem` (`nominal_device_solution`: its multipliers
+    zero). None if its orbit or its tuning fails."""
+    from flapopt.optimize.optimizer import DesignOptimizer
+
+    optimizer = DesignOptimizer(problem, p_base, drive)
+    p, at = optimizer.parameters_of(values), optimizer.drive_of(values)
+    own = [v for v in problem.variables if v.name in recourse]
+    tuning = DesignProblem(problem.model, own, problem.objective_name, problem.limits,
+                           solver=problem.solver, ipopt=ipopt, providers=providers)
+    orbit = problem.solver.solve(at, p, z_start)
+    if not orbit.converged:
+        return None
+    tuned = tuning.solve(tuning.initial_x({v.name: values[v.name] for v in own}, orbit.z),
+                         p, at)
+    if not tuned.success:
+        return None
+    return nominal_device_solution(problem, p_base, drive, {**values, **tuned.values},
+                                   tuned.z, tuned.status, tuned.success, tuned.iterations,
+                                   tuned.wall_time_s)
 
 
 def nominal_device_solution(problem: DesignProblem, p_base: np.ndarray, drive: Drive,
