@@ -12,8 +12,9 @@ the solution and solved again, warm, until they change by less than `change` (1 
 each group's largest.
 
 `method: scenarios` (`optimize.scenario_design`): K devices of a Sobol' draw or the
-sigma points share the design in one scenario NLP, each driven at the design's drive
-but for the `recourse` drive settings (designed drive variables that each scenario
+sigma points share the design in one scenario NLP (a toleranced designed parameter
+enters as each scenario's additive offset about the designed value), each driven at the
+design's drive but for the `recourse` drive settings (designed drive variables that each scenario
 tunes for itself: a built device driven at its own frequency or amplitude), every limit
 held in every scenario, the objective their mean; the design reported is the nominal
 device's at the scenario design (with recourse, its own drive tuned for it by a design
@@ -112,18 +113,11 @@ def check(study, model) -> None:
         tuned_point(study)      # its bounds and limits checked (the drive NLP built)
     check_recourse(study)
     tolerances, _ = tolerances_of(study)
-    designed = {path for item in s.design for path in [item.path, *item.tied]}
     for k, t in enumerate(tolerances):
         for path in t.paths:
             if path not in model.parameter_names:
                 raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
                                   f"not a parameter of model {model.name}")
-            if s.robust.method == "scenarios" and path in designed:
-                raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
-                                  "designed (or tied to a design variable); the scenario "
-                                  "NLP builds every scenario to the design's value of it, "
-                                  "so its tolerance would not enter: use method: backoff, "
-                                  "or take it out of the design")
 
 
 def check_recourse(study) -> None:

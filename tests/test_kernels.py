@@ -81,22 +81,26 @@ def hover_case():
     return bound, variables, limits, solver, drive, orbit.z, device.kind.constraints
 
 
-@pytest.mark.parametrize("scenarios, objective, recourse",
-                         [(1, "lift_per_weight", ()), (2, "lift_per_weight", ()),
-                          (2, "lift_per_power", ()),
-                          (2, "lift_per_weight", ("drive.frequency", "drive.ac"))])
+@pytest.mark.parametrize("scenarios, objective, recourse, offsets",
+                         [(1, "lift_per_weight", (), False), (2, "lift_per_weight", (), False),
+                          (2, "lift_per_power", (), False),
+                          (2, "lift_per_weight", ("drive.frequency", "drive.ac"), False),
+                          (2, "lift_per_weight", ("drive.frequency",), True)])
 def test_kernel_derivatives_equal_the_expanded_nlp_at_random_points(hover_case, scenarios,
-                                                                    objective, recourse):
+                                                                    objective, recourse,
+                                                                    offsets):
     """With recourse, each scenario's own frequency and amplitude (issue 27) enter its
-    kernels' design vector in place of the shared ones."""
+    kernels' design vector in place of the shared ones; with offsets, each scenario's
+    designed parameters are the design's values plus its own offsets (random, a few per
+    cent of the base device's, at every parameter: those not designed unused)."""
     bound, variables, limits, solver, drive, z, providers = hover_case
     model, mesh = bound.model, solver.mesh
     own = [j for j, v in enumerate(variables) if v.name in recourse]
     assert len(own) == len(recourse)
     kernels = KernelForm(model, mesh, variables, objective, limits, providers, scenarios,
-                         own)
+                         own, offsets)
     expanded = ExpandedForm(model, mesh, variables, objective, limits, providers,
-                            solver.residual, scenarios, own)
+                            solver.residual, scenarios, own, offsets)
     assert kernels.layout.size == expanded.layout.size == (
         len(variables) + scenarios * (z.size + 2 + len(own)) - len(own))
     assert [(g.name, g.start, g.stop, g.design_only, g.scenario) for g in kernels.groups] \
@@ -108,8 +112,11 @@ def test_kernel_derivatives_equal_the_expanded_nlp_at_random_points(hover_case, 
     # scenario k: the base device with its masses and stiffnesses spread by a few per cent
     bases = [bound.p * (1 + 0.03 * k * rng.uniform(-1, 1, size=bound.p.size))
              for k in range(scenarios)]
-    P = np.concatenate([*(np.r_[b, drive.frequency, drive.dc, drive.ac] for b in bases),
-                        [1.7]])
+    deltas = [0.02 * bound.p * rng.uniform(-1, 1, size=bound.p.size) if offsets
+              else np.zeros(0) for _ in range(scenarios)]
+    P = np.concatenate([*(np.r_[b, drive.frequency, drive.dc, drive.ac, delta]
+                          for b, delta in zip(bases, deltas, strict=True)), [1.7]])
+    assert P.size == kernels.layout.parameter_size
     checked = 0
     for x in random_points(kernels, [v.nlp_bounds for v in variables], z, rng, 6):
         lam = rng.normal(size=kernels.lbg.size)
@@ -122,6 +129,11 @@ def test_kernel_derivatives_equal_the_expanded_nlp_at_random_points(hover_case, 
             assert a.shape == b.shape, name
             assert relative_error(a, b) <= TOLERANCE, name
         checked += 1
+        if offsets:     # the offsets enter: g moves when they are zeroed
+            P0 = np.concatenate([*(np.r_[b, drive.frequency, drive.dc, drive.ac,
+                                         np.zeros_like(b)] for b in bases), [1.7]])
+            g0 = np.asarray(ca.DM(kernels.jac_g(x, P0)[0]).full())
+            assert relative_error(g0, got[0]) > 1e-6
     assert checked >= 3
 
 

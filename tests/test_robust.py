@@ -73,8 +73,6 @@ def _tolerance(index: int, **changes):
     (_robust(method="scenarios"), "settings.robust.scenarios", "needs"),
     (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 6}),
      "settings.robust.scenarios.devices", "power of two"),
-    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8}),
-     "settings.robust.tolerances.0", "designed"),
     (_robust(objective="mean_minus_sigma"), "settings.robust.objective", "not built"),
     (_robust(recourse=["drive.frequency"]), "settings.robust.recourse", "method: scenarios"),
     (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8},

@@ -181,3 +181,58 @@ def test_recourse_is_a_drive_variable():
     with pytest.raises(ValueError, match="recourse 'k': not a drive variable"):
         ScenarioProblem(model, variables, 2, "lift", recourse=("k",),
                         solver=PeriodicOrbitSolver(model, CollocationMesh(4, 3)))
+
+
+def test_a_scenario_off_the_design_is_the_device_at_design_plus_its_offset(lf1203):
+    """Offsets of designed parameters (issue 27's tolerances of designed parameters): three
+    LF1203 devices sharing a fixed pitch-hinge thickness (a log variable) and a fixed
+    flexure-O thickness tied to A and B; scenario 0 has the pitch hinge 1 um thicker,
+    scenario 2 flexure A (a tied path) 0.8 um thinner and the pitch hinge 0.5 um
+    thinner. Each scenario's parameters, orbit and every limit row equal an independent
+    periodic solve of the device whose parameters are design + offset, put in place here
+    by name (no design variables, Newton from rest)."""
+    model = build_model(lf1203, "air", "linearised")
+    names = model.parameter_names
+    base = model.parameter_vector(lf1203.parameters)
+    design = {"wing.pitch_hinge.thickness": 25.74e-6, "flexures.O.thickness": 24.0e-6}
+    fixed = [DesignVariable("wing.pitch_hinge.thickness", 25.74e-6, 25.74e-6, 25.74e-6,
+                            25e-6, log=True),
+             DesignVariable("flexures.O.thickness", 24.0e-6, 24.0e-6, 24.0e-6, 25e-6,
+                            tied=("flexures.A.thickness", "flexures.B.thickness"))]
+    deltas = [np.zeros(len(names)) for _ in range(3)]
+    deltas[0][names.index("wing.pitch_hinge.thickness")] = 1e-6
+    deltas[2][names.index("flexures.A.thickness")] = -0.8e-6
+    deltas[2][names.index("wing.pitch_hinge.thickness")] = -0.5e-6
+    drive = Drive(37.0, 75.0, 75.0)
+    limits = Limits(yield_safety_factor=1.5, max_pitch=math.radians(60))
+    solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
+    alone = DesignProblem(model, [], "lift_per_weight", limits, solver=solver,
+                          providers=lf1203.kind.constraints)
+    devices, zs, rows = [], [], []
+    for delta in deltas:
+        p = base.copy()
+        for path in ("wing.pitch_hinge.thickness", "flexures.O.thickness",
+                     "flexures.A.thickness", "flexures.B.thickness"):
+            source = "flexures.O.thickness" if path.startswith("flexures") else path
+            p[names.index(path)] = design[source] + delta[names.index(path)]
+        orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
+        assert orbit.converged, orbit.status
+        devices.append(p)
+        zs.append(orbit.z)
+        rows.append(np.asarray(alone.evaluate(alone.initial_x({}, orbit.z),
+                                              alone.parameters(p, drive))[6]).ravel())
+    problem = ScenarioProblem(model, fixed, 3, "lift_per_weight", limits, solver=solver,
+                              providers=lf1203.kind.constraints)
+    # the scenarios started at the nominal orbit: the offsets must move them
+    result = problem.solve(problem.initial_x(design, [zs[1]] * 3), [base] * 3, [drive] * 3,
+                           offsets=deltas)
+    assert result.success, result.status
+    parameters = problem.parameters([base] * 3, [drive] * 3, offsets=deltas)
+    g = np.asarray(problem.form.evaluate(result.x, parameters)[6]).ravel()
+    per = g.size // 3
+    for k in range(3):
+        np.testing.assert_allclose(result.p[k], devices[k], rtol=1e-14, atol=0)
+        np.testing.assert_allclose(result.z[k], zs[k], rtol=0, atol=1e-8)
+        np.testing.assert_allclose(g[k * per:(k + 1) * per], rows[k], rtol=0, atol=1e-8)
+    # the offsets matter: the three devices' orbits differ
+    assert np.max(np.abs(zs[0] - zs[1])) > 1e-3 and np.max(np.abs(zs[2] - zs[1])) > 1e-3

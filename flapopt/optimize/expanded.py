@@ -44,11 +44,11 @@ class ExpandedForm:
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
                  providers: Sequence[ConstraintProvider], residual: ca.Function,
-                 scenarios: int = 1, recourse: Sequence[int] = ()):
+                 scenarios: int = 1, recourse: Sequence[int] = (), offsets: bool = False):
         interval_rows(model, mesh, limits, providers)   # the rows' scopes checked alike
         n_p = len(model.parameter_names)
         self.layout = layout = Layout(len(variables), 2 * model.n * mesh.size, n_p, scenarios,
-                                      tuple(recourse))
+                                      tuple(recourse), offsets)
         u = ca.MX.sym("u", layout.n_shared)
         P = ca.MX.sym("P", layout.parameter_size)
         parts, g, results = [u], [], []
@@ -61,7 +61,8 @@ class ExpandedForm:
             u_k = ca.vertcat(*(own[next(mine)] if j in layout.recourse else u[next(shared)]
                                for j in range(layout.n_design)))
             P_k = P[layout.parameters(k)]
-            p, drive = design_in_place(model, variables, u_k, P_k[:n_p], P_k[n_p:])
+            p, drive = design_in_place(model, variables, u_k, P_k[:n_p], P_k[n_p:n_p + 3],
+                                       P_k[n_p + 3:] if offsets else None)
             derived = model.derived_parameters(p)
             size = mesh.size
             q, qd = states_on_mesh(model, w, drive[0], list(range(size)))

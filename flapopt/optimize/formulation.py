@@ -9,7 +9,11 @@ by the K scenarios (devices built to one design), and per scenario the orbit's s
 collocation unknowns w_k and its flap bounds e_k = [phi_hi, phi_lo], and its recourse
 variables r_k, if any (its own copies of named design variables: a built device's tuned
 drive, `Layout`). Parameters
-P = [p_base_1, drive_1, ..., p_base_K, drive_K, objective scale]. Rows: scenario by
+P = [p_base_1, drive_1, (delta_1,) ..., p_base_K, drive_K, (delta_K,) objective scale],
+delta_k (n_p, SI, with `offsets` only) scenario k's additive offsets of the designed
+parameters: its device takes value + delta_k[path] at each path a design variable sets
+(a fabrication error about the designed value; the entries at other paths unused, the
+base p_base_k carries those). Rows: scenario by
 scenario, each in the order of its groups. The objective (maximised) is the mean of the
 scenarios' objectives; IPOPT minimises f = -sum / scale (K times -mean / scale), the
 scale the mean's magnitude at the start: each scenario then weighs against its own
@@ -53,6 +57,8 @@ class Layout:
     n_parameters: int       # of the model
     scenarios: int = 1
     recourse: tuple[int, ...] = ()
+    #: each scenario's parameters carry delta_k, the offsets of its designed parameters
+    offsets: bool = False
 
     @property
     def n_shared(self) -> int:
@@ -96,8 +102,8 @@ class Layout:
 
     @property
     def scenario_parameters(self) -> int:
-        """[p_base, drive] of one scenario."""
-        return self.n_parameters + 3
+        """[p_base, drive] (and delta, with offsets) of one scenario."""
+        return self.n_parameters * (2 if self.offsets else 1) + 3
 
     @property
     def parameter_size(self) -> int:
@@ -186,9 +192,12 @@ def groups_of(blocks: Sequence[Block], scenarios: int
 
 
 def design_in_place(model: Model, variables: Sequence[DesignVariable], u: Symbolic,
-                    base_p: Symbolic, base_drive: Symbolic) -> tuple[Symbolic, Symbolic]:
+                    base_p: Symbolic, base_drive: Symbolic, offset: Symbolic | None = None
+                    ) -> tuple[Symbolic, Symbolic]:
     """The parameter vector p(u) and the drive [f, V_DC, V_AC](u): the base values with
-    each design variable (and the parameters tied to it) put in place."""
+    each design variable (and the parameters tied to it) put in place, plus, with
+    `offset` (n_p), the offset of each path a variable sets (delta: p[path] = value +
+    delta[path])."""
     names = model.parameter_names
     p = [base_p[i] for i in range(len(names))]
     drive = [base_drive[i] for i in range(3)]
@@ -198,7 +207,8 @@ def design_in_place(model: Model, variables: Sequence[DesignVariable], u: Symbol
             drive[DRIVE_VARIABLES.index(v.name)] = value
         else:
             for path in v.paths:
-                p[names.index(path)] = value
+                i = names.index(path)
+                p[i] = value if offset is None else value + offset[i]
     return ca.vertcat(*p), ca.vertcat(*drive)
 
 
@@ -281,7 +291,9 @@ def orbit_part(model: Model, flap: int, z: np.ndarray) -> np.ndarray:
     return np.concatenate([z, [phi.max(), phi.min()]])
 
 
-def scenario_parameters(p_base: np.ndarray, frequency: float, dc: float, ac: float
-                        ) -> np.ndarray:
-    """[p_base, drive] of one scenario."""
-    return np.concatenate([p_base, [frequency, dc, ac]])
+def scenario_parameters(p_base: np.ndarray, frequency: float, dc: float, ac: float,
+                        offset: np.ndarray | None = None) -> np.ndarray:
+    """[p_base, drive] of one scenario, and its designed parameters' offsets delta if
+    given (`Layout.offsets`)."""
+    return np.concatenate([p_base, [frequency, dc, ac],
+                           *([] if offset is None else [offset])])

@@ -203,12 +203,12 @@ class KernelForm:
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
                  providers: Sequence[ConstraintProvider], scenarios: int = 1,
-                 recourse: Sequence[int] = ()):
+                 recourse: Sequence[int] = (), offsets: bool = False):
         self.model, self.mesh, self.variables = model, mesh, list(variables)
         n_p = len(model.parameter_names)
         self.ns = 2 * model.n
         self.layout = layout = Layout(len(self.variables), self.ns * mesh.size, n_p, scenarios,
-                                      tuple(recourse))
+                                      tuple(recourse), offsets)
         interval = interval_rows(model, mesh, limits, providers)
         self.kernels: dict[str, Kernel] = {}
         self._design_level(interval, objective, limits)
@@ -344,9 +344,12 @@ class KernelForm:
         return ca.jacobian(s, u).sparsity()
 
     def _design_vector(self, u: ca.SX, Pk: ca.SX) -> ca.SX:
-        """s = [drive, p, c(p)] of a scenario's base parameters with the design in place."""
+        """s = [drive, p, c(p)] of a scenario's base parameters with the design in place
+        (and its designed parameters' offsets, `Layout.offsets`)."""
         n_p = self.layout.n_parameters
-        p, drive = design_in_place(self.model, self.variables, u, Pk[:n_p], Pk[n_p:])
+        p, drive = design_in_place(self.model, self.variables, u, Pk[:n_p],
+                                   Pk[n_p:n_p + 3],
+                                   Pk[n_p + 3:] if self.layout.offsets else None)
         return ca.vertcat(drive, p, self.model.derived_parameters(p))
 
     def _shared(self) -> None:

@@ -2,12 +2,15 @@
 variables in one scenario NLP (`optimize.scenarios.ScenarioProblem`), each with its own
 periodic orbit and every limit at its own mesh points, the objective the scenarios'
 mean. Each scenario's device is the design's base device moved by a fixed offset of its
-parameters (p_k = p_base + D e_k); the design variables put their values in place in
-every scenario, so a tolerance of a designed parameter cannot enter here (the robust
-kind refuses it). The drive is the design's in every scenario, but for the `recourse`
-drive variables: each scenario has its own copy of those (a built device driven at its
-own tuned frequency or amplitude, within the variable's bounds), the rest of the
-designed drive shared.
+parameters, delta_k = D e_k: at a parameter the design does not set, p_k = p_base +
+delta_k; at a designed one (a variable's path or a path tied to it) the device takes the
+design's value + delta_k, an additive error about the designed value (the offsets of the
+scenario NLP, `ScenarioProblem.parameters`), as the back-off's sigma and the
+Monte-Carlo's devices take it: a relative tolerance's width is of the study device's
+value, applied about the designed value. The drive is the design's in every scenario,
+but for the `recourse` drive variables: each scenario has its own copy of those (a built
+device driven at its own tuned frequency or amplitude, within the variable's bounds),
+the rest of the designed drive shared.
 
 The scenario variates e_k: a scrambled Sobol' draw of K points (scipy.stats.qmc, seeded,
 K a power of two), turned into N(0, 1) or U(-1, 1) variates and correlated groups as a
@@ -61,6 +64,8 @@ class ScenarioDesign:
     drives: list[Drive]
     build_time_s: float
     start_time_s: float
+    #: each scenario's offsets of its designed parameters (n_p, zero elsewhere)
+    designed_offsets: list[np.ndarray] | None = None
 
 
 def solve_scenarios(problem: DesignProblem, providers: Sequence[ConstraintProvider],
@@ -82,12 +87,13 @@ def solve_scenarios(problem: DesignProblem, providers: Sequence[ConstraintProvid
     designed = np.zeros(len(names), dtype=bool)
     designed[[names.index(path) for v in problem.variables if not v.is_drive
               for path in v.paths]] = True
-    p_bases, zs = [], []
+    p_bases, deltas, zs = [], [], []
     solver, model = problem.solver, problem.model
     for k in range(K):
-        p_k = p_base + offsets[k]
+        p_k = p_base + np.where(designed, 0.0, offsets[k])
         p_bases.append(p_k)
-        at_design = np.where(designed, nominal.p, p_k)
+        deltas.append(np.where(designed, offsets[k], 0.0))
+        at_design = np.where(designed, nominal.p + offsets[k], p_k)
         orbit = solver.solve(nominal.drive, at_design, nominal.z)
         if not orbit.converged:
             orbit = solver.solve_from_rest(nominal.drive, at_design, np.asarray(
@@ -98,15 +104,17 @@ def solve_scenarios(problem: DesignProblem, providers: Sequence[ConstraintProvid
         zs.append(orbit.z)
     start = time.perf_counter() - clock
     drives = [drive] * K
-    solution = scenarios.solve(scenarios.initial_x(nominal.values, zs), p_bases, drives)
-    return ScenarioDesign(scenarios, solution, p_bases, drives, built, start)
+    solution = scenarios.solve(scenarios.initial_x(nominal.values, zs), p_bases, drives,
+                               offsets=deltas)
+    return ScenarioDesign(scenarios, solution, p_bases, drives, built, start, deltas)
 
 
 def binding_scenarios(design: ScenarioDesign, tolerance: float = 1e-5,
                       multiplier: float = 1e-9) -> dict[str, list[int]]:
     """Which scenarios each limit binds in (rows at a bound with a non-zero multiplier)."""
     sol, problem = design.solution, design.problem
-    parameters = problem.parameters(design.p_bases, design.drives)
+    parameters = problem.parameters(design.p_bases, design.drives,
+                                    offsets=design.designed_offsets)
     g = np.asarray(problem.form.evaluate(sol.x, parameters)[6]).ravel()
     found: dict[str, list[int]] = {}
     for grp in problem.groups:

@@ -3,7 +3,10 @@ drives, environments): each scenario has its own base parameters and fixed drive
 own periodic orbit and every limit at its own mesh points, and the design variables are
 shared — but for the recourse variables: drive settings that each scenario sets for
 itself (a built device driven at its own tuned frequency and amplitude, issue 27), each
-scenario's copy within the variable's bounds. The NLP maximises the mean of the
+scenario's copy within the variable's bounds. A scenario's device may also be off the
+design in a designed parameter: its offsets delta_k (SI, additive: the device takes the
+design's value + delta_k at each designed path, `formulation.Layout.offsets`), a
+fabrication error about the designed value. The NLP maximises the mean of the
 scenarios' objectives. It is the design NLP of
 `optimize.formulation` with K scenarios, its derivatives from the kernels mapped over the
 intervals and the scenarios (`optimize.kernels`), so its build and evaluation grow
@@ -90,9 +93,9 @@ class ScenarioProblem:
         self.flap_index = flap_index(model)
         self.form = form = (
             KernelForm(model, self.mesh, self.variables, objective, limits, providers,
-                       scenarios, own) if derivatives == "kernels" else
+                       scenarios, own, offsets=True) if derivatives == "kernels" else
             ExpandedForm(model, self.mesh, self.variables, objective, limits, providers,
-                         solver.residual, scenarios, own))
+                         solver.residual, scenarios, own, offsets=True))
         self.layout, self.groups = form.layout, form.groups
         self.lbg, self.ubg = form.lbg, form.ubg
         self.ipopt = Ipopt(form, ipopt)
@@ -125,18 +128,28 @@ class ScenarioProblem:
                  if name in recourse} for k in range(self.scenarios)]
 
     def parameters(self, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
-                   objective_scale: float = 1.0) -> np.ndarray:
-        """Every scenario's base parameters and fixed drive, and the objective scale."""
-        return np.concatenate([*(scenario_parameters(p, d.frequency, d.dc, d.ac)
-                                 for p, d in zip(p_bases, drives, strict=True)),
+                   objective_scale: float = 1.0,
+                   offsets: Sequence[np.ndarray] | None = None) -> np.ndarray:
+        """Every scenario's base parameters, fixed drive and offsets of its designed
+        parameters (n_p each, SI, added to the design's value at the designed paths and
+        unused elsewhere; none by default), and the objective scale."""
+        n_p = len(self.model.parameter_names)
+        deltas = offsets if offsets is not None else [np.zeros(n_p)] * len(p_bases)
+        return np.concatenate([*(scenario_parameters(p, d.frequency, d.dc, d.ac,
+                                                     np.asarray(delta, dtype=float))
+                                 for p, d, delta in zip(p_bases, drives, deltas,
+                                                        strict=True)),
                                [objective_scale]])
 
     def solve(self, x0: np.ndarray, p_bases: Sequence[np.ndarray], drives: Sequence[Drive],
-              limits: SolveLimits | None = None) -> ScenarioSolution:
+              limits: SolveLimits | None = None,
+              offsets: Sequence[np.ndarray] | None = None) -> ScenarioSolution:
         """IPOPT on the whole NLP from x0, minimising minus the sum of the scenarios'
-        objectives over the magnitude of their mean there (`optimize.formulation`)."""
-        scale = abs(float(self.form.evaluate(x0, self.parameters(p_bases, drives))[0])) or 1.0
-        parameters = self.parameters(p_bases, drives, scale)
+        objectives over the magnitude of their mean there (`optimize.formulation`);
+        `offsets` those of each scenario's designed parameters (`parameters`)."""
+        scale = abs(float(self.form.evaluate(
+            x0, self.parameters(p_bases, drives, offsets=offsets))[0])) or 1.0
+        parameters = self.parameters(p_bases, drives, scale, offsets)
         run = self.ipopt.run(x0, parameters, self.variables, self.lbg, self.ubg, limits)
         return self._solution(run.result["x"], run.result["lam_g"], parameters, run.stats,
                               run.stopped_by, run.wall_time_s)
