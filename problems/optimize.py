@@ -381,9 +381,11 @@ def build_optimization(study, ipopt: dict | None = None) -> Optimization:
     clock = time.perf_counter()
     solver = PeriodicOrbitSolver(model, mesh)
     limits = limits_of(s, device, variables)
+    # a robust mean - lambda sigma objective: its surrogate's linear term (`backoff`)
+    linear = s.robust is not None and s.robust.objective == "mean_minus_sigma"
     problem = DesignProblem(model, variables, s.objective, limits, solver=solver,
                             ipopt={"ipopt.tol": s.tolerance, **(ipopt or {})},
-                            providers=device.kind.constraints)
+                            providers=device.kind.constraints, linear_objective=linear)
     build_time = time.perf_counter() - clock
     optimizer = DesignOptimizer(problem, bound.p, Drive(s.frequency, s.drive.dc, s.drive.ac))
     window_range = start_window(s, variables)

@@ -54,6 +54,7 @@ from flapopt.device import Device
 from flapopt.optimize.backoff import BackoffResult, LimitSpread, iterate_backoff
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable, parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
+from flapopt.optimize.objective_spread import iterate_robust_objective
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS
 from flapopt.optimize.scenario_design import (
     binding_scenarios,
@@ -203,8 +204,16 @@ def backoff_design(study, built, nominal: DesignSolution
                          covariance(tolerances, correlations))
     say(f"robust design (back-off): {len(tolerances)} tolerances, k = "
         + ", ".join(f"{v:.3g}" for v in sorted(set(k.values()))))
-    result = iterate_backoff(problem, spread, nominal, optimizer.p_base, optimizer.drive, k,
-                             s.robust.max_iterations, s.robust.change, say)
+    weight = (s.robust.sigma_weight or 1.0) if s.robust.objective == "mean_minus_sigma" \
+        else 0.0
+    if weight:      # f - lambda sigma_f by its trust-region surrogate
+        result = iterate_robust_objective(problem, spread, nominal, optimizer.p_base,
+                                          optimizer.drive, k, weight,
+                                          s.robust.max_iterations, s.robust.change, say)
+    else:
+        result = iterate_backoff(problem, spread, nominal, optimizer.p_base,
+                                 optimizer.drive, k, s.robust.max_iterations,
+                                 s.robust.change, say)
     wall = time.perf_counter() - clock
     solution = result.solution
     g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
@@ -244,7 +253,16 @@ def backoff_design(study, built, nominal: DesignSolution
                    "lift_to_weight": solution.mean_lift / solution.weight,
                    "mean_lift_uN": solution.mean_lift * 1e6, "design": solution.values,
                    "status": solution.status},
+        "objective": "nominal (the objective of the design's nominal device)",
     }
+    if weight:      # both designs judged by f - lambda sigma_f
+        entry["objective"] = (f"mean_minus_sigma: f - {weight:g} sigma_f, sigma_f the "
+                              "objective's first-order spread over the tolerances")
+        for name, at in (("nominal", nominal), ("robust", solution)):
+            sigma_f = spread.objective_sigma(at.p, at.drive, at.z)
+            entry[name].update(objective=at.objective - weight * sigma_f,
+                               nominal_device_objective=at.objective,
+                               objective_sigma=sigma_f, sigma_weight=weight)
     if not result.converged:
         entry["note"] = (f"the back-offs did not settle within {s.robust.max_iterations} "
                          "solves" if solution.success else
@@ -611,7 +629,10 @@ def _tally(nominal_record, records, wall: float) -> dict:
 
 def headline(entry: dict) -> list[str]:
     """The robust design's lines of the optimize headline."""
-    done = (f"{entry['iterations']} back-off solves, "
+    rounds = ("back-off rounds of f - lambda sigma_f"
+              if str(entry.get("objective", "")).startswith("mean_minus_sigma")
+              else "back-off solves")
+    done = (f"{entry['iterations']} {rounds}, "
             f"{'converged' if entry['converged'] else 'NOT converged'}"
             if entry["method"] == "backoff" else
             f"{entry['scenarios']['devices']} scenarios ({entry['scenarios']['sampling']}),"

@@ -71,14 +71,18 @@ class RobustSetting(StrictModel):
     """`tolerances` and `correlations` as in a tolerance study; `method`; `confidence` of
     each limit (one value, or by limit group with `default`; for the sigma points their
     k); `objective` nominal (the objective at the design's nominal device; the scenario
-    mean for method scenarios); the back-off iteration's `max_iterations` and `change`;
-    the `scenarios`; `verify`."""
+    mean for method scenarios) or, for method backoff, mean_minus_sigma (f - lambda
+    sigma_f to first order, lambda `sigma_weight`, 1 unless given; `optimize.backoff`);
+    the back-off iteration's `max_iterations` and `change`; the `scenarios`;
+    `recourse` (method scenarios: the designed drive settings each scenario tunes for
+    itself, its own copy of the design variable within its bounds); `verify`."""
 
     tolerances: Annotated[list[ToleranceSetting], Field(min_length=1, max_length=40)]
     correlations: list[CorrelationSetting] = []
     method: Literal["backoff", "scenarios"] = "backoff"
     confidence: Confidence | dict[str, Confidence] = 0.9
     objective: Literal["nominal", "mean_minus_sigma"] = "nominal"
+    sigma_weight: Annotated[float, Field(gt=0, le=10)] | None = None
     max_iterations: Annotated[int, Field(ge=1, le=50)] = 10
     change: Annotated[float, Field(gt=0, lt=1)] = 0.01
     verify: VerifySetting = VerifySetting()
@@ -103,8 +107,12 @@ class RobustSetting(StrictModel):
                              "scenarios (the back-off holds the design's drive)")
         if len(set(self.recourse)) < len(self.recourse):
             raise FieldError("recourse", f"a drive setting named twice: {self.recourse}")
-        if self.objective == "mean_minus_sigma":
-            raise FieldError("objective", "mean_minus_sigma is not built yet; use nominal")
+        if self.objective == "mean_minus_sigma" and self.method != "backoff":
+            raise FieldError("objective", "mean_minus_sigma is of method: backoff (the "
+                             "scenarios' objective is their mean); use nominal")
+        if self.sigma_weight is not None and self.objective != "mean_minus_sigma":
+            raise FieldError("sigma_weight", "the lambda of objective: mean_minus_sigma; "
+                             f"the objective is {self.objective}")
         if isinstance(self.confidence, dict) and not self.confidence:
             raise FieldError("confidence", "expected a confidence or a mapping of limit "
                              "groups to confidences")

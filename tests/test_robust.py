@@ -73,7 +73,9 @@ def _tolerance(index: int, **changes):
     (_robust(method="scenarios"), "settings.robust.scenarios", "needs"),
     (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 6}),
      "settings.robust.scenarios.devices", "power of two"),
-    (_robust(objective="mean_minus_sigma"), "settings.robust.objective", "not built"),
+    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8},
+             objective="mean_minus_sigma"), "settings.robust.objective", "backoff"),
+    (_robust(sigma_weight=2), "settings.robust.sigma_weight", "mean_minus_sigma"),
     (_robust(recourse=["drive.frequency"]), "settings.robust.recourse", "method: scenarios"),
     (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8},
              recourse=["drive.ac"]), "settings.robust.recourse.0", "not a design variable"),
@@ -176,6 +178,34 @@ def test_backoff_sigma_matches_a_monte_carlo_at_small_tolerances(lf1203_design):
     values = np.array([_limit_rows(spread, solution.p + small @ (L @ e), solution.z)[rows]
                        for e in rng.standard_normal((1500, D.shape[1]))])
     assert np.std(values, axis=0, ddof=1) == pytest.approx(sigma[rows], rel=0.05)
+
+
+def _objective(spread, p, z):
+    """The objective of the fixed device p at the study's drive, its orbit re-solved."""
+    fixed = spread.fixed
+    orbit = fixed.solver.solve(DRIVE, p, z)
+    assert orbit.converged, orbit.status
+    return float(fixed.evaluate(fixed.initial_x({}, orbit.z), fixed.parameters(p, DRIVE))[0])
+
+
+def test_objective_sigma_is_exact_and_matches_a_monte_carlo(lf1203_design):
+    """s_f = df/de against central differences of independent Newton solves, and at 1/20
+    of the tolerances sigma_f against the standard deviation of the objective over 1500
+    correlated devices within 5 % (its sampling error ~2 %)."""
+    _, _, solution, spread, D = lf1203_design
+    s_f = spread.objective_sensitivity(solution.p, DRIVE, solution.z)
+    step = 1e-3
+    fd = np.array([(_objective(spread, solution.p + step * D[:, j], solution.z)
+                    - _objective(spread, solution.p - step * D[:, j], solution.z)) / (2 * step)
+                   for j in range(D.shape[1])])
+    np.testing.assert_allclose(s_f, fd, rtol=0, atol=1e-5 * np.max(np.abs(fd)))
+    sigma = spread.objective_sigma(solution.p, DRIVE, solution.z)
+    assert sigma == pytest.approx(float(np.sqrt(fd @ COVARIANCE @ fd)), rel=1e-5)
+    rng = np.random.default_rng(13)
+    L = np.linalg.cholesky(COVARIANCE)
+    values = [_objective(spread, solution.p + (D / 20) @ (L @ e), solution.z)
+              for e in rng.standard_normal((1500, D.shape[1]))]
+    assert np.std(values, ddof=1) == pytest.approx(sigma / 20, rel=0.05)
 
 
 def test_backed_off_optimum_holds_its_limits_k_sigma_inside(lf1203_design):

@@ -20,6 +20,10 @@ The back-off (the standard iteration): solve; at the solution, b_i = k_i sigma_i
 again, warm from the last solution, with every upper bound ub_i lowered to ub_i - b_i
 and every lower bound lb_i raised to lb_i + b_i; until the back-offs change by less
 than `change` (of each group's largest back-off) from one solve to the next.
+
+The objective's spread sigma_f comes from the same sensitivities (s_f = df/dw dw/de +
+df/dp D, sigma_f^2 = s_f^T Sigma s_f), for the robust objective f - lambda sigma_f
+(`optimize.objective_spread`).
 """
 
 from __future__ import annotations
@@ -56,26 +60,44 @@ class LimitSpread:
         if layout != [(g.name, g.size) for g in problem.groups]:
             raise ValueError("the limits of the fixed device differ from the design NLP's: "
                              f"{layout} against {[(g.name, g.size) for g in problem.groups]}")
-        xs, ps, _, gs = fixed.form.lagrangian_symbols()
+        xs, ps, fs, gs = fixed.form.lagrangian_symbols()
         seeds = ca.MX.sym("D", ps.shape[0], m) if isinstance(xs, ca.MX) else \
             ca.SX.sym("D", ps.shape[0], m)
         n_p = len(problem.model.parameter_names)
         # the seeds move p only (not the drive, not the objective scale)
         padded = ca.vertcat(seeds[:n_p, :], ca.DM.zeros(ps.shape[0] - n_p, m))
+        # f of the fixed device at scale 1 is minus its objective
         self._jacobians = ca.Function("limit_spread_jacobians", [xs, ps, seeds],
-                                      [gs, ca.jacobian(gs, xs), ca.jtimes(gs, ps, padded)])
+                                      [gs, ca.jacobian(gs, xs), ca.jtimes(gs, ps, padded),
+                                       ca.jacobian(fs, xs), ca.jtimes(fs, ps, padded)])
 
     def sensitivities(self, p: np.ndarray, drive: Drive, z: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray]:
         """(g, S): the rows of the limits at the device p driven at `drive` with its orbit
         z (scaled collocation unknowns), and S = dg/de (rows x m), the orbit re-solved."""
+        g, S, _ = self._sensitivities(p, drive, z)
+        return g, S
+
+    def objective_sensitivity(self, p: np.ndarray, drive: Drive, z: np.ndarray
+                              ) -> np.ndarray:
+        """s_f = df/de (m): the objective's first-order move with the variates."""
+        return self._sensitivities(p, drive, z)[2]
+
+    def objective_sigma(self, p: np.ndarray, drive: Drive, z: np.ndarray) -> float:
+        """sigma_f = sqrt(s_f^T Sigma s_f), the objective's first-order spread."""
+        s = self.objective_sensitivity(p, drive, z)
+        return float(np.sqrt(max(float(s @ self.covariance @ s), 0.0)))
+
+    def _sensitivities(self, p: np.ndarray, drive: Drive, z: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """g, S = dg/de and s_f = df/de at the device p, drive and orbit z."""
         fixed = self.fixed
         x = fixed.initial_x({}, z)
         P = fixed.parameters(p, drive)
         n_p = len(fixed.model.parameter_names)
         seeds = np.zeros((P.size, self.directions.shape[1]))
         seeds[:n_p] = self.directions
-        g, J, JP = self._jacobians(x, P, seeds)
+        g, J, JP, Jf, JfP = self._jacobians(x, P, seeds)
         g = np.asarray(g).ravel()
         J = scipy.sparse.csc_matrix(J.sparse()) if hasattr(J, "sparse") else \
             scipy.sparse.csc_matrix(np.asarray(J))
@@ -93,7 +115,9 @@ class LimitSpread:
         dx = np.vstack([dz, de])
         S = J @ dx + JP
         S[rows] = 0.0
-        return g, S
+        Jf = np.asarray(ca.DM(Jf).full()) if not isinstance(Jf, np.ndarray) else Jf
+        s_f = -(Jf @ dx + np.asarray(JfP, dtype=float)).ravel()
+        return g, S, s_f
 
     def sigma(self, p: np.ndarray, drive: Drive, z: np.ndarray) -> np.ndarray:
         """sigma_i = sqrt(s_i^T Sigma s_i) of every row (0 for the orbit equations)."""
@@ -115,6 +139,13 @@ class BackoffStep:
     change: float
     #: the largest back-off k sigma of each group at this solution
     largest_backoff: dict[str, float] = field(default_factory=dict)
+    #: with a mean - lambda sigma objective (`objective_spread`): sigma_f at this
+    #: solution, f - lambda sigma_f, the trust-region solves it took and whether they
+    #: settled (None without)
+    objective_sigma: float | None = None
+    robust_objective: float | None = None
+    solves: int | None = None
+    settled: bool | None = None
 
 
 @dataclass
@@ -128,6 +159,10 @@ class BackoffResult:
     steps: list[BackoffStep]
     converged: bool
     k: dict[str, float]
+    #: lambda, and sigma_f and f - lambda sigma_f at the solution (0, None, None without)
+    objective_weight: float = 0.0
+    objective_sigma: float | None = None
+    robust_objective: float | None = None
 
 
 def relative_change(new: np.ndarray, old: np.ndarray, groups) -> float:
@@ -164,14 +199,12 @@ def iterate_backoff(problem: DesignProblem, spread: LimitSpread, nominal: Design
                     say: Callable[[str], None] = lambda _: None) -> BackoffResult:
     """The back-off iteration from a nominal optimum (see the module text); k[group] the
     multiple of sigma each group keeps (groups not named keep none)."""
-    factor = np.zeros(problem.lbg.size)
-    for g in problem.groups:
-        factor[g.start:g.stop] = k.get(g.name, 0.0)
+    factor = backoff_factors(problem, k)
     solution = nominal
     sigma = spread.sigma(solution.p, solution.drive, solution.z)
     backoff = factor * sigma
     steps = [BackoffStep(0, solution.status, solution.success, solution.iterations,
-                         solution.objective, float("nan"), _largest(problem, backoff))]
+                         solution.objective, float("nan"), largest_backoff(problem, backoff))]
     converged = False
     for iteration in range(1, max_iterations + 1):
         upper, lower = backed_off_bounds(problem, backoff)
@@ -181,7 +214,7 @@ def iterate_backoff(problem: DesignProblem, spread: LimitSpread, nominal: Design
         moved = relative_change(new, backoff, problem.groups)
         steps.append(BackoffStep(iteration, solution.status, solution.success,
                                  solution.iterations, solution.objective, moved,
-                                 _largest(problem, new)))
+                                 largest_backoff(problem, new)))
         say(f"back-off {iteration}: IPOPT {solution.status} ({solution.iterations} "
             f"iterations), objective {solution.objective:.5g}, back-offs changed by "
             f"{100 * moved:.2f} %")
@@ -194,6 +227,15 @@ def iterate_backoff(problem: DesignProblem, spread: LimitSpread, nominal: Design
     return BackoffResult(solution, backoff, sigma, steps, converged, dict(k))
 
 
-def _largest(problem: DesignProblem, backoff: np.ndarray) -> dict[str, float]:
+def backoff_factors(problem: DesignProblem, k: dict[str, float]) -> np.ndarray:
+    """k of every row of the NLP's constraints (0 for the orbit and groups not named)."""
+    factor = np.zeros(problem.lbg.size)
+    for g in problem.groups:
+        factor[g.start:g.stop] = k.get(g.name, 0.0)
+    return factor
+
+
+def largest_backoff(problem: DesignProblem, backoff: np.ndarray) -> dict[str, float]:
+    """The largest back-off of each limit group."""
     return {g.name: float(np.max(backoff[g.start:g.stop], initial=0.0))
             for g in problem.groups if g.name != "orbit"}

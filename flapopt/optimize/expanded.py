@@ -44,11 +44,12 @@ class ExpandedForm:
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
                  providers: Sequence[ConstraintProvider], residual: ca.Function,
-                 scenarios: int = 1, recourse: Sequence[int] = (), offsets: bool = False):
+                 scenarios: int = 1, recourse: Sequence[int] = (), offsets: bool = False,
+                 linear_objective: bool = False):
         interval_rows(model, mesh, limits, providers)   # the rows' scopes checked alike
         n_p = len(model.parameter_names)
         self.layout = layout = Layout(len(variables), 2 * model.n * mesh.size, n_p, scenarios,
-                                      tuple(recourse), offsets)
+                                      tuple(recourse), offsets, linear_objective)
         u = ca.MX.sym("u", layout.n_shared)
         P = ca.MX.sym("P", layout.parameter_size)
         parts, g, results = [u], [], []
@@ -103,6 +104,8 @@ class ExpandedForm:
         mean_value = ca.sum2(value) / scenarios
         self.g = ca.vertcat(*g)
         self.f = -ca.sum2(value) / P[layout.scale_index]
+        if linear_objective:
+            self.f += ca.dot(P[layout.linear], u) / P[layout.scale_index]
         self.evaluate = ca.Function(
             "design_evaluate", [self.x, P], [mean_value, lift, weight, power, p, drive, self.g],
             ["x", "parameters"],

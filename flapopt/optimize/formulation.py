@@ -13,7 +13,10 @@ P = [p_base_1, drive_1, (delta_1,) ..., p_base_K, drive_K, (delta_K,) objective 
 delta_k (n_p, SI, with `offsets` only) scenario k's additive offsets of the designed
 parameters: its device takes value + delta_k[path] at each path a design variable sets
 (a fabrication error about the designed value; the entries at other paths unused, the
-base p_base_k carries those). Rows: scenario by
+base p_base_k carries those), and, with `linear_objective` only, c (one per shared
+design variable) before the scale: IPOPT's f gains c^T u / scale (a linear term in the
+scaled design variables, e.g. a first-order surrogate of a spread, `optimize.backoff`),
+the objective reported (`evaluate`) not. Rows: scenario by
 scenario, each in the order of its groups. The objective (maximised) is the mean of the
 scenarios' objectives; IPOPT minimises f = -sum / scale (K times -mean / scale), the
 scale the mean's magnitude at the start: each scenario then weighs against its own
@@ -59,6 +62,8 @@ class Layout:
     recourse: tuple[int, ...] = ()
     #: each scenario's parameters carry delta_k, the offsets of its designed parameters
     offsets: bool = False
+    #: P carries c, the gradient of a linear term c^T u / scale added to IPOPT's f
+    linear_objective: bool = False
 
     @property
     def n_shared(self) -> int:
@@ -107,7 +112,13 @@ class Layout:
 
     @property
     def parameter_size(self) -> int:
-        return self.scenarios * self.scenario_parameters + 1
+        return self.linear.stop + 1
+
+    @property
+    def linear(self) -> slice:
+        """Where c sits in P (empty without `linear_objective`)."""
+        start = self.scenarios * self.scenario_parameters
+        return slice(start, start + (self.n_shared if self.linear_objective else 0))
 
     def parameters(self, k: int) -> slice:
         return slice(k * self.scenario_parameters, (k + 1) * self.scenario_parameters)

@@ -203,12 +203,13 @@ class KernelForm:
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
                  providers: Sequence[ConstraintProvider], scenarios: int = 1,
-                 recourse: Sequence[int] = (), offsets: bool = False):
+                 recourse: Sequence[int] = (), offsets: bool = False,
+                 linear_objective: bool = False):
         self.model, self.mesh, self.variables = model, mesh, list(variables)
         n_p = len(model.parameter_names)
         self.ns = 2 * model.n
         self.layout = layout = Layout(len(self.variables), self.ns * mesh.size, n_p, scenarios,
-                                      tuple(recourse), offsets)
+                                      tuple(recourse), offsets, linear_objective)
         interval = interval_rows(model, mesh, limits, providers)
         self.kernels: dict[str, Kernel] = {}
         self._design_level(interval, objective, limits)
@@ -497,6 +498,7 @@ class KernelGraph:
             z_next.append(ca.reshape(w, ns, N * points)[:, next_starts])
         e = ca.horzcat(*(x[layout.extras(k)] for k in range(K)))
         self._u, self._P_k, self._scale = u, P_k, P[layout.scale_index]
+        self._linear = P[layout.linear]
         self._args = [ca.horzcat(*v), ca.horzcat(*z_next), s, e, form.tau,
                       ca.DM(form.mesh.width)]
         self._D = D
@@ -514,6 +516,8 @@ class KernelGraph:
         means = mapped["interval_means"](*self._args)
         f = -ca.sum2(mapped["design_level"](means, s, e, self._P_k, self._scale)[0]) \
             / self._scale
+        if layout.linear_objective:     # + c^T u / scale (`formulation.Layout`)
+            f += ca.dot(self._linear, self.form.x[:layout.n_shared]) / self._scale
         n_p = layout.n_parameters
         return (f, g, [objective, lift, weight, power, s[3:3 + n_p, :], s[:3, :], g])
 
@@ -548,6 +552,9 @@ class KernelGraph:
         gradient = ca.mtimes(G.T, ca.vec(df_dQ.T) if nQ else ca.MX(0, 1)) + scatter(
             df_dy, _block(df_dy.sparsity(), K), np.zeros((K, 1), dtype=int),
             form.design_columns, (1, nx)).T
+        if form.layout.linear_objective:
+            n = form.layout.n_shared
+            gradient += ca.vertcat(self._linear / self._scale, ca.MX(nx - n, 1))
         return J, gradient
 
     def _quadrature(self) -> tuple[ca.MX, ca.MX]:

@@ -115,6 +115,9 @@ class DesignProblem:
         ipopt: extra IPOPT options.
         providers: the device kind's constraint providers (`optimize.constraints`); a
             limit that none of them serves raises ConstraintError.
+        linear_objective: IPOPT's f takes a linear term c^T u / scale, c given per solve
+            (`objective_gradient`; `formulation.Layout`), for a surrogate of a term the
+            NLP does not hold (the first-order spread of the objective, `backoff`).
     """
 
     def __init__(self, model: Model, variables: list[DesignVariable],
@@ -122,7 +125,7 @@ class DesignProblem:
                  mesh: CollocationMesh | None = None,
                  solver: PeriodicOrbitSolver | None = None, ipopt: dict | None = None,
                  providers: Sequence[ConstraintProvider] = (),
-                 derivatives: Derivatives = "kernels"):
+                 derivatives: Derivatives = "kernels", linear_objective: bool = False):
         self.model = model
         self.variables = list(variables)
         self.objective_name = objective
@@ -137,10 +140,11 @@ class DesignProblem:
         self.flap_index = flap_index(model)
         self.n_design, self.n_orbit = len(self.variables), self.solver.size
         self.form = form = (
-            KernelForm(model, self.mesh, self.variables, objective, limits, providers)
+            KernelForm(model, self.mesh, self.variables, objective, limits, providers,
+                       linear_objective=linear_objective)
             if derivatives == "kernels" else
             ExpandedForm(model, self.mesh, self.variables, objective, limits, providers,
-                         self.solver.residual))
+                         self.solver.residual, linear_objective=linear_objective))
         self.groups, self.lbg, self.ubg = form.groups, form.lbg, form.ubg
         self.evaluate = form.evaluate
         self.ipopt = Ipopt(form, ipopt)
@@ -166,11 +170,15 @@ class DesignProblem:
         return np.concatenate([design_part(self.variables, values),
                                orbit_part(self.model, self.flap_index, z)])
 
-    def parameters(self, p_base: np.ndarray, drive: Drive, objective_scale: float = 1.0
-                   ) -> np.ndarray:
-        """The NLP's parameter vector: base design, fixed drive settings, objective scale."""
+    def parameters(self, p_base: np.ndarray, drive: Drive, objective_scale: float = 1.0,
+                   objective_gradient: np.ndarray | None = None) -> np.ndarray:
+        """The NLP's parameter vector: base design, fixed drive settings, (with a linear
+        objective term, its gradient c in the scaled design variables: zero unless
+        given), objective scale."""
+        c = np.zeros(self.form.layout.linear.stop - self.form.layout.linear.start) \
+            if objective_gradient is None else np.asarray(objective_gradient, dtype=float)
         return np.concatenate([scenario_parameters(p_base, drive.frequency, drive.dc,
-                                                   drive.ac), [objective_scale]])
+                                                   drive.ac), c, [objective_scale]])
 
     def values_of(self, x: np.ndarray) -> dict[str, float]:
         """SI values of the design variables in a decision vector (or its first entries)."""
@@ -209,23 +217,28 @@ class DesignProblem:
     def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive,
               upper: dict[str, float | np.ndarray] | None = None,
               limits: SolveLimits | None = None,
-              lower: dict[str, float | np.ndarray] | None = None) -> DesignSolution:
+              lower: dict[str, float | np.ndarray] | None = None,
+              objective_gradient: np.ndarray | None = None,
+              variables: Sequence[DesignVariable] | None = None) -> DesignSolution:
         """Solve from x0; `drive` gives the drive settings that are not design variables;
         `upper` replaces the upper bound of named constraint groups for this solve (e.g.
         the epsilon of `max_mean_power`; a value, or one per row of the group), `lower`
         their lower bound (a robust design's back-off); `limits` stop this solve after a number of
         IPOPT iterations (status Maximum_Iterations_Exceeded) or at a wall time
         (Maximum_WallTime_Exceeded), `stopped_by` saying which. The objective is scaled by
-        its magnitude at x0."""
+        its magnitude at x0; `objective_gradient` the c of a linear objective term
+        (`linear_objective`; f + c^T u / scale); `variables` the design variables with
+        the bounds of this solve (the same variables, e.g. a trust region's bounds)."""
         scale = abs(self.objective_at(x0, p_base, drive)) or 1.0
-        parameters = self.parameters(p_base, drive, scale)
+        parameters = self.parameters(p_base, drive, scale, objective_gradient)
         ubg = self.ubg.copy()
         lbg = self.lbg.copy()
         for bounds, new in ((ubg, upper), (lbg, lower)):
             for name, bound in (new or {}).items():
                 group = self.group(name)
                 bounds[group.start:group.stop] = bound
-        run = self.ipopt.run(x0, parameters, self.variables, lbg, ubg, limits)
+        run = self.ipopt.run(x0, parameters, list(variables or self.variables), lbg, ubg,
+                             limits)
         result, stats = run.result, run.stats
         x, lam_g, lam_x = result["x"], result["lam_g"], result["lam_x"]
         objective, lift, weight, power, p, drive_values, g = (
