@@ -81,26 +81,29 @@ def hover_case():
     return bound, variables, limits, solver, drive, orbit.z, device.kind.constraints
 
 
-@pytest.mark.parametrize("scenarios, objective, recourse, offsets",
-                         [(1, "lift_per_weight", (), False), (2, "lift_per_weight", (), False),
-                          (2, "lift_per_power", (), False),
-                          (2, "lift_per_weight", ("drive.frequency", "drive.ac"), False),
-                          (2, "lift_per_weight", ("drive.frequency",), True)])
+@pytest.mark.parametrize("scenarios, objective, recourse, offsets, linear",
+                         [(1, "lift_per_weight", (), False, False),
+                          (2, "lift_per_weight", (), False, False),
+                          (2, "lift_per_power", (), False, False),
+                          (2, "lift_per_weight", ("drive.frequency", "drive.ac"), False, False),
+                          (2, "lift_per_weight", ("drive.frequency",), True, False),
+                          (1, "lift_per_weight", (), False, True)])
 def test_kernel_derivatives_equal_the_expanded_nlp_at_random_points(hover_case, scenarios,
                                                                     objective, recourse,
-                                                                    offsets):
+                                                                    offsets, linear):
     """With recourse, each scenario's own frequency and amplitude (issue 27) enter its
     kernels' design vector in place of the shared ones; with offsets, each scenario's
     designed parameters are the design's values plus its own offsets (random, a few per
-    cent of the base device's, at every parameter: those not designed unused)."""
+    cent of the base device's, at every parameter: those not designed unused); with a
+    linear objective term, f + c^T u / scale (c random)."""
     bound, variables, limits, solver, drive, z, providers = hover_case
     model, mesh = bound.model, solver.mesh
     own = [j for j, v in enumerate(variables) if v.name in recourse]
     assert len(own) == len(recourse)
     kernels = KernelForm(model, mesh, variables, objective, limits, providers, scenarios,
-                         own, offsets)
+                         own, offsets, linear)
     expanded = ExpandedForm(model, mesh, variables, objective, limits, providers,
-                            solver.residual, scenarios, own, offsets)
+                            solver.residual, scenarios, own, offsets, linear)
     assert kernels.layout.size == expanded.layout.size == (
         len(variables) + scenarios * (z.size + 2 + len(own)) - len(own))
     assert [(g.name, g.start, g.stop, g.design_only, g.scenario) for g in kernels.groups] \
@@ -114,8 +117,9 @@ def test_kernel_derivatives_equal_the_expanded_nlp_at_random_points(hover_case, 
              for k in range(scenarios)]
     deltas = [0.02 * bound.p * rng.uniform(-1, 1, size=bound.p.size) if offsets
               else np.zeros(0) for _ in range(scenarios)]
+    c = rng.normal(size=kernels.layout.n_shared) if linear else np.zeros(0)
     P = np.concatenate([*(np.r_[b, drive.frequency, drive.dc, drive.ac, delta]
-                          for b, delta in zip(bases, deltas, strict=True)), [1.7]])
+                          for b, delta in zip(bases, deltas, strict=True)), c, [1.7]])
     assert P.size == kernels.layout.parameter_size
     checked = 0
     for x in random_points(kernels, [v.nlp_bounds for v in variables], z, rng, 6):
