@@ -492,11 +492,14 @@ def verification_context(study) -> tuple:
 
 def design_coordinates(variables: Sequence[DesignVariable], solution: DesignSolution
                        ) -> dict[str, float]:
-    """A design's device parameters (tied ones included) and its drive, by path."""
+    """A design's device parameters (tied ones included) and its drive, by path, each
+    design variable within its bounds (IPOPT may end a hair outside one, and a tuning
+    started there would be refused)."""
     values = {v.name: min(max(solution.values[v.name], v.lower), v.upper) for v in variables}
     return {**parameter_values(list(variables), values),
             "drive.frequency": solution.drive.frequency, "drive.dc": solution.drive.dc,
-            "drive.ac": solution.drive.ac}
+            "drive.ac": solution.drive.ac,
+            **{v.name: values[v.name] for v in variables if v.is_drive}}
 
 
 def initial_coordinates(variables: Sequence[DesignVariable], drive: Drive

@@ -114,3 +114,21 @@ def test_the_nominal_devices_tuned_drive_at_the_scenario_design(recourse_design)
     # the nominal scenario (offset 0) is this device: its recourse is this tuning too
     assert sol.recourse_values[1]["drive.frequency"] == pytest.approx(
         alone.drive.frequency, rel=1e-6)
+
+
+def test_design_coordinates_keep_a_designed_drive_within_its_bounds():
+    """IPOPT ends a bound-active frequency 4.5e-7 Hz above 45 Hz (seen in
+    lf1203_robust_scenarios.yaml); the verification starts each device's tuning there, so
+    the coordinates clip it as they clip the device parameters."""
+    from types import SimpleNamespace
+
+    from flapopt.problems.robust import design_coordinates
+
+    variables = [DesignVariable("wing.pitch_hinge.thickness", 20e-6, 75e-6, 25e-6, 25e-6),
+                 DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0)]
+    solution = SimpleNamespace(values={"wing.pitch_hinge.thickness": 19.9999e-6,
+                                       "drive.frequency": 45.00000045},
+                               drive=Drive(45.00000045, 75.0, 70.0))
+    coordinates = design_coordinates(variables, solution)
+    assert coordinates == {"wing.pitch_hinge.thickness": 20e-6, "drive.frequency": 45.0,
+                           "drive.dc": 75.0, "drive.ac": 70.0}
