@@ -1,13 +1,14 @@
 # LF1203: the optimum of flapopt study lf1203_robust_scenarios (problem optimize)
-# objective lift_per_weight = 0.02190449938669912, lift-to-weight 0.02190449938669912; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 d9adc2789c4361f393bc4e22851810845d0f000bd622b7934a07481cf31d585d
-# input lf1203_robust_scenarios.yaml sha256 2d86d8e9acc27d197a68063abbe5a63287791d3e22087cf119a9f2d8138836f8
+# objective lift_per_weight = 0.024435988387992887, lift-to-weight 0.024435988387992887; IPOPT Solve_Succeeded; verified: yes
+# study config sha256 3c3e8f0273c9915f5d3f4d361858f70a028a65ea373b3374c8d6e6754e51e4af
+# input lf1203_robust_scenarios.yaml sha256 42da0793ccba664086aaa43207e270d796eaf5b32b313f1c1db4baa55dc67188
 # input ../devices/lf1203.yaml sha256 4a82ed2daf026763b06667a8cea02f5849f200197f742d687570b13a43e80225
-# the optimal drive (a study's, not a device value): frequency 37.0 Hz, dc 75.0 V, ac 75.0 V
+# the optimal drive (a study's, not a device value): frequency 43.020991563125726 Hz, dc 75.0 V, ac 75.0 V
 # designed values (written below in SI, to round-trip exactly):
-#   wing.pitch_hinge.length = 1797.535029 um
+#   wing.pitch_hinge.length = 2000 um
 #   flexures.O.length = 2000 um
-#   transmission.crank_length = 0.4257017079 mm
+#   transmission.crank_length = 0.8058141932 mm
+#   wing.pitch_hinge.thickness = 30.37993797 um
 # everything else as in lf1203.yaml with the study's device_overrides
 name: LF1203
 description: SUEX slider-rocker LionFly with a compliant wing pitch hinge (Chapter
@@ -34,7 +35,7 @@ actuator:
   rated_voltage: 150 V
 transmission:
   coupler_link_length: 3.25 mm
-  crank_length: 0.0004257017078903288 m
+  crank_length: 0.0008058141932015025 m
   vertical_offset: 0.77 mm
   mass: 21.62 mg
   reference: operating
@@ -134,8 +135,8 @@ wing:
     inertia_xy: -37.29 mg*mm^2
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
-    length: 0.001797535028911612 m
-    thickness: 25.74 um
+    length: 0.002 m
+    thickness: 3.037993797083407e-05 m
     width: 4.857 mm
   spar:
     mass: 8.62 mg
