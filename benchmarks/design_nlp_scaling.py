@@ -72,17 +72,26 @@ class Case:
         self.providers = device.kind.constraints
         self.solver = PeriodicOrbitSolver(self.model, CollocationMesh(intervals, 4))
         self.drive = Drive(s.frequency, s.drive.dc, s.drive.ac)
+        # the start sweep on the virtual machine, the caller's compile mode kept
+        previous = os.environ.get(compiled.MODE_ENV)
         os.environ[compiled.MODE_ENV] = "off"
         optimizer = DesignOptimizer(DesignProblem(
             self.model, self.variables, "lift_per_weight", self.limits, solver=self.solver,
             providers=self.providers), self.p, self.drive)
         self.start = optimizer.start({v.name: v.initial for v in self.variables},
                                      (s.start.start, s.start.stop, s.start.points))
+        if previous is None:
+            del os.environ[compiled.MODE_ENV]
+        else:
+            os.environ[compiled.MODE_ENV] = previous
 
-    def scenarios(self, K: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
-        """The scenarios' parameters and their orbits at the start design."""
+    def scenarios(self, K: int, values: dict[str, float] | None = None,
+                  z: np.ndarray | None = None) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """The scenarios' parameters and their orbits at a design (the start design by
+        default), each by Newton from the orbit `z` (the start's by default)."""
         names = self.model.parameter_names
-        values = self.start.values
+        values = values or self.start.values
+        z = self.start.orbit.z if z is None else z
         drive = Drive(values["drive.frequency"], values["drive.dc"], values["drive.ac"])
         p_start = self.p.copy()
         for v in self.variables:
@@ -95,9 +104,9 @@ class Case:
             for name in SPREAD:
                 p[names.index(name)] *= factor
                 p_k[names.index(name)] *= factor
-            orbit = self.solver.solve(drive, p_k, self.start.orbit.z)
+            orbit = self.solver.solve(drive, p_k, z)
             if not orbit.converged:
-                raise RuntimeError(f"scenario {k}: no orbit at the start ({orbit.status})")
+                raise RuntimeError(f"scenario {k}: no orbit at the design ({orbit.status})")
             bases.append(p)
             zs.append(orbit.z)
         return bases, zs

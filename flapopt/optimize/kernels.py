@@ -32,6 +32,7 @@ Build and evaluation costs are linear in intervals and scenarios.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -217,9 +218,22 @@ class KernelForm:
         self._place()
         self.x = ca.MX.sym("x", layout.size)
         self.P = ca.MX.sym("P", layout.parameter_size)
-        graph = self.graph()
+        self._vm = graph = self.graph()
         self.f, self.g, self.evaluate = graph.f, graph.g, graph.evaluate
-        self.grad_f, self.jac_g, self.hess_lag = graph.grad_f, graph.jac_g, graph.hess_lag
+
+    # the derivatives on the virtual machine, built when asked for (with compiled
+    # kernels IPOPT takes those of the compiled graph, and these are never built)
+    @property
+    def grad_f(self) -> ca.Function:
+        return self._vm.grad_f
+
+    @property
+    def jac_g(self) -> ca.Function:
+        return self._vm.jac_g
+
+    @property
+    def hess_lag(self) -> ca.Function:
+        return self._vm.hess_lag
 
     def graph(self, compiled: dict[str, ca.Function] | None = None) -> KernelGraph:
         """The NLP's graph with the kernels, compiled copies in place of those named."""
@@ -444,20 +458,39 @@ class KernelGraph:
         self._contractions: dict[str, ca.Function] = {}
         x, P = form.x, form.P
         self._inputs(x, P)
-        self.f, self.g, outputs = self._values()
-        self.evaluate = ca.Function(
-            "design_evaluate", [x, P], outputs, ["x", "parameters"],
+        self.f, self.g, self._outputs = self._values()
+
+    # each Function built on first use: a graph serves either the values (the form's,
+    # on the virtual machine) or the derivatives (the compiled graph's), rarely both
+
+    @functools.cached_property
+    def evaluate(self) -> ca.Function:
+        return ca.Function(
+            "design_evaluate", [self.form.x, self.form.P], self._outputs, ["x", "parameters"],
             ["objective", "mean_lift", "weight", "mean_power", "p", "drive", "g"])
-        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", form.lbg.size)
-        jacobian, gradient = self._first_derivatives()
+
+    @functools.cached_property
+    def _derivatives(self) -> tuple[ca.MX, ca.MX]:
+        return self._first_derivatives()
+
+    @functools.cached_property
+    def grad_f(self) -> ca.Function:
         # IPOPT reads the gradient as a dense column
-        self.grad_f = ca.Function("design_grad_f", [x, P], [self.f, ca.densify(gradient)],
-                                  ["x", "p"], ["f", "grad_f_x"])
-        self.jac_g = ca.Function("design_jac_g", [x, P], [self.g, jacobian], ["x", "p"],
-                                 ["g", "jac_g_x"])
-        self.hess_lag = ca.Function("design_hess_lag", [x, P, lam_f, lam_g],
-                                    [self._hessian(lam_f, lam_g)],
-                                    ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+        return ca.Function("design_grad_f", [self.form.x, self.form.P],
+                           [self.f, ca.densify(self._derivatives[1])], ["x", "p"],
+                           ["f", "grad_f_x"])
+
+    @functools.cached_property
+    def jac_g(self) -> ca.Function:
+        return ca.Function("design_jac_g", [self.form.x, self.form.P],
+                           [self.g, self._derivatives[0]], ["x", "p"], ["g", "jac_g_x"])
+
+    @functools.cached_property
+    def hess_lag(self) -> ca.Function:
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", self.form.lbg.size)
+        return ca.Function("design_hess_lag", [self.form.x, self.form.P, lam_f, lam_g],
+                           [self._hessian(lam_f, lam_g)], ["x", "p", "lam_f", "lam_g"],
+                           ["triu_hess_gamma_x_x"])
 
     def _contracted(self, A: ca.MX, block: ca.Sparsity) -> ca.MX:
         """[A_s D, A_e] of every scenario: derivatives in z = [s, e] (m x n_z blocks side by
