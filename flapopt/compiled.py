@@ -173,11 +173,16 @@ def _renamed(function: ca.Function, name: str) -> ca.Function:
                        function.name_out())
 
 
-def key_of(function: ca.Function, cc: str, with_jacobian: bool = False) -> str:
+def key_of(function: ca.Function, cc: str, with_jacobian: bool = False,
+           identity: str | None = None) -> str:
     """The hash naming a Function's library: its graph, CasADi, the compiler, the flags,
-    whether the library has the Jacobian too."""
+    whether the library has the Jacobian too. `identity`, when given, stands for the
+    graph: a string that determines it (its name and what its builder derives it from),
+    far cheaper than serialising a large derived graph."""
     digest = hashlib.sha256()
-    parts = [ca.__version__, _compiler_identity(cc), " ".join(FLAGS), function.serialize()]
+    graph = f"{function.name()}\n{identity}" if identity is not None \
+        else function.serialize()
+    parts = [ca.__version__, _compiler_identity(cc), " ".join(FLAGS), graph]
     if with_jacobian:     # (a Function alone keeps the key it had before this option)
         parts.insert(3, "with jacobian")
     for part in parts:
@@ -207,10 +212,12 @@ class Compiler:
     returns those whose libraries exist (`on`: all of them, compiled now if need be;
     `auto`: those in the cache, the others handed to a background process once a
     process; `off`: none). `notes` says what happened. The Functions named in
-    `with_jacobian` are compiled with their Jacobians."""
+    `with_jacobian` are compiled with their Jacobians; those named in `identities` are
+    keyed by the identity given (`key_of`), the others by their serialised graph."""
 
     functions: dict[str, ca.Function]
     with_jacobian: frozenset[str] = frozenset()
+    identities: dict[str, str] = field(default_factory=dict)
     mode: Mode = field(default_factory=mode)
     directory: Path = field(default_factory=cache_directory)
     notes: list[str] = field(default_factory=list)
@@ -230,8 +237,8 @@ class Compiler:
         self._entries = {}
         for name, function in self.functions.items():
             jacobian = name in self.with_jacobian
-            self._entries[name] = Entry(function, key_of(function, self._cc, jacobian),
-                                        self.directory, jacobian)
+            key = key_of(function, self._cc, jacobian, self.identities.get(name))
+            self._entries[name] = Entry(function, key, self.directory, jacobian)
         self._load_cached()
         missing = [name for name in self._entries if name not in self._loaded]
         if missing and self.mode == "on":

@@ -195,3 +195,39 @@ def test_the_period_map_on_compiled_dynamics_agrees_with_the_virtual_machine(
     assert native.closure_error(orbit) == pytest.approx(machine.closure_error(orbit),
                                                         abs=1e-8)
     assert native.closure_error(orbit) < 1e-5
+
+
+def test_an_identity_stands_for_the_graph_in_the_key(cache):
+    """A Function keyed by an identity hits its entry whatever object carries it, and
+    another identity is another entry."""
+    first = compiled.Compiler({"k": function(2.0)}, mode="on", identities={"k": "a"})
+    [library] = libraries(cache)
+    stamp = library.stat().st_mtime_ns
+    again = compiled.Compiler({"k": function(2.0)}, mode="on", identities={"k": "a"})
+    assert set(again.ready()) == {"k"} and library.stat().st_mtime_ns == stamp
+    other = compiled.Compiler({"k": function(2.0)}, mode="on", identities={"k": "b"})
+    assert len(libraries(cache)) == 2
+    assert first.ready()["k"].name() != other.ready()["k"].name()
+    assert compiled.key_of(function(2.0), "cc", identity="a") \
+        != compiled.key_of(function(2.0), "cc")
+
+
+def test_the_kernels_identities_follow_what_they_are_derived_from(monkeypatch):
+    """The design NLP's kernels are keyed by the functions they are derived from: the
+    same problem built twice gives the same identities; another limit row or another
+    collocation degree, other ones."""
+    monkeypatch.setenv(compiled.MODE_ENV, "off")
+    model, _ = oscillator()
+    variables = [DesignVariable("k", 1e-5, 2e-4, 5e-5, 1e-4, log=True),
+                 DesignVariable("drive.frequency", 10.0, 60.0, 31.0, 30.0)]
+
+    def identities(limits: Limits, degree: int = 3) -> dict[str, str]:
+        solver = PeriodicOrbitSolver(model, CollocationMesh(8, degree))
+        form = DesignProblem(model, variables, "lift", limits, solver=solver).form
+        assert set(form.identities) == set(form.kernels)
+        return form.identities
+
+    base = identities(Limits(min_mean_lift=1e-12))
+    assert identities(Limits(min_mean_lift=1e-12)) == base
+    assert identities(Limits(min_mean_lift=1e-12, min_lift_to_weight=1e-9)) != base
+    assert identities(Limits(min_mean_lift=1e-12), degree=4) != base

@@ -58,7 +58,7 @@ class Ipopt:
         self._options = {**OPTIONS, **(options or {}), "iteration_callback": self._deadline}
         self._solvers: dict[int, ca.Function] = {}
         self.compiler = Compiler({name: kernel.function for name, kernel in
-                                  form.kernels.items()}) \
+                                  form.kernels.items()}, identities=form.identities) \
             if isinstance(form, KernelForm) else None
         self._graph = form
         self._use_compiled_kernels()

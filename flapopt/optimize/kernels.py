@@ -33,8 +33,10 @@ Build and evaluation costs are linear in intervals and scenarios.
 from __future__ import annotations
 
 import functools
+import hashlib
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Literal
 
 import casadi as ca
@@ -216,6 +218,7 @@ class KernelForm:
         self._interval_kernels(interval)
         self._shared()
         self._place()
+        self.identities = self._identities()
         self.x = ca.MX.sym("x", layout.size)
         self.P = ca.MX.sym("P", layout.parameter_size)
         self._vm = graph = self.graph()
@@ -384,6 +387,23 @@ class KernelForm:
                 "design_hessian", [Hs, Ds, u, Pk, nu],
                 [ca.triu(ca.mtimes([D_ext.T, Hs, D_ext])
                          + ca.diagcat(curvature, ca.SX(EXTRAS, EXTRAS)))]), "scenarios"))
+
+    def _identities(self) -> dict[str, str]:
+        """What determines each kernel's graph, for the compile cache's keys: this
+        module's source (the recipes: which derivatives, contracted how) and the
+        functions every kernel is derived from — the interval's rows and means, the design
+        vector s(u, P_k) and the design-level function — serialised (a few hundredths of
+        a second, against about 0.4 s for the derived kernels themselves)."""
+        u, Pk, s = self._s_symbols
+        sources = [Path(__file__).read_bytes(),
+                   self.kernels["interval_values"].function.serialize().encode(),
+                   ca.Function("design_vector", [u, Pk], [s]).serialize().encode(),
+                   self.kernels["design_level"].function.serialize().encode()]
+        digest = hashlib.sha256()
+        for part in sources:
+            digest.update(len(part).to_bytes(8, "little"))
+            digest.update(part)
+        return {name: digest.hexdigest() for name in self.kernels}
 
     # -- where the kernels' entries go -------------------------------------------------
 
