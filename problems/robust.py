@@ -209,11 +209,12 @@ def backoff_design(study, built, nominal: DesignSolution
     if weight:      # f - lambda sigma_f by its trust-region surrogate
         result = iterate_robust_objective(problem, spread, nominal, optimizer.p_base,
                                           optimizer.drive, k, weight,
-                                          s.robust.max_iterations, s.robust.change, say)
+                                          s.robust.max_iterations, s.robust.change, say,
+                                          s.robust.relaxation)
     else:
         result = iterate_backoff(problem, spread, nominal, optimizer.p_base,
                                  optimizer.drive, k, s.robust.max_iterations,
-                                 s.robust.change, say)
+                                 s.robust.change, say, s.robust.relaxation)
     wall = time.perf_counter() - clock
     solution = result.solution
     g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
@@ -239,6 +240,7 @@ def backoff_design(study, built, nominal: DesignSolution
         **tolerance_record(tolerances, correlations),
         "iterations": len(result.steps) - 1, "converged": result.converged,
         "change_tolerance": s.robust.change, "max_iterations": s.robust.max_iterations,
+        "relaxation": s.robust.relaxation,
         "wall_time_s": round(wall, 3),
         "steps": [step.__dict__ for step in result.steps],
         "limits": limits,

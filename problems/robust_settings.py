@@ -73,7 +73,9 @@ class RobustSetting(StrictModel):
     k); `objective` nominal (the objective at the design's nominal device; the scenario
     mean for method scenarios) or, for method backoff, mean_minus_sigma (f - lambda
     sigma_f to first order, lambda `sigma_weight`, 1 unless given; `optimize.backoff`);
-    the back-off iteration's `max_iterations` and `change`; the `scenarios`;
+    the back-off iteration's `max_iterations`, `change` and `relaxation` (the fraction of
+    each step to k sigma a solve takes, 1 the plain iteration; `optimize.backoff`); the
+    `scenarios`;
     `recourse` (method scenarios: the designed drive settings each scenario tunes for
     itself, its own copy of the design variable within its bounds); `verify`."""
 
@@ -85,6 +87,7 @@ class RobustSetting(StrictModel):
     sigma_weight: Annotated[float, Field(gt=0, le=10)] | None = None
     max_iterations: Annotated[int, Field(ge=1, le=50)] = 10
     change: Annotated[float, Field(gt=0, lt=1)] = 0.01
+    relaxation: Annotated[float, Field(gt=0, le=1)] = 1.0
     verify: VerifySetting = VerifySetting()
     scenarios: ScenarioSetting | None = None
     recourse: Annotated[list[Literal[DRIVE_VARIABLES]],  # type: ignore[valid-type]

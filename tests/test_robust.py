@@ -88,6 +88,7 @@ def _tolerance(index: int, **changes):
                                                  "lower": "38 Hz", "upper": "45 Hz"}]}),
      "settings.robust.verify.tune.variables.0", "outside"),
     (_robust(confidence=1.2), "settings.robust.confidence", ""),
+    (_robust(relaxation=0), "settings.robust.relaxation", ""),
     (_robust(verify={"devices": 100}), "settings.robust.verify.devices", "at least 1000"),
     (_robust(correlations=[{"tolerances": ["film", "flexures.O.width"],
                             "matrix": [[1, 0.5], [0.5, 1]]}]),
@@ -235,6 +236,28 @@ def test_backed_off_optimum_holds_its_limits_k_sigma_inside(lf1203_design):
     worst = pitch.start + int(np.argmax(np.abs(g0[pitch.start:pitch.stop])))
     assert 1 - abs(g0[worst]) < k["pitch"] * sigma0[worst]
     assert result.solution.objective < nominal.objective
+
+
+def test_a_relaxed_backoff_reaches_the_plain_iterations_fixed_point(lf1203_design):
+    """relaxation 0.5 takes half of each step to k sigma: the same fixed point (each
+    backed-off row held k sigma inside at its own solution, to the 1 % change), so the
+    same robust optimum, in more solves."""
+    problem, optimizer, nominal, spread, _ = lf1203_design
+    k = {"pitch": 0.5244, "flexures.B.bending": 1.2816, "min_lift": 0.2533}
+    plain, relaxed = (iterate_backoff(problem, spread, nominal, optimizer.p_base, DRIVE, k,
+                                      max_iterations=20, change=0.01, relaxation=r)
+                      for r in (1.0, 0.5))
+    assert plain.converged and relaxed.converged
+    assert len(relaxed.steps) > len(plain.steps)
+    solution = relaxed.solution
+    g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
+    sigma = spread.sigma(solution.p, DRIVE, solution.z)
+    for name, factor in k.items():
+        grp = problem.group(name)
+        rows = slice(grp.start, grp.stop)
+        margin = np.minimum(grp.upper - g[rows], g[rows] - grp.lower)
+        assert np.all(margin >= factor * sigma[rows] * 0.99 - 1e-7), name
+    assert relaxed.solution.objective == pytest.approx(plain.solution.objective, rel=1e-3)
 
 
 def _wilson(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:

@@ -19,7 +19,12 @@ s_i = dg_i/dw dw/de + dg_i/dp D and sigma_i^2 = s_i^T Sigma s_i.
 The back-off (the standard iteration): solve; at the solution, b_i = k_i sigma_i; solve
 again, warm from the last solution, with every upper bound ub_i lowered to ub_i - b_i
 and every lower bound lb_i raised to lb_i + b_i; until the back-offs change by less
-than `change` (of each group's largest back-off) from one solve to the next.
+than `change` (of each group's largest back-off) from one solve to the next. With a
+`relaxation` r < 1 the next solve takes b + r (k sigma - b) instead of k sigma (a damped
+fixed-point iteration: the same fixed point, b = k sigma at the solution it gives): where
+each solve moves the design far, the plain iteration can cycle — on the hover study at
+k = 2.33 it alternated between L/W 0.30 and 0.45 for ten solves, while with r = 0.5 the
+change halved each solve to 1.6-4 % and the design settled (L/W 0.3856-0.3866).
 
 The objective's spread sigma_f comes from the same sensitivities (s_f = df/dw dw/de +
 df/dp D, sigma_f^2 = s_f^T Sigma s_f), for the robust objective f - lambda sigma_f
@@ -196,9 +201,11 @@ def backed_off_bounds(problem: DesignProblem, backoff: np.ndarray
 def iterate_backoff(problem: DesignProblem, spread: LimitSpread, nominal: DesignSolution,
                     p_base: np.ndarray, drive: Drive, k: dict[str, float],
                     max_iterations: int = 10, change: float = 0.01,
-                    say: Callable[[str], None] = lambda _: None) -> BackoffResult:
+                    say: Callable[[str], None] = lambda _: None,
+                    relaxation: float = 1.0) -> BackoffResult:
     """The back-off iteration from a nominal optimum (see the module text); k[group] the
-    multiple of sigma each group keeps (groups not named keep none)."""
+    multiple of sigma each group keeps (groups not named keep none); `relaxation` the
+    fraction of the step to k sigma each solve takes (1: the plain iteration)."""
     factor = backoff_factors(problem, k)
     solution = nominal
     sigma = spread.sigma(solution.p, solution.drive, solution.z)
@@ -223,8 +230,13 @@ def iterate_backoff(problem: DesignProblem, spread: LimitSpread, nominal: Design
         if moved < change:
             converged = True
             break
-        backoff = new
+        backoff = relaxed(backoff, new, relaxation)
     return BackoffResult(solution, backoff, sigma, steps, converged, dict(k))
+
+
+def relaxed(backoff: np.ndarray, target: np.ndarray, relaxation: float) -> np.ndarray:
+    """The next solve's back-offs: a fraction `relaxation` of the way to `target`."""
+    return target if relaxation == 1.0 else backoff + relaxation * (target - backoff)
 
 
 def backoff_factors(problem: DesignProblem, k: dict[str, float]) -> np.ndarray:

@@ -40,6 +40,7 @@ from flapopt.optimize.backoff import (
     backoff_factors,
     largest_backoff,
     relative_change,
+    relaxed,
 )
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 from flapopt.optimize.formulation import design_part, design_values
@@ -157,7 +158,8 @@ def iterate_robust_objective(problem: DesignProblem, spread: LimitSpread,
                              nominal: DesignSolution, p_base: np.ndarray, drive: Drive,
                              k: dict[str, float], weight: float, max_iterations: int = 10,
                              change: float = 0.01,
-                             say: Callable[[str], None] = lambda _: None) -> BackoffResult:
+                             say: Callable[[str], None] = lambda _: None,
+                             relaxation: float = 1.0) -> BackoffResult:
     """The back-off iteration with the objective f - weight sigma_f (the module text),
     from a nominal optimum; k[group] the multiple of sigma each limit group keeps. The
     problem must be built with `linear_objective`."""
@@ -195,6 +197,6 @@ def iterate_robust_objective(problem: DesignProblem, spread: LimitSpread,
         if settled and moved < change:
             converged = True
             break
-        backoff = new
+        backoff = relaxed(backoff, new, relaxation)
     return BackoffResult(current, backoff, sigma, steps, converged, dict(k), weight, sigma_f,
                          current.objective - weight * sigma_f)
