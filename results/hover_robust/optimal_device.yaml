@@ -1,37 +1,37 @@
 # LF1203-redesign: the optimum of flapopt study hover_robust (problem optimize)
-# objective lift_per_weight = 0.5075335761260751, lift-to-weight 0.5075335761260751; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 5560e2abec18f0fc930ab22ac7779a9fa34f9f4d8c0969b1b6f66e51ada0ea1a
-# input hover_robust.yaml sha256 cb3b8eb4ff3044e966577db032fa4877519094ae4b7ea749fe1cf8d528e61408
+# objective lift_per_weight = 0.3855398532091822, lift-to-weight 0.3855398532091822; IPOPT Solve_Succeeded; verified: yes
+# study config sha256 1e7936c7eca74c9be5a075dd0a0cb28029feb3df3f60946ec7449a79c8d7c9c8
+# input hover_robust.yaml sha256 5c16ce5e82d7200b8a78834f425249ba0a7262e2c31a31ba2cb037553796086a
 # input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
-# the optimal drive (a study's, not a device value): frequency 99.23600715825832 Hz, dc -1.5232167434864826e-08 V, ac 163.96098218607597 V
+# the optimal drive (a study's, not a device value): frequency 100.66924972220409 Hz, dc 9.439734317186602e-10 V, ac 164.85900056567908 V
 # designed values (written below in SI, to round-trip exactly):
 #   wing.planform.span_scale = 0.6
-#   wing.planform.chord_scale = 0.6683594595
+#   wing.planform.chord_scale = 0.6610945079
 #   wing.mass_properties.membrane_thickness = 1 um
 #   wing.mass_properties.vein_thickness = 20 um
-#   wing.leading_edge_spar.width = 168.3704311 um
+#   wing.leading_edge_spar.width = 181.8507314 um
 #   wing.leading_edge_spar.thickness = 250 um
-#   wing.pitch_hinge.thickness = 16.94358048 um
-#   wing.pitch_hinge.width = 1376.378971 um
-#   wing.pitch_hinge.length = 415.3936371 um
+#   wing.pitch_hinge.thickness = 17.55985437 um
+#   wing.pitch_hinge.width = 1414.678147 um
+#   wing.pitch_hinge.length = 420.4540205 um
 #   transmission.crank_length = 0.3 mm
-#   transmission.coupler_link_length = 1000.000019 um
+#   transmission.coupler_link_length = 1000 um
 #   transmission.vertical_offset = 2 mm
-#   flexures.O.thickness = 39.63742364 um
-#   flexures.A.thickness = 39.63742364 um (tied to flexures.O.thickness)
-#   flexures.B.thickness = 39.63742364 um (tied to flexures.O.thickness)
-#   flexures.O.width = 2000.334753 um
-#   flexures.O.length = 751.1625082 um
-#   flexures.A.width = 890.5451929 um
-#   flexures.A.length = 1769.315945 um
-#   flexures.B.width = 500.0000229 um
-#   flexures.B.length = 1823.662512 um
-#   actuator.free_length = 19631.3829 um
+#   flexures.O.thickness = 38.84965195 um
+#   flexures.A.thickness = 38.84965195 um (tied to flexures.O.thickness)
+#   flexures.B.thickness = 38.84965195 um (tied to flexures.O.thickness)
+#   flexures.O.width = 2209.299398 um
+#   flexures.O.length = 728.8284339 um
+#   flexures.A.width = 1004.164984 um
+#   flexures.A.length = 1765.957493 um
+#   flexures.B.width = 500 um
+#   flexures.B.length = 1718.042585 um
+#   actuator.free_length = 19594.70334 um
 #   actuator.width = 1000 um
-#   actuator.piezo_thickness = 142.7695437 um
+#   actuator.piezo_thickness = 148.1897725 um
 #   actuator.shim_thickness = 50 um
-#   transmission.frame_rated_load = 29.230283 mN
+#   transmission.frame_rated_load = 30.86040218 mN
 # everything else as in lf1203_redesign.yaml with the study's device_overrides
 name: LF1203-redesign
 description: Model-based redesign of the LionFly (Sec. 4.4) - light wing, 45 deg,
@@ -48,10 +48,10 @@ flexure_model:
   characteristic_radius_factor: 0.8517
   stiffness_coefficient: 2.6762
 actuator:
-  piezo_thickness: 0.00014276954368481494 m
+  piezo_thickness: 0.00014818977246747387 m
   shim_thickness: 4.9999999999999996e-05 m
   width: 0.001 m
-  free_length: 0.01963138289600685 m
+  free_length: 0.0195947033375329 m
   mass: null
   d31: -274 pm/V
   d31_field_coefficient: 4.5e-22 m^3/V^3
@@ -60,7 +60,7 @@ actuator:
   extra_mass_per_area: 0.34375 mg/mm^2
   drive_scheme: biased
 transmission:
-  coupler_link_length: 0.0010000000191339874 m
+  coupler_link_length: 0.001 m
   crank_length: 0.0003 m
   vertical_offset: 0.002 m
   mass: null
@@ -68,20 +68,20 @@ transmission:
   initial_flap_angle: 45 deg
   link_thickness: 250 um
   frame_mass_per_load: 0.1682 mg/mN
-  frame_rated_load: 0.029230283000605962 N
+  frame_rated_load: 0.03086040218054876 N
 flexures:
   O:
-    length: 0.0007511625082130475 m
-    thickness: 3.9637423635438226e-05 m
-    width: 0.002000334753385703 m
+    length: 0.0007288284339143124 m
+    thickness: 3.88496519476743e-05 m
+    width: 0.0022092993976401817 m
   A:
-    length: 0.0017693159445406593 m
-    thickness: 3.9637423635438226e-05 m
-    width: 0.0008905451928983977 m
+    length: 0.0017659574934724967 m
+    thickness: 3.88496519476743e-05 m
+    width: 0.0010041649840529339 m
   B:
-    length: 0.0018236625116414822 m
-    thickness: 3.9637423635438226e-05 m
-    width: 0.0005000000229464847 m
+    length: 0.0017180425852992129 m
+    thickness: 3.88496519476743e-05 m
+    width: 0.0005 m
 wing:
   root_offset_x: 3.00 mm
   root_offset_y: -0.21 mm
@@ -154,7 +154,7 @@ wing:
     - -1.990 mm
     - -2.095 mm
     span_scale: 0.6
-    chord_scale: 0.66835945949634
+    chord_scale: 0.661094507888574
   mass_properties:
     kind: layers
     membrane_thickness: 1e-06 m
@@ -167,15 +167,15 @@ wing:
     inertia_xy: -37.29 mg*mm^2
     inertia_xx: 14.14 mg*mm^2
   pitch_hinge:
-    length: 0.0004153936370516654 m
-    thickness: 1.6943580480211415e-05 m
-    width: 0.00137637897117829 m
+    length: 0.000420454020515945 m
+    thickness: 1.755985436944996e-05 m
+    width: 0.0014146781468153784 m
   spar:
     mass: 8.62 mg
     inertia_yy: 170.82 mg*mm^2
     added_inertia_yy: 1.40 mg*mm^2
   leading_edge_spar:
-    width: 0.00016837043106254418 m
+    width: 0.00018185073136006396 m
     thickness: 0.00025 m
     material: SUEX
 aerodynamics:
