@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
@@ -32,6 +33,7 @@ from pydantic import AfterValidator, BaseModel
 
 from flapopt.config import Inputs, load_device_with_overrides, validate
 from flapopt.device import Device
+from flapopt.overrides import apply_sets
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import excerpt
 
@@ -106,14 +108,18 @@ class Study:
                 "inputs": self.inputs.record(self.path.parent)}
 
 
-def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
-    """Load and validate a study and its device; errors name the field."""
+def load_study(path: str | Path, problem_kinds: Mapping[str, Any],
+               sets: Sequence[tuple[str, Any]] = ()) -> Study:
+    """Load and validate a study and its device; errors name the field. `sets` are
+    (dotted path, value) overrides of the study document (`flapopt run --set`), applied
+    after its `extends` are merged and before anything is validated."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: " + ("is a folder, expected a YAML file" if path.is_dir()
                                          else "file not found"))
     inputs = Inputs()
-    spec = validate(StudyFile, _study_mapping(path, (), inputs), str(path))
+    spec = validate(StudyFile, apply_sets(_study_mapping(path, (), inputs), list(sets)),
+                    str(path))
     if spec.problem not in problem_kinds:
         raise ConfigError(f"{path}: problem: unknown problem kind {excerpt(spec.problem)}; "
                           f"expected one of {sorted(problem_kinds)}")
