@@ -16,6 +16,7 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    WithJsonSchema,
 )
 
 from flapopt.components.materials import LIBRARY
@@ -51,11 +52,15 @@ def quantity(si_unit: str, kind: str, example: str, positive: bool = False,
         return value
 
     display_unit = example.split(" ", 1)[1]
+    # what a file holds, for `flapopt schema`: a string with a unit (a bare number is
+    # refused for a quantity with a dimension, `flapopt.units.to_si`)
+    json_schema = {"type": "string", "description": f"{kind} with its unit, e.g. '{example}'"}
     return Annotated[
         float,
         BeforeValidator(parse),
         AfterValidator(check_positive),
         UnitTag(si_unit, display_unit),
+        WithJsonSchema(json_schema),
     ]
 
 
