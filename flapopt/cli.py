@@ -73,6 +73,24 @@ def _destination(path: Path, label: str) -> Destination:
         _fail(str(err))
 
 
+SetOption = Annotated[list[str] | None, typer.Option(
+    "--set", metavar="PATH=VALUE", help="replace a value of the study document by dotted "
+    "path, the value read as YAML (e.g. settings.mesh.intervals=60); repeatable")]
+
+
+def _study(path: Path, sets: list[str] | None) -> Study:
+    """The study file with its `--set` overrides, validated; exit 2 naming the field."""
+    from flapopt.overrides import parse_set
+    from flapopt.problems import KINDS
+    from flapopt.schema import ConfigError
+    from flapopt.study import load_study
+
+    try:
+        return load_study(path, KINDS, [parse_set(text) for text in sets or ()])
+    except ConfigError as err:
+        _fail(str(err))
+
+
 def voltage_range(text: str) -> dict[str, str]:
     """'START:STOP:STEP' in volts as the `voltage` settings of the static kind; ConfigError
     naming --voltage."""
@@ -203,23 +221,60 @@ def run(
         "checkpoint (same destination): only the missing points are computed")] = False,
     retry_failed: Annotated[bool, typer.Option(
         "--retry-failed", help="with --resume, compute the failed points again")] = False,
+    sets: SetOption = None,
 ) -> None:
     """Run a study: writes summary.json, CSV, PNG and the resolved config."""
     from flapopt.limits import LimitError, check_workers
-    from flapopt.problems import KINDS
-    from flapopt.schema import ConfigError
-    from flapopt.study import load_study
 
     try:
         if workers is not None:
             check_workers(workers)
     except LimitError as err:
         _fail(f"--workers: {err}")
+    _execute(_study(study, sets), out, workers, resume, retry_failed)
+
+
+@app.command()
+def check(
+    study: Annotated[Path, typer.Argument(help="study YAML file")],
+    sets: SetOption = None,
+) -> None:
+    """Validate a study (and its --set overrides) without running it: prints "valid" and
+    an estimate of the work, or the error (exit 2); writes nothing."""
+    from unittest import mock
+
+    from flapopt import compiled
+    from flapopt.problems.estimates import estimate
+
+    # a check solves nothing, so it leaves no kernel to be compiled after it exits
+    with mock.patch.dict(os.environ, {compiled.MODE_ENV: "off"}):
+        loaded = _study(study, sets)
+    lines = estimate(loaded)
+    typer.echo(f"valid: {lines[0]}")
+    for line in lines[1:]:
+        typer.echo(line)
+
+
+@app.command()
+def schema(
+    kind: Annotated[str, typer.Argument(help="a problem kind (e.g. optimize), or device")],
+    device_kind: Annotated[str | None, typer.Option(
+        "--kind", help="with device: the device kind (its `model:`)")] = None,
+) -> None:
+    """Print the JSON Schema of a problem kind's study settings, or of a device file."""
+    import json
+
+    from flapopt.json_schemas import DEVICE, device_schema, settings_schema
+    from flapopt.problems import KINDS
+    from flapopt.schema import ConfigError
+
     try:
-        loaded = load_study(study, KINDS)
+        if device_kind is not None and kind != DEVICE:
+            raise ConfigError(f"--kind: a device kind, given only with {DEVICE!r}")
+        found = device_schema(device_kind) if kind == DEVICE else settings_schema(kind, KINDS)
     except ConfigError as err:
         _fail(str(err))
-    _execute(loaded, out, workers, resume, retry_failed)
+    typer.echo(json.dumps(found, indent=2))
 
 
 def main() -> None:  # pragma: no cover - console entry
