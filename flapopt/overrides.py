@@ -2,6 +2,8 @@
 
 `path` is a dotted path into the study's mapping (after its `extends` are merged), e.g.
 `settings.mesh.intervals`; `value` is read as YAML (`60`, `"120 V"`, `[a, b]`, `{k: v}`).
+The keys of `device_overrides` are dotted paths into the device file themselves, so
+`device_overrides.wing.pitch_hinge.width` sets its key `wing.pitch_hinge.width`.
 The overridden mapping is then validated exactly as the file would be: the schema, not
 this module, decides whether a value or a new key is allowed."""
 
@@ -17,6 +19,8 @@ from flapopt.units import excerpt
 
 #: the key that names another study file: resolved before the overrides apply
 _RESOLVED_FIRST = "extends"
+#: the mapping whose keys are dotted paths (into the device file)
+_DOTTED_KEYS = "device_overrides"
 
 
 def parse_set(text: str) -> tuple[str, Any]:
@@ -49,7 +53,7 @@ def apply_sets(data: dict[str, Any], sets: list[tuple[str, Any]]) -> dict[str, A
     result = copy.deepcopy(data)
     for path, value in sets:
         node = result
-        *parents, last = path.split(".")
+        *parents, last = _keys(path)
         for depth, part in enumerate(parents):
             child = node.setdefault(part, {})
             if not isinstance(child, dict):
@@ -59,3 +63,10 @@ def apply_sets(data: dict[str, Any], sets: list[tuple[str, Any]]) -> dict[str, A
             node = child
         node[last] = copy.deepcopy(value)
     return result
+
+
+def _keys(path: str) -> list[str]:
+    """The keys a dotted path goes through: each part, but the rest of the path as one
+    key inside `device_overrides`."""
+    first, _, rest = path.partition(".")
+    return [first, rest] if first == _DOTTED_KEYS and rest else path.split(".")

@@ -251,3 +251,14 @@ def test_schema_of_an_unknown_kind_exits_2_listing_the_kinds(args, named, tmp_pa
     assert_refused(result.exit_code, result.output, named, {}, tmp_path, result.exception)
     if args == ["optimise"]:
         assert all(kind in result.output for kind in KINDS)
+
+
+def test_set_of_a_device_override_is_one_dotted_key():
+    study = load_study(STUDIES / "lf1203_periodic.yaml", KINDS, [
+        ("device_overrides.transmission.initial_flap_angle", "5 deg")])
+    assert study.device_overrides == {"transmission.initial_flap_angle": "5 deg"}
+    transmission = study.device.config.transmission
+    assert transmission.initial_flap_angle == pytest.approx(math.radians(5), rel=1e-12)
+    plain = load_study(STUDIES / "lf1203_periodic.yaml", KINDS).device.config.transmission
+    assert transmission.model_dump() == {**plain.model_dump(),
+                                         "initial_flap_angle": transmission.initial_flap_angle}
