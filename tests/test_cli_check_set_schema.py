@@ -262,3 +262,25 @@ def test_set_of_a_device_override_is_one_dotted_key():
     plain = load_study(STUDIES / "lf1203_periodic.yaml", KINDS).device.config.transmission
     assert transmission.model_dump() == {**plain.model_dump(),
                                          "initial_flap_angle": transmission.initial_flap_angle}
+
+
+def test_check_leaves_no_kernel_to_compile(tmp_path, monkeypatch):
+    """A study whose check builds CasADi kernels (the scenario NLP's): under the default
+    compile mode a run would hand them to a background compiler; a check starts none."""
+    import flapopt.compiled
+
+    started = []
+
+    def popen(*args, **kwargs):
+        started.append(args)
+        raise OSError("not in this test")
+
+    monkeypatch.setenv("FLAPOPT_COMPILE", "auto")
+    monkeypatch.setenv("FLAPOPT_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(flapopt.compiled.subprocess, "Popen", popen)
+    lines = _check(str(STUDIES / "lf1203_robust_scenarios.yaml"))
+    assert _count(lines, "robust scenarios") == (
+        _yaml("lf1203_robust_scenarios.yaml")["settings"]["robust"]["scenarios"]["devices"])
+    assert started == []
+    assert list(tmp_path.iterdir()) == []
+    assert flapopt.compiled.mode() == "auto", "the mode is the user's again"
