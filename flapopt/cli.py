@@ -248,8 +248,7 @@ def check(
 
     # a check solves nothing, so it leaves no kernel to be compiled after it exits
     with mock.patch.dict(os.environ, {compiled.MODE_ENV: "off"}):
-        loaded = _study(study, sets)
-    lines = estimate(loaded)
+        lines = estimate(_study(study, sets))
     typer.echo(f"valid: {lines[0]}")
     for line in lines[1:]:
         typer.echo(line)
