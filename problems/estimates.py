@@ -64,6 +64,21 @@ def _periodic(study: Study) -> list[str]:
     return lines
 
 
+def _static(study: Study) -> list[str]:
+    return [f"voltages: {len(study.settings.voltage.values())}"]
+
+
+def _freqresp(study: Study) -> list[str]:
+    s = study.settings
+    lines = [f"environments: {len(s.environments)}",
+             f"frequencies: {s.frequency.points} per environment"]
+    if s.compare:
+        lines.append(f"compared devices: {len(s.compare)}")
+    if s.periodic is not None:
+        lines.append(f"periodic drives: {len(s.periodic.drives)}")
+    return lines
+
+
 def _sweep(study: Study) -> list[str]:
     sizes = [len(axis.values) if axis.values is not None else axis.num
              for axis in study.settings.over]
@@ -84,6 +99,8 @@ def _tolerance(study: Study) -> list[str]:
 
 
 ESTIMATES: dict[str, Estimator] = {
+    "static": _static,
+    "freqresp": _freqresp,
     "optimize": _optimize,
     "periodic": _periodic,
     "sweep": _sweep,

@@ -177,10 +177,27 @@ def test_check_of_a_sweep_counts_its_points():
     assert _count(lines, "points") == math.prod(sizes)
 
 
+def test_check_of_a_frequency_response_counts_environments_and_frequencies():
+    settings = _yaml("lf1203_freqresp.yaml")["settings"]
+    lines = _check(str(STUDIES / "lf1203_freqresp.yaml"))
+    assert lines[0] == "valid: lf1203_freqresp: freqresp of LF1203"
+    assert _count(lines, "environments") == len(settings["environments"])
+    assert _count(lines, "frequencies") == settings["frequency"]["points"]
+
+
+def test_check_of_a_static_study_counts_its_voltages(tmp_path):
+    study = tmp_path / "s.yaml"
+    study.write_text(yaml.safe_dump({
+        "name": "s", "device": str(DEVICES / "lf1203.yaml"), "problem": "static",
+        "settings": {"voltage": {"start": "-100 V", "stop": "100 V", "step": "25 V"}}}))
+    assert _count(_check(str(study)), "voltages") == 9
+
+
 def test_check_of_a_kind_without_an_estimate_names_the_kind_and_the_device():
-    assert "freqresp" not in ESTIMATES
-    assert _check(str(STUDIES / "lf1203_freqresp.yaml")) == [
-        "valid: lf1203_freqresp: freqresp of LF1203"]
+    assert "simulate" not in ESTIMATES
+    assert _yaml("lf1203_simulate.yaml")["problem"] == "simulate"
+    assert _check(str(STUDIES / "lf1203_simulate.yaml")) == [
+        "valid: lf1203_simulate: simulate of LF1203"]
 
 
 def test_every_estimate_is_for_a_problem_kind():
