@@ -8,8 +8,10 @@ kinds build their settings from them."""
 from __future__ import annotations
 
 import difflib
-from typing import Annotated, Any
+from collections.abc import Iterator
+from typing import Annotated
 
+from annotated_types import GroupedMetadata
 from pydantic import (
     AfterValidator,
     BaseModel,
@@ -34,54 +36,69 @@ class UnitTag:
         self.display_unit = display_unit
 
 
-def quantity(si_unit: str, kind: str, example: str, positive: bool = False,
-             nonnegative: bool = False) -> Any:
-    def parse(value: object) -> float:
+class Quantity(UnitTag, GroupedMetadata):
+    """The metadata of a quantity field, `Annotated[float, quantity(...)]`: pydantic expands
+    it into the parse to SI (before the float check), the sign check (after) and the unit
+    tag."""
+
+    def __init__(self, si_unit: str, kind: str, example: str, positive: bool,
+                 nonnegative: bool) -> None:
+        super().__init__(si_unit, example.split(" ", 1)[1])
+        self.kind, self.example = kind, example
+        self.positive, self.nonnegative = positive, nonnegative
+
+    def parse(self, value: object) -> float:
         try:
-            return to_si(value, si_unit, kind, example)
+            return to_si(value, self.si_unit, self.kind, self.example)
         except UnitError as err:
             raise ValueError(str(err)) from None
 
-    def check_positive(value: float) -> float:
-        what = kind.removeprefix('a ').removeprefix('an ')
-        if positive and not value > 0:
+    def check_sign(self, value: float) -> float:
+        what = self.kind.removeprefix('a ').removeprefix('an ')
+        if self.positive and not value > 0:
             raise ValueError(f"expected a positive {what}")
-        if nonnegative and not value >= 0:
+        if self.nonnegative and not value >= 0:
             raise ValueError(f"expected a {what} of zero or more")
         return value
 
-    display_unit = example.split(" ", 1)[1]
-    return Annotated[
-        float,
-        BeforeValidator(parse),
-        AfterValidator(check_positive),
-        UnitTag(si_unit, display_unit),
-    ]
+    def __iter__(self) -> Iterator[object]:
+        yield BeforeValidator(self.parse)
+        yield AfterValidator(self.check_sign)
+        yield UnitTag(self.si_unit, self.display_unit)
 
 
-Length = quantity("m", "a length", "24.7 um", positive=True)
-Offset = quantity("m", "a length", "-0.21 mm")
-Angle = quantity("rad", "an angle", "2.5 deg")
-Mass = quantity("kg", "a mass", "81.69 mg", positive=True)
-MassOrZero = quantity("kg", "a mass", "0 mg", nonnegative=True)
-LengthOrZero = quantity("m", "a length", "0 mm", nonnegative=True)
-Inertia = quantity("kg*m^2", "a moment of inertia", "1738.17 mg*mm^2", positive=True)
-ProductOfInertia = quantity("kg*m^2", "a product of inertia", "-461.07 mg*mm^2")
-Modulus = quantity("Pa", "a Young's modulus", "2.8 GPa", positive=True)
-Strength = quantity("Pa", "a yield strength", "86 MPa", positive=True)
-Density = quantity("kg/m^3", "a density", "1190 kg/m^3", positive=True)
-Acceleration = quantity("m/s^2", "an acceleration", "9.81 m/s^2", positive=True)
-PiezoCoefficient = quantity("m/V", "a piezoelectric coefficient", "-274 pm/V")
-FieldCoefficient = quantity("m^3/V^3", "a field coefficient of d31", "4.5e-22 m^3/V^3")
-LinearStiffness = quantity("N/m", "a linear stiffness", "17.5 N/mm", positive=True)
-LinearDamping = quantity("N*s/m", "a linear damping", "0 N*s/m")
-RotaryDamping = quantity("N*m*s/rad", "a rotational damping", "10.02 mN*um*s")
-Voltage = quantity("V", "a voltage", "150 V", positive=True)
-ElectricField = quantity("V/m", "an electric field", "0.25 V/um", positive=True)
-ArealDensity = quantity("kg/m^2", "a mass per area", "0.34 mg/mm^2", nonnegative=True)
-MassPerLoad = quantity("kg/N", "a mass per load", "0.17 mg/mN", nonnegative=True)
-Load = quantity("N", "a force", "110 mN", positive=True)
-Duration = quantity("s", "a duration", "60 s", positive=True)
+def quantity(si_unit: str, kind: str, example: str, positive: bool = False,
+             nonnegative: bool = False) -> Quantity:
+    return Quantity(si_unit, kind, example, positive, nonnegative)
+
+
+Length = Annotated[float, quantity("m", "a length", "24.7 um", positive=True)]
+Offset = Annotated[float, quantity("m", "a length", "-0.21 mm")]
+Angle = Annotated[float, quantity("rad", "an angle", "2.5 deg")]
+Mass = Annotated[float, quantity("kg", "a mass", "81.69 mg", positive=True)]
+MassOrZero = Annotated[float, quantity("kg", "a mass", "0 mg", nonnegative=True)]
+LengthOrZero = Annotated[float, quantity("m", "a length", "0 mm", nonnegative=True)]
+Inertia = Annotated[float, quantity("kg*m^2", "a moment of inertia", "1738.17 mg*mm^2",
+                                    positive=True)]
+ProductOfInertia = Annotated[float, quantity("kg*m^2", "a product of inertia", "-461.07 mg*mm^2")]
+Modulus = Annotated[float, quantity("Pa", "a Young's modulus", "2.8 GPa", positive=True)]
+Strength = Annotated[float, quantity("Pa", "a yield strength", "86 MPa", positive=True)]
+Density = Annotated[float, quantity("kg/m^3", "a density", "1190 kg/m^3", positive=True)]
+Acceleration = Annotated[float, quantity("m/s^2", "an acceleration", "9.81 m/s^2", positive=True)]
+PiezoCoefficient = Annotated[float, quantity("m/V", "a piezoelectric coefficient", "-274 pm/V")]
+FieldCoefficient = Annotated[float, quantity("m^3/V^3", "a field coefficient of d31",
+                                             "4.5e-22 m^3/V^3")]
+LinearStiffness = Annotated[float, quantity("N/m", "a linear stiffness", "17.5 N/mm",
+                                            positive=True)]
+LinearDamping = Annotated[float, quantity("N*s/m", "a linear damping", "0 N*s/m")]
+RotaryDamping = Annotated[float, quantity("N*m*s/rad", "a rotational damping", "10.02 mN*um*s")]
+Voltage = Annotated[float, quantity("V", "a voltage", "150 V", positive=True)]
+ElectricField = Annotated[float, quantity("V/m", "an electric field", "0.25 V/um", positive=True)]
+ArealDensity = Annotated[float, quantity("kg/m^2", "a mass per area", "0.34 mg/mm^2",
+                                         nonnegative=True)]
+MassPerLoad = Annotated[float, quantity("kg/N", "a mass per load", "0.17 mg/mN", nonnegative=True)]
+Load = Annotated[float, quantity("N", "a force", "110 mN", positive=True)]
+Duration = Annotated[float, quantity("s", "a duration", "60 s", positive=True)]
 Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 def distinct(items: list) -> list:
     """An after-validator of a list: no item twice."""

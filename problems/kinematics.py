@@ -36,8 +36,8 @@ from flapopt.schema import ConfigError, StrictModel, distinct, quantity
 
 NEEDS_DEVICE = True
 DEG = math.degrees(1.0)
-Stroke = quantity("m", "a length", "100 um", positive=True)
-Angle = quantity("rad", "an angle", "45 deg")
+Stroke = Annotated[float, quantity("m", "a length", "100 um", positive=True)]
+Angle = Annotated[float, quantity("rad", "an angle", "45 deg")]
 
 
 class Vary(StrictModel):

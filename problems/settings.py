@@ -12,10 +12,10 @@ from flapopt.models.common import AirModel, Kinematics
 from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
-Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
-VoltageAny = quantity("V", "a voltage", "0 V")
-Force = quantity("N", "a force", "100 uN", positive=True)
-PositiveAngle = quantity("rad", "an angle", "60 deg", positive=True)
+Frequency = Annotated[float, quantity("Hz", "a frequency", "10 Hz", positive=True)]
+VoltageAny = Annotated[float, quantity("V", "a voltage", "0 V")]
+Force = Annotated[float, quantity("N", "a force", "100 uN", positive=True)]
+PositiveAngle = Annotated[float, quantity("rad", "an angle", "60 deg", positive=True)]
 
 
 

@@ -21,7 +21,8 @@ from flapopt.schema import (
     quantity,
 )
 
-SecondMoment = quantity("m^4", "a second moment of area", "0.0371 mm^4", positive=True)
+SecondMoment = Annotated[float, quantity("m^4", "a second moment of area", "0.0371 mm^4",
+                                         positive=True)]
 PositiveNumber = Annotated[float, Field(gt=0.0)]
 
 

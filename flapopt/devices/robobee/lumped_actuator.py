@@ -5,7 +5,7 @@ G at its tip, the part's mass for the weight, as published for RoboBee-class bim
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Literal
+from typing import Annotated, Literal
 
 import casadi as ca
 
@@ -20,7 +20,7 @@ from flapopt.schema import (
     quantity,
 )
 
-ForceGain = quantity("N/V", "a blocking force per volt", "61 uN/V", positive=True)
+ForceGain = Annotated[float, quantity("N/V", "a blocking force per volt", "61 uN/V", positive=True)]
 
 
 class LumpedActuator(StrictModel):

@@ -9,15 +9,17 @@ The kinematics are linear, so 'exact' and 'linearised' are the same."""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Literal
+from typing import Annotated, Literal
 
 import casadi as ca
 
 from flapopt.mathops import Scalar
 from flapopt.schema import MassOrZero, StrictModel, quantity
 
-TransmissionRatio = quantity("rad/m", "a transmission ratio", "2666 rad/m", positive=True)
-FlapStiffness = quantity("N*m/rad", "a rotational stiffness", "28.2 uN*m/rad", positive=True)
+TransmissionRatio = Annotated[float, quantity("rad/m", "a transmission ratio", "2666 rad/m",
+                                              positive=True)]
+FlapStiffness = Annotated[float, quantity("N*m/rad", "a rotational stiffness", "28.2 uN*m/rad",
+                                          positive=True)]
 
 
 class RatioTransmission(StrictModel):
