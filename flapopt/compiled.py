@@ -263,6 +263,7 @@ class Compiler:
         """Compile the named entries in parallel threads (each a compiler process)."""
         from concurrent.futures import ThreadPoolExecutor
 
+        assert self._cc is not None   # no compiler: nothing is compiled
         names = [name for name in names if name not in self._loaded]
         workers = max(1, min(len(names), os.cpu_count() or 1))
         with ThreadPoolExecutor(workers) as pool:

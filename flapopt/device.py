@@ -21,7 +21,7 @@ from flapopt.components.materials import LIBRARY, PARAMETER_PROPERTIES
 from flapopt.devices.registry import DeviceKind, kind_of
 from flapopt.mathops import Scalar
 from flapopt.parameters import DRIVE_UNITS, ParameterSpace
-from flapopt.schema import UnitTag
+from flapopt.schema import DeviceBase, UnitTag
 
 
 def _unit_tag(info: Any) -> UnitTag | None:
@@ -60,7 +60,7 @@ def _flatten(model: BaseModel, prefix: str, values: dict, units: dict) -> None:
             units[key] = (tag.si_unit, tag.display_unit) if tag else ("", "")
 
 
-def _material_parameters(cfg: BaseModel, values: dict, units: dict) -> None:
+def _material_parameters(cfg: DeviceBase, values: dict, units: dict) -> None:
     for name in sorted(used_materials(cfg)):
         base = LIBRARY.get(name)
         override = cfg.materials.get(name)
@@ -77,12 +77,12 @@ def _material_parameters(cfg: BaseModel, values: dict, units: dict) -> None:
 class Device:
     """A validated device config with its flat SI parameters."""
 
-    config: BaseModel  # the schema of its kind
+    config: DeviceBase  # the schema of its kind
     parameters: dict[str, float] = field(default_factory=dict)
     parameter_units: dict[str, tuple[str, str]] = field(default_factory=dict)
 
     @classmethod
-    def from_config(cls, cfg: BaseModel) -> Device:
+    def from_config(cls, cfg: DeviceBase) -> Device:
         values: dict[str, float] = {}
         units: dict[str, tuple[str, str]] = {}
         _flatten(cfg, "", values, units)

@@ -53,5 +53,5 @@ def weighted_sum(weights: np.ndarray, values: list[Scalar]) -> Scalar:
         for w, v in zip(weights, values, strict=True):
             total = total + float(w) * v
         return total
-    total = np.tensordot(np.asarray(weights), np.asarray(values), axes=(0, 0))
-    return total.item() if np.ndim(total) == 0 else total
+    product = np.tensordot(np.asarray(weights), np.asarray(values), axes=(0, 0))
+    return product.item() if np.ndim(product) == 0 else product

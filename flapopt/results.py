@@ -181,6 +181,7 @@ class ResultWriter:
         self._seal("failed")
         self.target.check()
         failed = self.target.failed
+        assert self._stage is not None
         publish.swap_in(self._stage, failed, failed.with_name(f".{failed.name}.old"))
         self._stage = None
         return failed

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
@@ -92,6 +93,7 @@ class Study:
     def device_with(self, overrides: dict[str, Any], source: str) -> Device:
         """The study's device with further values replaced (e.g. a what-if variant), from
         the device file as read when the study was loaded."""
+        assert self.device_path is not None, "a study without a device has no variants"
         return _device(self.device_path, {**self.device_overrides, **overrides}, source,
                        self.inputs)
 
@@ -106,7 +108,7 @@ class Study:
                 "inputs": self.inputs.record(self.path.parent)}
 
 
-def load_study(path: str | Path, problem_kinds: dict[str, Any]) -> Study:
+def load_study(path: str | Path, problem_kinds: Mapping[str, Any]) -> Study:
     """Load and validate a study and its device; errors name the field."""
     path = Path(path)
     if not path.is_file():

@@ -96,7 +96,8 @@ def angle_exponent(unit: pint.Unit) -> int:
     """The power of the radian in the root units of `unit` (1 for deg, -1 for 1/rad)."""
     total = 0.0
     for name, power in unit._units.items():
-        total += ureg.get_root_units(name)[1]._units.get("radian", 0) * power
+        # pint types an exponent as any number (Decimal and complex too); a unit's are real
+        total += ureg.get_root_units(name)[1]._units.get("radian", 0) * power  # type: ignore[operator, assignment]
     return round(total)
 
 

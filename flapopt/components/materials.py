@@ -6,6 +6,7 @@ can be overridden from a device config (`materials:`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -40,7 +41,7 @@ class Material:
         """sigma_y / E, the strain at yield (Table 3.2.1, epsilon_y)."""
         return None if self.yield_strength is None else self.yield_strength / self.youngs_modulus
 
-    def with_overrides(self, **values: float) -> Material:
+    def with_overrides(self, **values: Any) -> Material:
         """A copy with the given fields replaced."""
         return replace(self, **values)
 
