@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Protocol, cast
 
 import casadi as ca
 
@@ -45,6 +45,7 @@ from flapopt.models.lagrangian import Model, lagrangian_model
 
 if TYPE_CHECKING:
     from flapopt.device import Device
+    from flapopt.devices.shared_schema import Aerodynamics, Wing
 
 
 @dataclass(frozen=True)
@@ -59,10 +60,19 @@ class TrainState:
     rest_position: ca.SX
 
 
+class FlapPitchConfig(Protocol):
+    """What the flap-pitch model reads of a device's schema besides its drive train."""
+
+    name: str
+    wing: Wing
+    aerodynamics: Aerodynamics
+
+
 class DriveTrain(Protocol):
     """An actuator and a transmission, as the flap-pitch model needs them."""
 
-    label: str
+    @property
+    def label(self) -> str: ...
 
     def rest_angle(self, P: dict) -> ca.SX:
         """The flap angle at which actuator and transmission are unstrained."""
@@ -105,7 +115,7 @@ def build_flap_pitch(
     air_model: AirModel | None, train: DriveTrain,
 ) -> Model:
     """The flap-pitch model of a device with a drive train."""
-    cfg = device.config
+    cfg = cast(FlapPitchConfig, device.config)
     params = symbolic_parameters(device)
     P, D = params.P, params.D
     q = ca.SX.sym("q", 2)

@@ -13,6 +13,7 @@ if TYPE_CHECKING:
 
     from flapopt.device import Device
     from flapopt.mathops import Scalar
+    from flapopt.models.common import AirModel, D31Model, Environment, Kinematics
     from flapopt.models.lagrangian import Model
     from flapopt.optimize.constraints import ConstraintProvider
 
@@ -43,7 +44,7 @@ class DeviceKind:
     schema: type[BaseModel]
     derive: Callable[[Any, Mapping[str, Scalar]], dict[str, Scalar]]
     derived_units: Mapping[str, tuple[str, str]]
-    build_model: Callable[[Device, str, str, str, str | None], Model]
+    build_model: Callable[[Device, Environment, Kinematics, D31Model, AirModel | None], Model]
     capabilities: frozenset[str] = frozenset()
     constraints: tuple[ConstraintProvider, ...] = ()
 

@@ -181,6 +181,7 @@ def wing_quantities(
         if mp.inertia_xx is not None:
             out["wing.inertia_xx"] = p["wing.mass_properties.inertia_xx"] * inertia_ratios[2]
     else:
+        assert planform is not None   # the schema asks for one for a layered or uniform mass
         sigma = (p["wing.mass_properties.thickness"]
                  * material_property(p, mp.material, "density")) if isinstance(
             mp, UniformWingMass) else wing.areal_density(
@@ -213,6 +214,7 @@ def wing_quantities(
             out["wing.added_inertia_xx"] = (p["wing.added_inertia.inertia_xx"]
                                             * added_ratios[2])
     else:
+        assert planform is not None   # the schema asks for one for computed added inertias
         j_yy, j_xy, j_xx = wing.added_inertias(
             planform, out["wing.span"], out["wing.mean_chord"], x_r, y_r,
             p["environment.air_density"],

@@ -16,7 +16,7 @@ U_train (4.12) = 1/2 k_O (phi - phi_0)^2 + 1/2 sum_{A,B} k_i (theta_i(phi) - the
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import casadi as ca
 
@@ -103,7 +103,7 @@ class SliderRockerTrain:
 def build(device: Device, environment: Environment, kinematics: Kinematics,
           d31_model: D31Model, air_model: AirModel | None) -> Model:
     """The flap-pitch model of a LionFly (`model: flap_pitch`)."""
-    cfg = device.config
+    cfg = cast(LionFlyConfig, device.config)   # the registry builds a kind from its schema
     if cfg.transmission.reference != "operating":
         raise ModelError("model 'flap_pitch' needs transmission.reference: operating")
     if cfg.transmission.coupler_stiffness is not None:

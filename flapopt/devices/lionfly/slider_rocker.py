@@ -14,7 +14,7 @@ dW (3.15) = -c_O phi' dphi + (G_act V - c_act x') dx
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import casadi as ca
 
@@ -34,11 +34,12 @@ from flapopt.models.lagrangian import Model, lagrangian_model
 
 if TYPE_CHECKING:
     from flapopt.device import Device
+    from flapopt.devices.lionfly.schema import LionFlyConfig
 
 
 def build(device: Device, environment: Environment, kinematics: Kinematics,
           d31_model: D31Model, air_model: AirModel | None) -> Model:
-    cfg = device.config
+    cfg = cast("LionFlyConfig", device.config)   # the registry builds a kind from its schema
     if air_model == "quasi_steady":
         raise ModelError("model 'slider_rocker' has no quasi-steady aerodynamic forces; in "
                          "air use air_model: tuned_damping (the tuned air damping of (3.4))")

@@ -11,7 +11,7 @@ the only hinge whose bending is bounded is the wing's pitch hinge."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import casadi as ca
 
@@ -57,5 +57,6 @@ class LumpedTrain:
 def build(device: Device, environment: Environment, kinematics: Kinematics,
           d31_model: D31Model, air_model: AirModel | None) -> Model:
     """The flap-pitch model of a lumped device (`model: lumped_flap_pitch`)."""
+    config = cast(LumpedFlapPitchConfig, device.config)   # the registry's own schema
     return build_flap_pitch(device, environment, kinematics, d31_model, air_model,
-                            LumpedTrain(device.config))
+                            LumpedTrain(config))
