@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import scipy.sparse
@@ -61,8 +62,8 @@ def hermite_predictor(points: list[tuple[float, np.ndarray, np.ndarray]],
             + (-2 * t**3 + 3 * t**2) * z1 + (t**3 - t**2) * h * d1)
 
 
-def natural_sweep(solver: PeriodicOrbitSolver, frequencies: Sequence[float], dc: float,
-                  ac: float, p: np.ndarray, rest: np.ndarray,
+def natural_sweep(solver: PeriodicOrbitSolver, frequencies: Sequence[float] | np.ndarray,
+                  dc: float, ac: float, p: np.ndarray, rest: np.ndarray,
                   progress: Progress | None = None) -> Branch:
     """Orbits at the given frequencies, each predicted from the last converged ones and
     their tangents dz/df (`hermite_predictor`); where Newton fails from the prediction
@@ -248,7 +249,7 @@ def frequency_branch(solver: PeriodicOrbitSolver, bound: BoundModel, dc: float, 
                                          / (points - 1))
     span = abs(stop - start)
     window = (max(min(start, stop) - 0.5 * span, 1e-3 * span), max(start, stop) + 0.5 * span)
-    options = {"step": 0.5, "max_step": 1.0, "min_step": 1e-3, "progress": progress,
+    options: dict[str, Any] = {"step": 0.5, "max_step": 1.0, "min_step": 1e-3, "progress": progress,
                "max_points": grid.max_points or ORBITS_PER_GRID_POINT * points,
                "window": window}
     branch = continuation.sweep(first, stop, **options)

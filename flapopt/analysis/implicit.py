@@ -31,8 +31,8 @@ def implicit_gradients(jacobian: scipy.sparse.spmatrix | np.ndarray,
     y_w = np.atleast_2d(np.asarray(y_w, dtype=float))
     y_theta = np.atleast_2d(np.asarray(y_theta, dtype=float))
     columns = np.arange(y_theta.shape[1]) if columns is None else np.asarray(columns)
-    r_theta = residual_theta.toarray() if scipy.sparse.issparse(residual_theta) \
-        else np.asarray(residual_theta, dtype=float)
+    r_theta = np.asarray(residual_theta, dtype=float) if isinstance(residual_theta, np.ndarray) \
+        else residual_theta.toarray()
     r_theta = r_theta[:, columns]
     lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(jacobian))
     if y_w.shape[0] <= len(columns):      # adjoint: one solve per quantity

@@ -121,6 +121,11 @@ def lagrangian_model(
         return ca.Function(label, [*inputs, p], [expression], [*input_names, "p"],
                            [output_name])
 
+    drive_function = None
+    if drive_outputs:
+        assert drive is not None, "drive outputs are expressions of the drive's symbols"
+        drive_function = function("y_drive", [drive.vector], ["drive"],
+                                  ca.vertcat(*drive_outputs.values()), "y_drive")
     args, names = [q, qd, voltage], ["q", "qd", "V"]
     return Model(
         name=name,
@@ -145,7 +150,5 @@ def lagrangian_model(
         reference_coordinates=function("q_ref", [], [], ca.SX(reference), "q_ref"),
         symbols={"q": q, "qd": qd, "V": voltage, "p": p},
         drive_output_names=tuple(drive_outputs or ()),
-        drive_outputs=function("y_drive", [drive.vector], ["drive"],
-                               ca.vertcat(*drive_outputs.values()), "y_drive")
-        if drive_outputs else None,
+        drive_outputs=drive_function,
     )
