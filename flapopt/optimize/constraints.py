@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, fields
-from typing import Literal, Protocol
+from typing import Literal, Protocol, TypeAlias
 
 import casadi as ca
 import numpy as np
@@ -31,7 +31,7 @@ import numpy as np
 from flapopt.components.flexure import BUCKLING_END_CONDITIONS
 from flapopt.schema import ConfigError
 
-Symbolic = ca.SX | ca.MX
+Symbolic: TypeAlias = ca.SX | ca.MX
 Scope = Literal["point", "design"]
 ASSEMBLY_SCALE = 1e-3   # m: the assembly margin is compared in millimetres
 
@@ -148,7 +148,8 @@ class OrbitView:
 class ConstraintProvider(Protocol):
     """Serves one limit (a `Limits` field, or '' for a constraint that always applies)."""
 
-    limit: str
+    @property
+    def limit(self) -> str: ...
 
     def groups(self, view: OrbitView, limits: Limits) -> list[Rows]: ...
 
@@ -226,6 +227,7 @@ class PiezoFieldLimits:
         against = view.derived("actuator.max_field_against_poling",
                                "piezo_field_safety_factor")
         factor = limits.piezo_field_safety_factor
+        assert factor is not None   # served only when requested
         return [Rows("actuator.field_along", "design", factor * layer_fields / along,
                      -np.inf, 1.0),
                 Rows("actuator.field_against", "design", -factor * layer_fields / against,

@@ -17,7 +17,13 @@ import numpy as np
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import states_on_mesh
 from flapopt.models import Model
-from flapopt.optimize.constraints import ConstraintProvider, Limits, OrbitView, provided_rows
+from flapopt.optimize.constraints import (
+    ConstraintProvider,
+    Limits,
+    OrbitView,
+    Rows,
+    provided_rows,
+)
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.formulation import (
     EXTRAS,
@@ -89,9 +95,11 @@ class ExpandedForm:
                                                 mean_lift, weight, mean_power)]
             if k == 0:
                 unknowns = ca.vertcat(w, e)
-                self.blocks = blocks_of(rows, size, layout.n_orbit,
-                                        lambda r, x=unknowns: not ca.depends_on(
-                                            ca.MX(r.expression), x))
+
+                def orbit_free(r: Rows, x: ca.MX = unknowns) -> bool:
+                    return not ca.depends_on(ca.MX(r.expression), x)
+
+                self.blocks = blocks_of(rows, size, layout.n_orbit, orbit_free)
             g += [residual(w, ca.vertcat(drive, p)), *(ca.MX(r.expression) for r in rows)]
             results.append((objective_value(objective, mean_lift, weight, mean_power),
                             mean_lift, weight, mean_power, p, drive))

@@ -41,7 +41,7 @@ re-solves reuse it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -207,9 +207,9 @@ class DesignProblem:
     # -- solving ----------------------------------------------------------------------
 
     def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive,
-              upper: dict[str, float | np.ndarray] | None = None,
+              upper: Mapping[str, float | np.ndarray] | None = None,
               limits: SolveLimits | None = None,
-              lower: dict[str, float | np.ndarray] | None = None) -> DesignSolution:
+              lower: Mapping[str, float | np.ndarray] | None = None) -> DesignSolution:
         """Solve from x0; `drive` gives the drive settings that are not design variables;
         `upper` replaces the upper bound of named constraint groups for this solve (e.g.
         the epsilon of `max_mean_power`; a value, or one per row of the group), `lower`

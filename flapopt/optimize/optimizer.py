@@ -152,10 +152,10 @@ class DesignOptimizer:
         Each: objective, how many starts reached it and which, and its design (SI)."""
         spans = np.array([hi - lo for lo, hi in (v.nlp_bounds for v in self.problem.variables)])
         found: list[dict] = []
-        order = sorted((k for k, (_, r) in enumerate(runs) if r is not None and r.success),
-                       key=lambda k: -runs[k][1].objective)
+        successful = {k: r for k, (_, r) in enumerate(runs) if r is not None and r.success}
+        order = sorted(successful, key=lambda k: -successful[k].objective)
         for k in order:
-            solution = runs[k][1]
+            solution = successful[k]
             u = solution.x[:len(spans)]
             for optimum in found:
                 same_objective = abs(solution.objective - optimum["objective"]) <= \

@@ -83,7 +83,7 @@ def grid_plan(axes: Sequence[Axis], chunk_size: int | None = None) -> Plan:
                    for index in order)
     size = chunk_size or shape[-1]
     chunks = tuple(range(s, min(s + size, len(order))) for s in range(0, len(order), size))
-    warm = [k - 1 for k in range(len(order))]
+    warm: list[int | None] = [k - 1 for k in range(len(order))]
     for chunk in chunks:
         warm[chunk.start] = None
     return Plan(points, tuple(warm), tuple(order), chunks, tuple(axes))
