@@ -28,10 +28,11 @@ VERIFY_CONSTRAINT_EXCESS = 1e-6
 
 @dataclass(frozen=True)
 class Start:
-    """An NLP starting point: the design values, the orbit and its decision vector."""
+    """An NLP starting point: the design values, the orbit (None for a start from a
+    neighbour's solution) and its decision vector."""
 
     values: dict[str, float]
-    orbit: PeriodicOrbit
+    orbit: PeriodicOrbit | None
     x0: np.ndarray
     objective: float
     sweep: list[tuple[float, float]]   # (frequency, objective) of the initial sweep

@@ -202,7 +202,7 @@ def spaced(start: float, stop: float, num: int, spacing: str) -> tuple[float, ..
 
 
 def gradient_table(gradient: np.ndarray, names: Sequence[str], wanted: Sequence[str],
-                   factor: float = 1.0) -> dict[str, float]:
+                   factor: float = 1.0) -> dict[str, float | None]:
     """The entries of a gradient over `names` that are `wanted`, times `factor` (the
     output's unit per SI unit)."""
     return {path: float(gradient[names.index(path)] * factor) for path in wanted}
