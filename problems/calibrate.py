@@ -258,6 +258,7 @@ def _orbit_observer(study, m: MeasurementSetting, cache: dict):
         solver = PeriodicOrbitSolver(bound.model, s.mesh.mesh())
         cache[key] = (bound.model, solver, OrbitObservables(solver))
     model, solver, observables = cache[key]
+    assert m.frequency is not None and m.drive is not None   # check(): an orbit needs both
     drive = Drive(_si(m.frequency, "Hz", m.name), m.drive.dc, m.drive.ac)
     name = {"orbit_amplitude": f"amplitude:{m.coordinate}", "orbit_phase": "phase",
             "orbit_mean_lift": "mean:lift"}[m.kind]
@@ -323,12 +324,16 @@ def run(study) -> Result:
     s, device = study.settings, study.device
     parameters = fit_parameters(study)
     cache: dict = {}
-    measurements, checks = [], []
+    measurements: list[tuple[MeasurementSetting, Measurement]] = []
+    checks: list[tuple[MeasurementSetting, Measurement]] = []
     for m in s.measurements:
         observe, model = _observer(study, m, cache)
+
+        def predict(p: np.ndarray, f=observe) -> tuple[float, np.ndarray]:
+            return _pair(f(p))
+
         record = Measurement(m.name, _si(m.value, _unit_of(m), m.name),
-                             _si(m.sigma, _unit_of(m), m.name),
-                             lambda p, f=observe: _pair(f(p)))
+                             _si(m.sigma, _unit_of(m), m.name), predict)
         (measurements if m.role == "fit" else checks).append((m, record))
     say(f"fitting {len(parameters)} parameters to {len(measurements)} measurements"
         + (f" ({len(checks)} more as checks)" if checks else ""))

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from flapopt.problems.settings import DriveSetting, ModelOptions, PositiveAngle
@@ -45,6 +45,9 @@ from flapopt.devices.blade_element import BladeElementAerodynamics
 from flapopt.optimize.sweep import PointOutcome
 from flapopt.results import Result
 from flapopt.schema import ConfigError
+
+if TYPE_CHECKING:
+    from flapopt.devices.flap_pitch import FlapPitchConfig
 
 NEEDS_DEVICE = True
 DEG = math.degrees(1.0)
@@ -71,7 +74,7 @@ def check(study) -> None:
                           "a device with a wing planform and a pitch hinge")
 
 
-def flap_coefficients(bound, dc: float) -> dict[str, float]:
+def flap_coefficients(bound, dc: float) -> dict[str, Any]:
     """J_phi, K_phi, c_phi, kappa (aerodynamic torque -kappa |phi'| phi') and the force
     per volt B_phi of the flap at the equilibrium at V_DC, pitch held."""
     model, p = bound.model, bound.p
@@ -146,7 +149,7 @@ class DescribingPoint:
         forcing = flap["B"] * ac / flap["J"]
         amplitude = resonant_amplitude(mu_l, mu_q, abs(forcing), omega)
         mu_eq = 8 * mu_q * amplitude * omega / (3 * math.pi)
-        outputs = {"natural_frequency_hz": omega / (2 * math.pi),
+        outputs: dict[str, float | None] = {"natural_frequency_hz": omega / (2 * math.pi),
                    "amplitude_deg": amplitude * DEG, "mu_L_per_s": mu_l,
                    "mu_Q_per_rad": mu_q, "forcing_rad_per_s2": forcing,
                    "equivalent_damping_ratio": (mu_l + mu_eq) / omega}
@@ -157,7 +160,8 @@ class DescribingPoint:
     def _light_wing(self, device: Device, rate: float) -> dict[str, float]:
         """k_psi of (B.20) and the hinge width of (B.21) for the target pitch, with the
         model's normal force (4.27) and chordwise centre of pressure (4.25)-(4.26)."""
-        d, P, cfg = device.derived(), device.parameters, device.config
+        d, P = device.derived(), device.parameters
+        cfg = cast("FlapPitchConfig", device.config)   # check(): a wing with a pitch hinge
         psi = self.settings.target_pitch
         alpha = aero.geometric_angle_of_attack(psi)
         c_n = BladeElementAerodynamics(cfg.aerodynamics).normal_force_coefficient(P, alpha)
@@ -168,6 +172,7 @@ class DescribingPoint:
             alpha)
         stiffness = abs(arm * force) / psi
         hinge = cfg.wing.pitch_hinge
+        assert hinge is not None   # check(): target_pitch needs a pitch hinge
         width = flexure_width_for_stiffness(
             stiffness, hinge.thickness, hinge.length,
             P[f"materials.{hinge.material}.youngs_modulus"],

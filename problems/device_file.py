@@ -47,8 +47,8 @@ def shown(device: Device, path: str, value: float) -> str:
 def optimal_drive(frequency: float, dc: float, ac: float) -> dict[str, str]:
     """An optimum's drive as quantity texts a study takes (`frequency:`, `drives:`),
     exact."""
-    return {"frequency": exact_quantity(frequency, "Hz"), "dc": exact_quantity(dc, "V"),
-            "ac": exact_quantity(ac, "V")}
+    return {name: str(exact_quantity(value, unit)) for name, value, unit in
+            (("frequency", frequency, "Hz"), ("dc", dc, "V"), ("ac", ac, "V"))}
 
 
 def optimal_device(study, designed: Mapping[str, float], tied: Mapping[str, str],

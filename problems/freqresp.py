@@ -27,7 +27,7 @@ from flapopt.config import load_device
 from flapopt.console import say
 from flapopt.device import Device
 from flapopt.models import ModelError, bind, build_model
-from flapopt.models.common import AirModel, Kinematics, air_model_record
+from flapopt.models.common import AirModel, Environment, Kinematics, air_model_record
 from flapopt.results import Result, SolverError
 from flapopt.schema import ConfigError, Names, StrictModel, distinct
 
@@ -112,7 +112,8 @@ def compared_devices(study) -> dict[str, Device]:
     return out
 
 
-def analyse(study, device: Device, environment: str) -> tuple[LinearSystem, np.ndarray]:
+def analyse(study, device: Device, environment: Environment
+            ) -> tuple[LinearSystem, np.ndarray]:
     """Linear system at the static equilibrium for one environment, and frequencies."""
     s = study.settings
     bound = bind(device, environment, s.kinematics, air_model=s.air_model)
@@ -152,6 +153,7 @@ def _analysis(study, device: Device) -> tuple[dict, dict, np.ndarray]:
             entry["reference_resonances"] = _nearest_modes(entry["modes_hz"],
                                                            s.reference.resonances_hz)
         entries[env] = entry
+    assert frequencies is not None   # at least one environment
     return entries, responses, frequencies
 
 
@@ -186,10 +188,9 @@ def run(study) -> Result:
         result.figure(f"bode_{name}.png", _bode(study, frequencies, responses, name))
     if swept is not None:
         points = swept.points
-        columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
-                                     if not isinstance(v, dict | list)))
-        result.table("periodic.csv", columns, [[pt.get(k) for k in columns]
-                                                for pt in points])
+        fields = list(dict.fromkeys(k for pt in points for k, v in pt.items()
+                                    if not isinstance(v, dict | list)))
+        result.table("periodic.csv", fields, [[pt.get(k) for k in fields] for pt in points])
         result.figure("periodic.png", _steady_state_figure(study, points))
     return result
 

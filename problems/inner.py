@@ -35,7 +35,7 @@ Analyses = InnerAnalysis | Annotated[list[InnerAnalysis], Field(min_length=1, ma
 """`analysis:` one inner analysis, or a list evaluated side by side at every point."""
 
 
-def point_kinds() -> dict[str, type]:
+def point_kinds() -> dict[str, Any]:
     """Problem kinds that evaluate one design point -> their PointAnalysis class."""
     from flapopt.problems import describing, kinematics, linear_point, optimum_point
 
@@ -90,6 +90,8 @@ class CombinedAnalysis:
     linear modes) as one PointAnalysis: their outputs side by side (names must differ),
     ok when every one is, each warm-started from its own previous solution, each
     reporting the sensitivities it can take."""
+
+    UNUSED_SETTINGS: tuple[str, ...] = ()   # not a kind: its analyses' kinds refuse theirs
 
     def __init__(self, analyses: Sequence[PointAnalysis], kinds: Sequence[str]):
         self.analyses = list(analyses)

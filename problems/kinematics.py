@@ -94,7 +94,7 @@ class KinematicsPoint:
 
     def center(self, device: Device) -> float:
         return self.settings.flap_center if self.settings.flap_center is not None else \
-            device.config.transmission.initial_flap_angle
+            device.parameters["transmission.initial_flap_angle"]
 
     def _function(self, device: Device) -> ca.Function:
         key = device.structure_key()
@@ -152,7 +152,7 @@ class KinematicsPoint:
                                           (jacobian[lo] - jacobian[n + 1]) * DEG, DEG),
                 "harmonic_distortion": (distortion, jacobian[n + 2], 1.0)}
         names = device.parameter_space.names
-        outputs = {k: float(v * f) for k, (v, _, f) in rows.items()}
+        outputs: dict[str, float | None] = {k: float(v * f) for k, (v, _, f) in rows.items()}
         sensitivities = {k: gradient_table(g, names, wanted) for k, (_, g, _) in rows.items()
                          } if wanted else {}
         return PointOutcome(True, "kinematics", outputs, sensitivities)

@@ -117,7 +117,7 @@ class StaticPoint:
         values = np.asarray(values, dtype=float).ravel()
         jacobian = np.asarray(jacobian, dtype=float)
         names = list(self.outputs())
-        outputs = dict(zip(names, values.tolist(), strict=True))
+        outputs: dict[str, float | None] = dict(zip(names, values.tolist(), strict=True))
         sensitivities = {name: gradient_table(jacobian[k], device.parameter_space.names,
                                               wanted) for k, name in enumerate(names)
                          } if wanted else {}
@@ -184,7 +184,7 @@ class FrequencyResponsePoint:
         except (ValueError, RuntimeError) as err:
             return PointOutcome(False, f"linear analysis failed: {err}", {})
         names = device.parameter_space.names
-        outputs = {name: value for name, (value, _) in observed.items()}
+        outputs: dict[str, float | None] = {name: value for name, (value, _) in observed.items()}
         sensitivities = {name: gradient_table(gradient, names, wanted)
                          for name, (_, gradient) in observed.items()} if wanted else {}
         return PointOutcome(True, "converged", outputs, sensitivities)

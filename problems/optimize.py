@@ -326,7 +326,8 @@ def limits_from(lim: LimitSettings, drive: DriveSetting, device: Device,
     bounds = {v.name: (v.lower, v.upper) for v in variables}
     dc_lo, dc_hi = bounds.get("drive.dc", (drive.dc, drive.dc))
     ac_hi = bounds.get("drive.ac", (drive.ac, drive.ac))[1]
-    rated = device.config.actuator.rated_voltage
+    # every device kind's actuator states rated_voltage (None if it gives none)
+    rated = device.config.actuator.rated_voltage  # type: ignore[attr-defined]
     per = rated_field_parameter(lim, list(bounds))
     lowest = bounds[per][0] / device.parameters[per] if per else 1.0   # thinnest layers
     if rated is not None and max(abs(dc_lo), abs(dc_hi)) + abs(ac_hi) <= (
@@ -534,6 +535,7 @@ def run(study) -> Result:
     if orbit.converged:
         header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
         result.table("orbit.csv", header, rows.tolist())
+        assert start.orbit is not None   # the start sweep's orbit
         result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
     if robust_entry is not None:
         result.table("robust_limits.csv", *robust.limits_table(robust_entry))
@@ -665,7 +667,7 @@ def _start_status(optimizer: DesignOptimizer, values: dict[str, float],
 def _design_rows(device: Device, variables: list[DesignVariable],
                  solution: DesignSolution) -> list[list]:
     """A row per designed parameter, tied ones (same values as their variable) included."""
-    rows = []
+    rows: list[list] = []
     for v in variables:
         converted = [_display(device, v.name, value) for value in
                      (v.lower, v.initial, solution.values[v.name], v.upper)]

@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from flapopt.analysis.orbit_report import orbit_samples, report
@@ -60,7 +62,7 @@ def optimum_sensitivities(problem: DesignProblem, device: Device, solution: Desi
     names = problem.model.parameter_names
     designed = {path for v in problem.variables for path in v.paths}
     space = device.parameter_space
-    rows = []
+    rows: list[dict[str, Any]] = []
     for i, name in enumerate(names):
         if name in designed:
             continue
@@ -83,6 +85,7 @@ def pareto_front(optimizer: DesignOptimizer, solution: DesignSolution, points: i
     IPOPT converged and whether its power bound binds."""
     problem = optimizer.problem
     scale = problem.limits.power_scale
+    assert scale is not None   # limits_of sets it when a Pareto front is asked for
     front = [_pareto_point(solution, 1.0, solution.mean_input_power)]
     previous = solution
     for fraction in np.linspace(1.0, lowest, points)[1:]:

@@ -25,7 +25,7 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.device import Device
 from flapopt.models import Model
 from flapopt.optimize.design import DRIVE_VARIABLES
-from flapopt.optimize.nlp import DesignProblem
+from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer, Start
 from flapopt.optimize.sweep import PointOutcome, gradient_table
 from flapopt.parameters import DRIVE_UNITS
@@ -94,7 +94,7 @@ class OptimumPoint:
         return self._built[id(model)][1:]
 
     @staticmethod
-    def _solved(optimizer: DesignOptimizer, start: Start) -> tuple:
+    def _solved(optimizer: DesignOptimizer, start: Start) -> tuple[DesignSolution, dict]:
         solution = optimizer.solve(start)
         return solution, optimizer.verify(solution)[0]
 
@@ -107,7 +107,7 @@ class OptimumPoint:
                 "drive.ac": s.drive.ac, **drive}
         optimizer = DesignOptimizer(problem, bound.p, Drive(base["drive.frequency"],
                                                             base["drive.dc"], base["drive.ac"]))
-        runs = []     # (label, solution, verification) of each start
+        runs: list[tuple[str, DesignSolution, dict]] = []   # (label, solution, verification)
         if warm is not None and len(warm) == problem.n_design + problem.n_orbit + 2:
             start = Start(problem.values_of(warm), None, np.asarray(warm), float("nan"), [])
             runs.append(("neighbour", *self._solved(optimizer, start)))
@@ -116,9 +116,9 @@ class OptimumPoint:
                        for v in self.variables}
             initial = {k: min(max(value, v.lower), v.upper)
                        for (k, value), v in zip(initial.items(), self.variables, strict=True)}
-            start = optimizer.start(initial, self.window)
-            if start is not None:
-                runs.append(("start sweep", *self._solved(optimizer, start)))
+            swept = optimizer.start(initial, self.window)
+            if swept is not None:
+                runs.append(("start sweep", *self._solved(optimizer, swept)))
         if not runs:
             return PointOutcome(False, "no periodic orbit converged at the start design", {})
         good = [r for r in runs if r[1].success and r[2]["verified"]]

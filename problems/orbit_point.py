@@ -199,15 +199,16 @@ class OrbitPoint:
                 return PointOutcome(False, f"the orbit at the {key} peak did not converge: "
                                     f"{err}", {})
             outputs[where] = orbit.drive.frequency
-            outputs[value_name] = observed.value * factor
+            value = observed.value * factor
+            outputs[value_name] = value
             gradient = observed.gradient * factor
             if wanted:   # envelope theorem: d max_f y / dp = dy/dp at the maximising f
                 sensitivities[value_name] = gradient_table(gradient, names, wanted)
             if key == "phi_pp_deg":
-                outputs["flap_amplitude_at_resonance_deg"] = outputs[value_name] / 2
-                if wanted:
-                    sensitivities["flap_amplitude_at_resonance_deg"] = {
-                        k: v / 2 for k, v in sensitivities[value_name].items()}
+                outputs["flap_amplitude_at_resonance_deg"] = value / 2
+                if wanted:   # halved exactly, as the amplitude
+                    sensitivities["flap_amplitude_at_resonance_deg"] = gradient_table(
+                        gradient, names, wanted, 0.5)
             elif weight:
                 lift = observables.observe_many(orbit, ["mean:lift", "derived:weight"])
                 outputs["lift_to_weight"] = lift["mean:lift"].value / lift[
@@ -280,7 +281,7 @@ class OrbitPoint:
                                 | ({"mean:lift", "derived:weight"}
                                    if "lift_to_weight" in self._outputs else set()))
         observed = observables.observe_many(orbit, observed_names)
-        table = {}
+        table: dict[str, dict[str, float | None]] = {}
         for name, (_, obs, factor) in self._outputs.items():
             if obs is None:
                 continue

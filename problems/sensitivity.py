@@ -123,6 +123,7 @@ def run(study) -> Result:
         entries = []
         for path in paths:
             gradient = outcome.sensitivities[name][path]
+            assert y is not None and gradient is not None, f"{name}: not computed"
             value = parameter_value(study, base_drive, path)
             entries.append(_entry(path, value, gradient, y, scales.get(path),
                                   name in s.absolute or y == 0.0, study))

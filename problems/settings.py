@@ -81,7 +81,8 @@ def check_model_options(options: ModelOptions, device: Device, source: str) -> M
 def check_rated_voltage(peak: float, device: Device, field: str) -> None:
     """A peak |voltage| within the actuator's rated voltage, if the device states one;
     ConfigError naming `field` otherwise."""
-    rated = device.config.actuator.rated_voltage
+    # every device kind's actuator states rated_voltage (None if it gives none)
+    rated = device.config.actuator.rated_voltage  # type: ignore[attr-defined]
     if rated is not None and peak > rated * (1 + 1e-12):
         raise ConfigError(f"{field}: {peak:g} V exceeds the actuator's rated voltage "
                           f"{rated:g} V")

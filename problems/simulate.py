@@ -63,8 +63,8 @@ def run(study) -> Result:
         q0 = statics.solve(drive.dc, p, rest).q
         z0 = rest_state(model, q0, drive.frequency)
         cycle = integrator.to_steady_state(z0, drive, p, s.steady_tolerance, s.max_periods)
-        result = report(model, drive, p, *cycle_samples(model, cycle))
-        points.append({**result, "periods": cycle.periods, "steady": cycle.steady,
+        reported = report(model, drive, p, *cycle_samples(model, cycle))
+        points.append({**reported, "periods": cycle.periods, "steady": cycle.steady,
                        "period_change": cycle.change, "solver_status": cycle.status,
                        "converged": cycle.steady, "stable": True})
     summary = {"study": study.name, "device": device.config.name, "problem": "simulate",

@@ -15,6 +15,7 @@ from flapopt import plots
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
 from flapopt.models import bind
+from flapopt.models.common import D31Model
 from flapopt.results import Result
 from flapopt.schema import StrictModel
 
@@ -78,7 +79,8 @@ def run(study) -> Result:
                      "voltage_range_V": [float(voltages[0]), float(voltages[-1])]}
     # bimorph devices compare the linear and quadratic d31 of (3.26); others (the T-beam)
     # carry their own d31 law
-    d31_models = ("linear", "quadratic") if device.kind.can("bimorph_d31") else ("linear",)
+    d31_models: tuple[D31Model, ...] = ("linear", "quadratic") if device.kind.can(
+        "bimorph_d31") else ("linear",)
     for d31_model in d31_models:
         bound = bind(device, "vacuum", "exact", d31_model)
         model, p = bound.model, bound.p

@@ -132,6 +132,8 @@ def axes_of(study, analysis) -> list[Axis]:
 def _range(setting: AxisSetting, unit: str, field: str) -> tuple[float, ...]:
     """The values of `start`, `stop`, `num`: one point only when start equals stop, more
     only when they differ (else every point is the same design)."""
+    # the schema's _one_form: no values, so start, stop and num are given
+    assert setting.start is not None and setting.stop is not None and setting.num is not None
     start = si_value(setting.start, unit, f"{field}.start")
     stop = si_value(setting.stop, unit, f"{field}.stop")
     same = math.isclose(start, stop, rel_tol=1e-12, abs_tol=0.0)   # in SI, as values are
@@ -380,9 +382,9 @@ def sweep_figure(study, plan, records, axes: list[Axis], outputs: dict[str, str]
             if value is not None:
                 fields[name][index] = value
     first = tuple(0 for _ in axes[2:])
-    fields = {k: v[(slice(None), slice(None), *first)] if v.ndim > 1 else v
+    fields = {k: v[(slice(None), slice(None)) + first] if v.ndim > 1 else v
               for k, v in fields.items()}
-    ok = ok[(slice(None), slice(None), *first)] if ok.ndim > 1 else ok
+    ok = ok[(slice(None), slice(None)) + first] if ok.ndim > 1 else ok
     x, x_label = _display_axis(study, axes[0])
     title = f"{study.device.config.name}: {study.name}"
     if len(axes) > 2:

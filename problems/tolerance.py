@@ -157,6 +157,7 @@ class Settings(StrictModel):
 
 def _width(setting: ToleranceSetting, nominal: float, unit: str, field: str) -> float:
     text = setting.sigma if setting.distribution == "normal" else setting.half_width
+    assert text is not None   # the schema asks for sigma (normal) or half_width (uniform)
     if isinstance(text, str) and text.strip().endswith("%"):
         try:
             percent = float(text.strip()[:-1])
@@ -231,7 +232,7 @@ def _correlations(study, tolerances: list[Tolerance],
     in two groups; errors name the field."""
     names = [t.name for t in tolerances]
     grouped: dict[str, int] = {}
-    groups = []
+    groups: list[Correlation] = []
     given = study.settings.correlations if settings is None else settings
     for k, c in enumerate(given):
         field = f"{study.path}: {where_given}.{k}"
@@ -401,8 +402,8 @@ def _samples_dataset(study, rows, records, outputs: dict[str, str], units: dict[
     morris), parameter values, outputs (NaN where it failed) and status."""
     import xarray as xr
 
-    data = {path: ("sample", np.array([r.coords[path] for r in records]),
-                   {"units": unit or "1"}) for path, unit in units.items()}
+    data: dict[str, tuple] = {path: ("sample", np.array([r.coords[path] for r in records]),
+                                     {"units": unit or "1"}) for path, unit in units.items()}
     for name, unit in outputs.items():
         data[name] = ("sample", np.array([np.nan if r.outcome.outputs.get(name) is None
                                           else r.outcome.outputs[name] for r in records]),
@@ -457,7 +458,7 @@ def _indices(name: str, analyze, problem: dict, X: np.ndarray, Y: np.ndarray, se
         with np.errstate(all="warn"):
             if name == "sobol":
                 r = analyze.analyze(problem, Y, calc_second_order=False, seed=seed)
-                keys = ("S1", "S1_conf", "ST", "ST_conf")
+                keys: tuple[str, ...] = ("S1", "S1_conf", "ST", "ST_conf")
             else:
                 r = analyze.analyze(problem, X, Y, num_levels=levels, seed=seed)
                 keys = ("mu_star", "sigma", "mu_star_conf")

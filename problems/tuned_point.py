@@ -35,6 +35,7 @@ from flapopt.device import Device
 from flapopt.models import Model
 from flapopt.optimize.constraints import ConstraintError, Limits, missing_providers
 from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.formulation import Objective
 from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS
 from flapopt.optimize.sweep import PointOutcome
@@ -76,7 +77,7 @@ class TuneSetting(StrictModel):
         return self
 
     @property
-    def goal(self) -> str:
+    def goal(self) -> Objective:
         """What the drive NLP maximises."""
         return "lift" if self.track == "lift_peak" else self.objective
 
