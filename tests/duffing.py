@@ -9,7 +9,7 @@ with a closed-form mean in the linear limit)."""
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import casadi as ca
 
@@ -18,11 +18,12 @@ from flapopt.models.common import symbolic_parameters
 from flapopt.models.lagrangian import lagrangian_model
 from flapopt.schema import DeviceBase, Inertia, Mass, quantity
 
-Stiffness = quantity("N*m/rad", "a rotational stiffness", "50 uN*m/rad", positive=True)
-CubicStiffness = quantity("N*m/rad^3", "a cubic stiffness", "150 uN*m/rad^3")
-Damping = quantity("N*m*s/rad", "a rotational damping", "4 nN*m*s", positive=True)
-QuadraticDamping = quantity("N*m*s^2/rad^2", "a quadratic damping", "0 N*m*s^2")
-Gain = quantity("N*m/V", "a torque per volt", "3 uN*m/V", positive=True)
+Stiffness = Annotated[float, quantity("N*m/rad", "a rotational stiffness", "50 uN*m/rad",
+                                      positive=True)]
+CubicStiffness = Annotated[float, quantity("N*m/rad^3", "a cubic stiffness", "150 uN*m/rad^3")]
+Damping = Annotated[float, quantity("N*m*s/rad", "a rotational damping", "4 nN*m*s", positive=True)]
+QuadraticDamping = Annotated[float, quantity("N*m*s^2/rad^2", "a quadratic damping", "0 N*m*s^2")]
+Gain = Annotated[float, quantity("N*m/V", "a torque per volt", "3 uN*m/V", positive=True)]
 
 
 class DuffingConfig(DeviceBase):
