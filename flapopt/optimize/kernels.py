@@ -385,7 +385,7 @@ class KernelForm:
         collocation = np.arange(d * ns)
         continuity = np.arange(ns)
         kernel_rows = np.empty((K, N, self.n_rows), dtype=int)
-        design_rows = []
+        design_rows: list[int] = []
         for block in self.blocks:
             if block.scope == "design":
                 design_rows.extend(range(block.start, block.start + block.size))
