@@ -34,7 +34,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from flapopt.problems import tolerance as tolerance_kind
@@ -60,6 +60,9 @@ from flapopt.optimize.sweep import PointOutcome, sample_plan
 from flapopt.optimize.sweep_output import tidy_table
 from flapopt.results import SolverError
 from flapopt.schema import ConfigError
+
+if TYPE_CHECKING:
+    from flapopt.problems.orbit_point import OrbitPoint
 
 
 class _DevicePaths:
@@ -154,8 +157,8 @@ def confidence_factors(study, problem: DesignProblem) -> tuple[dict[str, float],
             raise ConfigError(f"{study.path}: settings.robust.confidence.{unknown[0]}: not a "
                               f"limit of this NLP; expected one of {names} or default")
         default = given.get("default")
-        levels = {n: given.get(n, default) for n in names}
-        levels = {n: c for n, c in levels.items() if c is not None}
+        asked = {n: given.get(n, default) for n in names}
+        levels = {n: c for n, c in asked.items() if c is not None}
     else:
         levels = dict.fromkeys(names, given)
     return levels, {n: float(norm.ppf(c)) for n, c in levels.items()}
@@ -365,9 +368,10 @@ class LimitsPoint:
             if not tuned.ok:
                 return tuned
             values, z = tuned.warm
-            at = {**drive, **values}
-            outcome = self._limits(bound, Drive(at["drive.frequency"], at["drive.dc"],
-                                                at["drive.ac"]), z)
+            tuned_drive = {**drive, **values}
+            outcome = self._limits(bound, Drive(tuned_drive["drive.frequency"],
+                                                tuned_drive["drive.dc"],
+                                                tuned_drive["drive.ac"]), z)
             outcome.outputs.update({k: v for k, v in tuned.outputs.items()
                                     if k.startswith("tuned")})
             outcome.status = tuned.status
@@ -426,7 +430,8 @@ def tuned_point(study, field: str = "settings.robust.verify.tune"):
     inner = inner_study(study, InnerAnalysis(problem="periodic", settings=periodic), field)
     tune = TuneSetting(variables=s.robust.verify.tune, objective=s.objective,
                        limits=s.limits, tolerance=s.tolerance)
-    return TunedOrbitPoint(point_analysis(inner, field), tune, inner, field)
+    orbit = cast("OrbitPoint", point_analysis(inner, field))   # a periodic study's point
+    return TunedOrbitPoint(orbit, tune, inner, field)
 
 
 def verification_context(study) -> tuple:
@@ -538,7 +543,8 @@ def devices_table(tolerances, tables) -> tuple[list[str], list[list]]:
             names.update({k: ("uN" if k == "mean_lift_uN" else "Hz" if k.endswith("_hz")
                               else "V" if k.endswith("_V") else "1")
                           for k in r.outcome.outputs})
-    header, rows = [], []
+    header: list[str] = []
+    rows: list[list] = []
     for design, records in tables:
         header, table = tidy_table(records, list(units), names, [], units)
         rows += [[design, *row] for row in table]
