@@ -15,7 +15,7 @@ from flapopt import interrupts
 from flapopt.compiled import Compiler
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.expanded import ExpandedForm
-from flapopt.optimize.kernels import KernelForm
+from flapopt.optimize.kernels import KernelForm, KernelGraph
 from flapopt.optimize.solve_limits import SolveDeadline, SolveLimits, stopped_by
 
 #: IPOPT's iteration limit of every solve (a multi-start start may have a smaller budget)
@@ -60,12 +60,12 @@ class Ipopt:
         self.compiler = Compiler({name: kernel.function for name, kernel in
                                   form.kernels.items()}) \
             if isinstance(form, KernelForm) else None
-        self._graph = form
+        self._graph: KernelForm | ExpandedForm | KernelGraph = form
         self._use_compiled_kernels()
         self._solver(None)   # built now: a problem's build time includes IPOPT's
 
     @property
-    def graph(self) -> KernelForm | ExpandedForm:
+    def graph(self) -> KernelForm | ExpandedForm | KernelGraph:
         """What the nlpsols' derivatives come from: the form, or its compiled graph."""
         self._use_compiled_kernels()
         return self._graph
@@ -81,6 +81,7 @@ class Ipopt:
         graph."""
         if self.compiler is None or self._graph is not self.form:
             return
+        assert isinstance(self.form, KernelForm)   # only a kernel form has a compiler
         compiled = self.compiler.ready()
         if compiled:
             self._graph = self.form.graph(compiled)
@@ -97,7 +98,8 @@ class Ipopt:
             form = self.form
             self._solvers[iterations] = ca.nlpsol(
                 "design", "ipopt", {"x": form.x, "p": form.P, "f": form.f, "g": form.g},
-                {**self._options, **form.nlpsol_options(self._graph),
+                # the graph is the form's own or, for a kernel form, its compiled one
+                {**self._options, **form.nlpsol_options(self._graph),  # type: ignore[arg-type]
                  "ipopt.max_iter": iterations})
         return self._solvers[iterations]
 
