@@ -117,3 +117,15 @@ def test_the_wheel_carries_the_licence_the_type_marker_and_the_problem_kinds(tmp
     assert metadata["License-Expression"] == "MIT"
     assert licence.startswith("MIT License") and "The flapopt developers" in licence
     assert licence == (ROOT / "LICENSE").read_text()
+
+
+def test_the_type_check_reads_problems_as_flapopt_problems_on_the_oldest_python():
+    """mypy sees problems/ through the link .typecheck/flapopt/problems (the editable
+    install's import hook is invisible to it), for the oldest Python the package takes."""
+    link = ROOT / ".typecheck" / "flapopt" / "problems"
+    assert link.is_symlink() and link.resolve() == (ROOT / "problems").resolve()
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    oldest = project["project"]["requires-python"].removeprefix(">=")
+    assert project["tool"]["mypy"]["python_version"] == oldest
+    assert f"Programming Language :: Python :: {oldest}" in project["project"]["classifiers"]
+    assert ".typecheck/flapopt/problems" in project["tool"]["mypy"]["files"]
