@@ -12,9 +12,15 @@ the solution and solved again, warm, until they change by less than `change` (1 
 each group's largest.
 
 `method: scenarios` (`optimize.scenario_design`): K devices of a Sobol' draw or the
-sigma points share the design in one scenario NLP, each driven at the design's drive,
-every limit held in every scenario, the objective their mean; the design reported is
-the nominal device's at the scenario design.
+sigma points share the design in one scenario NLP (a toleranced designed parameter
+enters as each scenario's additive offset about the designed value), each driven at the
+design's drive but for the `recourse` drive settings (designed drive variables that each scenario
+tunes for itself: a built device driven at its own frequency or amplitude), every limit
+held in every scenario, the objective their mean; the design reported is the nominal
+device's at the scenario design (with recourse, its own drive tuned for it by a design
+NLP of that device with only the recourse free). With recourse the verification must
+tune the same settings (`verify.tune`), or it would judge the devices at a drive the
+design never meant them to run at.
 
 Verification (`verify`): `devices` Monte-Carlo devices drawn from the tolerances with
 their own `seed` (a draw of its own: the methods draw nothing from it), built to the
@@ -48,6 +54,7 @@ from flapopt.device import Device
 from flapopt.optimize.backoff import BackoffResult, LimitSpread, iterate_backoff
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable, parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
+from flapopt.optimize.objective_spread import iterate_robust_objective
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS
 from flapopt.optimize.scenario_design import (
     binding_scenarios,
@@ -55,6 +62,7 @@ from flapopt.optimize.scenario_design import (
     sigma_points,
     sobol_variates,
     solve_scenarios,
+    tuned_device_solution,
 )
 from flapopt.optimize.sweep import PointOutcome, sample_plan
 from flapopt.optimize.sweep_output import tidy_table
@@ -107,19 +115,32 @@ def check(study, model) -> None:
                               "run it in a study of the nominal optimum")
     if s.robust.verify.tune:
         tuned_point(study)      # its bounds and limits checked (the drive NLP built)
+    check_recourse(study)
     tolerances, _ = tolerances_of(study)
-    designed = {path for item in s.design for path in [item.path, *item.tied]}
     for k, t in enumerate(tolerances):
         for path in t.paths:
             if path not in model.parameter_names:
                 raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
                                   f"not a parameter of model {model.name}")
-            if s.robust.method == "scenarios" and path in designed:
-                raise ConfigError(f"{study.path}: settings.robust.tolerances.{k}: {path} is "
-                                  "designed (or tied to a design variable); the scenario "
-                                  "NLP builds every scenario to the design's value of it, "
-                                  "so its tolerance would not enter: use method: backoff, "
-                                  "or take it out of the design")
+
+
+def check_recourse(study) -> None:
+    """Each recourse setting a designed drive variable (its bounds the scenarios' copies'),
+    and tuned in the verification too: the devices the scenarios stand for are driven at
+    their own drive, so the Monte-Carlo devices must be (`verify.tune` naming it)."""
+    robust = study.settings.robust
+    designed = [item.path for item in study.settings.design]
+    tuned = [t.path for t in robust.verify.tune or []]
+    for j, path in enumerate(robust.recourse):
+        if path not in designed:
+            raise ConfigError(f"{study.path}: settings.robust.recourse.{j}: {path} is not a "
+                              "design variable; a scenario's own drive is a copy of a "
+                              "designed drive setting (add it to settings.design with its "
+                              "bounds)")
+        if path not in tuned:
+            raise ConfigError(f"{study.path}: settings.robust.verify.tune: {path} is "
+                              "recourse (each scenario's own), so each verification device "
+                              f"must tune it too: expected tune to name {path}")
 
 
 def covariance(tolerances: Sequence[draws.Tolerance],
@@ -186,8 +207,17 @@ def backoff_design(study, built, nominal: DesignSolution
                          covariance(tolerances, correlations))
     say(f"robust design (back-off): {len(tolerances)} tolerances, k = "
         + ", ".join(f"{v:.3g}" for v in sorted(set(k.values()))))
-    result = iterate_backoff(problem, spread, nominal, optimizer.p_base, optimizer.drive, k,
-                             s.robust.max_iterations, s.robust.change, say)
+    weight = (s.robust.sigma_weight or 1.0) if s.robust.objective == "mean_minus_sigma" \
+        else 0.0
+    if weight:      # f - lambda sigma_f by its trust-region surrogate
+        result = iterate_robust_objective(problem, spread, nominal, optimizer.p_base,
+                                          optimizer.drive, k, weight,
+                                          s.robust.max_iterations, s.robust.change, say,
+                                          s.robust.relaxation)
+    else:
+        result = iterate_backoff(problem, spread, nominal, optimizer.p_base,
+                                 optimizer.drive, k, s.robust.max_iterations,
+                                 s.robust.change, say, s.robust.relaxation)
     wall = time.perf_counter() - clock
     solution = result.solution
     g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
@@ -213,6 +243,7 @@ def backoff_design(study, built, nominal: DesignSolution
         **tolerance_record(tolerances, correlations),
         "iterations": len(result.steps) - 1, "converged": result.converged,
         "change_tolerance": s.robust.change, "max_iterations": s.robust.max_iterations,
+        "relaxation": s.robust.relaxation,
         "wall_time_s": round(wall, 3),
         "steps": [step.__dict__ for step in result.steps],
         "limits": limits,
@@ -227,7 +258,16 @@ def backoff_design(study, built, nominal: DesignSolution
                    "lift_to_weight": solution.mean_lift / solution.weight,
                    "mean_lift_uN": solution.mean_lift * 1e6, "design": solution.values,
                    "status": solution.status},
+        "objective": "nominal (the objective of the design's nominal device)",
     }
+    if weight:      # both designs judged by f - lambda sigma_f
+        entry["objective"] = (f"mean_minus_sigma: f - {weight:g} sigma_f, sigma_f the "
+                              "objective's first-order spread over the tolerances")
+        for name, at in (("nominal", nominal), ("robust", solution)):
+            sigma_f = spread.objective_sigma(at.p, at.drive, at.z)
+            entry[name].update(objective=at.objective - weight * sigma_f,
+                               nominal_device_objective=at.objective,
+                               objective_sigma=sigma_f, sigma_weight=weight)
     if not result.converged:
         entry["note"] = (f"the back-offs did not settle within {s.robust.max_iterations} "
                          "solves" if solution.success else
@@ -275,20 +315,33 @@ def scenario_design(study, built, nominal: DesignSolution) -> tuple[DesignSoluti
     offsets = variates @ directions(problem.model, tolerances).T
     say(f"robust design (scenarios): {len(offsets)} devices "
         f"({s.robust.scenarios.sampling}) sharing the design")
+    recourse = list(s.robust.recourse)
+    ipopt = {"ipopt.tol": s.tolerance}
     design = solve_scenarios(problem, device.kind.constraints, optimizer.p_base,
-                             optimizer.drive, nominal, offsets,
-                             ipopt={"ipopt.tol": s.tolerance})
+                             optimizer.drive, nominal, offsets, ipopt=ipopt,
+                             recourse=recourse)
     sol = design.solution
     say(f"scenario NLP: IPOPT {sol.status} after {sol.iterations} iterations "
         f"({sol.wall_time_s:.1f} s), mean objective {sol.objective:.5g}")
-    solution = nominal_device_solution(problem, optimizer.p_base, optimizer.drive,
-                                       sol.values, nominal.z, sol.status, sol.success,
-                                       sol.iterations, sol.wall_time_s)
+    if recourse:    # the nominal device at the scenario design, its own drive tuned
+        solution = tuned_device_solution(problem, device.kind.constraints, optimizer.p_base,
+                                         optimizer.drive, {**nominal.values, **sol.values},
+                                         recourse, nominal.z, ipopt)
+    else:
+        solution = nominal_device_solution(problem, optimizer.p_base, optimizer.drive,
+                                           sol.values, nominal.z, sol.status, sol.success,
+                                           sol.iterations, sol.wall_time_s)
     if solution is None:
-        raise SolverError("the nominal device has no orbit at the scenario design")
+        raise SolverError("the nominal device has no orbit (or no tuned drive) at the "
+                          "scenario design")
     entry = {
         "method": "scenarios",
-        "drive": "the design's drive in every scenario (no recourse)",
+        "drive": (f"each scenario's own {', '.join(recourse)} (recourse), the nominal "
+                  "device's tuned for it at the scenario design" if recourse else
+                  "the design's drive in every scenario (no recourse)"),
+        "recourse": recourse,
+        "scenario_drives": [{"frequency_hz": d.frequency, "voltage_dc_V": d.dc,
+                             "voltage_ac_V": d.ac} for d in sol.drives],
         **tolerance_record(tolerances, correlations),
         "scenarios": {**s.robust.scenarios.model_dump(), "devices": len(offsets),
                       "variates": variates.tolist()},
@@ -446,11 +499,14 @@ def verification_context(study) -> tuple:
 
 def design_coordinates(variables: Sequence[DesignVariable], solution: DesignSolution
                        ) -> dict[str, float]:
-    """A design's device parameters (tied ones included) and its drive, by path."""
+    """A design's device parameters (tied ones included) and its drive, by path, each
+    design variable within its bounds (IPOPT may end a hair outside one, and a tuning
+    started there would be refused)."""
     values = {v.name: min(max(solution.values[v.name], v.lower), v.upper) for v in variables}
     return {**parameter_values(list(variables), values),
             "drive.frequency": solution.drive.frequency, "drive.dc": solution.drive.dc,
-            "drive.ac": solution.drive.ac}
+            "drive.ac": solution.drive.ac,
+            **{v.name: values[v.name] for v in variables if v.is_drive}}
 
 
 def initial_coordinates(variables: Sequence[DesignVariable], drive: Drive
@@ -584,7 +640,10 @@ def _tally(nominal_record, records, wall: float) -> dict:
 
 def headline(entry: dict) -> list[str]:
     """The robust design's lines of the optimize headline."""
-    done = (f"{entry['iterations']} back-off solves, "
+    rounds = ("back-off rounds of f - lambda sigma_f"
+              if str(entry.get("objective", "")).startswith("mean_minus_sigma")
+              else "back-off solves")
+    done = (f"{entry['iterations']} {rounds}, "
             f"{'converged' if entry['converged'] else 'NOT converged'}"
             if entry["method"] == "backoff" else
             f"{entry['scenarios']['devices']} scenarios ({entry['scenarios']['sampling']}),"

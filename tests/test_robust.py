@@ -73,13 +73,22 @@ def _tolerance(index: int, **changes):
     (_robust(method="scenarios"), "settings.robust.scenarios", "needs"),
     (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 6}),
      "settings.robust.scenarios.devices", "power of two"),
-    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8}),
-     "settings.robust.tolerances.0", "designed"),
-    (_robust(objective="mean_minus_sigma"), "settings.robust.objective", "not built"),
+    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8},
+             objective="mean_minus_sigma"), "settings.robust.objective", "backoff"),
+    (_robust(sigma_weight=2), "settings.robust.sigma_weight", "mean_minus_sigma"),
+    (_robust(recourse=["drive.frequency"]), "settings.robust.recourse", "method: scenarios"),
+    (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8},
+             recourse=["drive.ac"]), "settings.robust.recourse.0", "not a design variable"),
+    (lambda d: (_robust(method="scenarios", scenarios={"sampling": "sobol", "devices": 8},
+                        recourse=["drive.frequency"])(d),
+                d["settings"]["design"].append({"path": "drive.frequency", "lower": "30 Hz",
+                                                "upper": "45 Hz"})),
+     "settings.robust.verify.tune", "recourse"),
     (_robust(verify={"devices": 1000, "tune": [{"path": "drive.frequency",
                                                  "lower": "38 Hz", "upper": "45 Hz"}]}),
      "settings.robust.verify.tune.variables.0", "outside"),
     (_robust(confidence=1.2), "settings.robust.confidence", ""),
+    (_robust(relaxation=0), "settings.robust.relaxation", ""),
     (_robust(verify={"devices": 100}), "settings.robust.verify.devices", "at least 1000"),
     (_robust(correlations=[{"tolerances": ["film", "flexures.O.width"],
                             "matrix": [[1, 0.5], [0.5, 1]]}]),
@@ -172,6 +181,34 @@ def test_backoff_sigma_matches_a_monte_carlo_at_small_tolerances(lf1203_design):
     assert np.std(values, axis=0, ddof=1) == pytest.approx(sigma[rows], rel=0.05)
 
 
+def _objective(spread, p, z):
+    """The objective of the fixed device p at the study's drive, its orbit re-solved."""
+    fixed = spread.fixed
+    orbit = fixed.solver.solve(DRIVE, p, z)
+    assert orbit.converged, orbit.status
+    return float(fixed.evaluate(fixed.initial_x({}, orbit.z), fixed.parameters(p, DRIVE))[0])
+
+
+def test_objective_sigma_is_exact_and_matches_a_monte_carlo(lf1203_design):
+    """s_f = df/de against central differences of independent Newton solves, and at 1/20
+    of the tolerances sigma_f against the standard deviation of the objective over 1500
+    correlated devices within 5 % (its sampling error ~2 %)."""
+    _, _, solution, spread, D = lf1203_design
+    s_f = spread.objective_sensitivity(solution.p, DRIVE, solution.z)
+    step = 1e-3
+    fd = np.array([(_objective(spread, solution.p + step * D[:, j], solution.z)
+                    - _objective(spread, solution.p - step * D[:, j], solution.z)) / (2 * step)
+                   for j in range(D.shape[1])])
+    np.testing.assert_allclose(s_f, fd, rtol=0, atol=1e-5 * np.max(np.abs(fd)))
+    sigma = spread.objective_sigma(solution.p, DRIVE, solution.z)
+    assert sigma == pytest.approx(float(np.sqrt(fd @ COVARIANCE @ fd)), rel=1e-5)
+    rng = np.random.default_rng(13)
+    L = np.linalg.cholesky(COVARIANCE)
+    values = [_objective(spread, solution.p + (D / 20) @ (L @ e), solution.z)
+              for e in rng.standard_normal((1500, D.shape[1]))]
+    assert np.std(values, ddof=1) == pytest.approx(sigma / 20, rel=0.05)
+
+
 def test_backed_off_optimum_holds_its_limits_k_sigma_inside(lf1203_design):
     problem, optimizer, nominal, spread, _ = lf1203_design
     # 70 % on the pitch (k = 1.2816 for 90 % leaves no feasible design in these bounds)
@@ -199,6 +236,28 @@ def test_backed_off_optimum_holds_its_limits_k_sigma_inside(lf1203_design):
     worst = pitch.start + int(np.argmax(np.abs(g0[pitch.start:pitch.stop])))
     assert 1 - abs(g0[worst]) < k["pitch"] * sigma0[worst]
     assert result.solution.objective < nominal.objective
+
+
+def test_a_relaxed_backoff_reaches_the_plain_iterations_fixed_point(lf1203_design):
+    """relaxation 0.5 takes half of each step to k sigma: the same fixed point (each
+    backed-off row held k sigma inside at its own solution, to the 1 % change), so the
+    same robust optimum, in more solves."""
+    problem, optimizer, nominal, spread, _ = lf1203_design
+    k = {"pitch": 0.5244, "flexures.B.bending": 1.2816, "min_lift": 0.2533}
+    plain, relaxed = (iterate_backoff(problem, spread, nominal, optimizer.p_base, DRIVE, k,
+                                      max_iterations=20, change=0.01, relaxation=r)
+                      for r in (1.0, 0.5))
+    assert plain.converged and relaxed.converged
+    assert len(relaxed.steps) > len(plain.steps)
+    solution = relaxed.solution
+    g = np.asarray(problem.evaluate(solution.x, solution.parameters)[6]).ravel()
+    sigma = spread.sigma(solution.p, DRIVE, solution.z)
+    for name, factor in k.items():
+        grp = problem.group(name)
+        rows = slice(grp.start, grp.stop)
+        margin = np.minimum(grp.upper - g[rows], g[rows] - grp.lower)
+        assert np.all(margin >= factor * sigma[rows] * 0.99 - 1e-7), name
+    assert relaxed.solution.objective == pytest.approx(plain.solution.objective, rel=1e-3)
 
 
 def _wilson(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:

@@ -32,8 +32,11 @@ Build and evaluation costs are linear in intervals and scenarios.
 
 from __future__ import annotations
 
+import functools
+import hashlib
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Literal
 
 import casadi as ca
@@ -203,23 +206,38 @@ class KernelForm:
     def __init__(self, model: Model, mesh: CollocationMesh,
                  variables: Sequence[DesignVariable], objective: Objective, limits: Limits,
                  providers: Sequence[ConstraintProvider], scenarios: int = 1,
-                 recourse: Sequence[int] = ()):
+                 recourse: Sequence[int] = (), offsets: bool = False,
+                 linear_objective: bool = False):
         self.model, self.mesh, self.variables = model, mesh, list(variables)
         n_p = len(model.parameter_names)
         self.ns = 2 * model.n
         self.layout = layout = Layout(len(self.variables), self.ns * mesh.size, n_p, scenarios,
-                                      tuple(recourse))
+                                      tuple(recourse), offsets, linear_objective)
         interval = interval_rows(model, mesh, limits, providers)
         self.kernels: dict[str, Kernel] = {}
         self._design_level(interval, objective, limits)
         self._interval_kernels(interval)
         self._shared()
         self._place()
+        self.identities = self._identities()
         self.x = ca.MX.sym("x", layout.size)
         self.P = ca.MX.sym("P", layout.parameter_size)
-        graph = self.graph()
+        self._vm = graph = self.graph()
         self.f, self.g, self.evaluate = graph.f, graph.g, graph.evaluate
-        self.grad_f, self.jac_g, self.hess_lag = graph.grad_f, graph.jac_g, graph.hess_lag
+
+    # the derivatives on the virtual machine, built when asked for (with compiled
+    # kernels IPOPT takes those of the compiled graph, and these are never built)
+    @property
+    def grad_f(self) -> ca.Function:
+        return self._vm.grad_f
+
+    @property
+    def jac_g(self) -> ca.Function:
+        return self._vm.jac_g
+
+    @property
+    def hess_lag(self) -> ca.Function:
+        return self._vm.hess_lag
 
     def graph(self, compiled: dict[str, ca.Function] | None = None) -> KernelGraph:
         """The NLP's graph with the kernels, compiled copies in place of those named."""
@@ -344,9 +362,12 @@ class KernelForm:
         return ca.jacobian(s, u).sparsity()
 
     def _design_vector(self, u: ca.SX, Pk: ca.SX) -> ca.SX:
-        """s = [drive, p, c(p)] of a scenario's base parameters with the design in place."""
+        """s = [drive, p, c(p)] of a scenario's base parameters with the design in place
+        (and its designed parameters' offsets, `Layout.offsets`)."""
         n_p = self.layout.n_parameters
-        p, drive = design_in_place(self.model, self.variables, u, Pk[:n_p], Pk[n_p:])
+        p, drive = design_in_place(self.model, self.variables, u, Pk[:n_p],
+                                   Pk[n_p:n_p + 3],
+                                   Pk[n_p + 3:] if self.layout.offsets else None)
         return ca.vertcat(drive, p, self.model.derived_parameters(p))
 
     def _shared(self) -> None:
@@ -370,6 +391,23 @@ class KernelForm:
                 "design_hessian", [Hs, Ds, u, Pk, nu],
                 [ca.triu(ca.mtimes([D_ext.T, Hs, D_ext])
                          + ca.diagcat(curvature, ca.SX(EXTRAS, EXTRAS)))]), "scenarios"))
+
+    def _identities(self) -> dict[str, str]:
+        """What determines each kernel's graph, for the compile cache's keys: this
+        module's source (the recipes: which derivatives, contracted how) and the
+        functions every kernel is derived from — the interval's rows and means, the design
+        vector s(u, P_k) and the design-level function — serialised (a few hundredths of
+        a second, against about 0.4 s for the derived kernels themselves)."""
+        u, Pk, s = self._s_symbols
+        sources = [Path(__file__).read_bytes(),
+                   self.kernels["interval_values"].function.serialize().encode(),
+                   ca.Function("design_vector", [u, Pk], [s]).serialize().encode(),
+                   self.kernels["design_level"].function.serialize().encode()]
+        digest = hashlib.sha256()
+        for part in sources:
+            digest.update(len(part).to_bytes(8, "little"))
+            digest.update(part)
+        return {name: digest.hexdigest() for name in self.kernels}
 
     # -- where the kernels' entries go -------------------------------------------------
 
@@ -444,20 +482,39 @@ class KernelGraph:
         self._contractions: dict[str, ca.Function] = {}
         x, P = form.x, form.P
         self._inputs(x, P)
-        self.f, self.g, outputs = self._values()
-        self.evaluate = ca.Function(
-            "design_evaluate", [x, P], outputs, ["x", "parameters"],
+        self.f, self.g, self._outputs = self._values()
+
+    # each Function built on first use: a graph serves either the values (the form's,
+    # on the virtual machine) or the derivatives (the compiled graph's), rarely both
+
+    @functools.cached_property
+    def evaluate(self) -> ca.Function:
+        return ca.Function(
+            "design_evaluate", [self.form.x, self.form.P], self._outputs, ["x", "parameters"],
             ["objective", "mean_lift", "weight", "mean_power", "p", "drive", "g"])
-        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", form.lbg.size)
-        jacobian, gradient = self._first_derivatives()
+
+    @functools.cached_property
+    def _derivatives(self) -> tuple[ca.MX, ca.MX]:
+        return self._first_derivatives()
+
+    @functools.cached_property
+    def grad_f(self) -> ca.Function:
         # IPOPT reads the gradient as a dense column
-        self.grad_f = ca.Function("design_grad_f", [x, P], [self.f, ca.densify(gradient)],
-                                  ["x", "p"], ["f", "grad_f_x"])
-        self.jac_g = ca.Function("design_jac_g", [x, P], [self.g, jacobian], ["x", "p"],
-                                 ["g", "jac_g_x"])
-        self.hess_lag = ca.Function("design_hess_lag", [x, P, lam_f, lam_g],
-                                    [self._hessian(lam_f, lam_g)],
-                                    ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+        return ca.Function("design_grad_f", [self.form.x, self.form.P],
+                           [self.f, ca.densify(self._derivatives[1])], ["x", "p"],
+                           ["f", "grad_f_x"])
+
+    @functools.cached_property
+    def jac_g(self) -> ca.Function:
+        return ca.Function("design_jac_g", [self.form.x, self.form.P],
+                           [self.g, self._derivatives[0]], ["x", "p"], ["g", "jac_g_x"])
+
+    @functools.cached_property
+    def hess_lag(self) -> ca.Function:
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", self.form.lbg.size)
+        return ca.Function("design_hess_lag", [self.form.x, self.form.P, lam_f, lam_g],
+                           [self._hessian(lam_f, lam_g)], ["x", "p", "lam_f", "lam_g"],
+                           ["triu_hess_gamma_x_x"])
 
     def _contracted(self, A: ca.MX, block: ca.Sparsity) -> ca.MX:
         """[A_s D, A_e] of every scenario: derivatives in z = [s, e] (m x n_z blocks side by
@@ -494,6 +551,7 @@ class KernelGraph:
             z_next.append(ca.reshape(w, ns, N * points)[:, next_starts])
         e = ca.horzcat(*(x[layout.extras(k)] for k in range(K)))
         self._u, self._P_k, self._scale = u, P_k, P[layout.scale_index]
+        self._linear = P[layout.linear]
         self._args = [ca.horzcat(*v), ca.horzcat(*z_next), s, e, form.tau,
                       ca.DM(form.mesh.width)]
         self._D = D
@@ -511,6 +569,8 @@ class KernelGraph:
         means = mapped["interval_means"](*self._args)
         f = -ca.sum2(mapped["design_level"](means, s, e, self._P_k, self._scale)[0]) \
             / self._scale
+        if layout.linear_objective:     # + c^T u / scale (`formulation.Layout`)
+            f += ca.dot(self._linear, self.form.x[:layout.n_shared]) / self._scale
         n_p = layout.n_parameters
         return (f, g, [objective, lift, weight, power, s[3:3 + n_p, :], s[:3, :], g])
 
@@ -545,6 +605,9 @@ class KernelGraph:
         gradient = ca.mtimes(G.T, ca.vec(df_dQ.T) if nQ else ca.MX(0, 1)) + scatter(
             df_dy, _block(df_dy.sparsity(), K), np.zeros((K, 1), dtype=int),
             form.design_columns, (1, nx)).T
+        if form.layout.linear_objective:
+            n = form.layout.n_shared
+            gradient += ca.vertcat(self._linear / self._scale, ca.MX(nx - n, 1))
         return J, gradient
 
     def _quadrature(self) -> tuple[ca.MX, ca.MX]:
