@@ -94,6 +94,7 @@ class Study:
     def device_with(self, overrides: dict[str, Any], source: str) -> Device:
         """The study's device with further values replaced (e.g. a what-if variant), from
         the device file as read when the study was loaded."""
+        assert self.device_path is not None, "a study without a device has no variants"
         return _device(self.device_path, {**self.device_overrides, **overrides}, source,
                        self.inputs)
 

@@ -8,8 +8,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING, cast
 
 from flapopt.study import Study
+
+if TYPE_CHECKING:   # each estimator reads its own kind's settings
+    from flapopt.problems import freqresp, optimize, periodic, static, sweep, tolerance
 
 Estimator = Callable[[Study], list[str]]
 
@@ -27,8 +31,10 @@ def _none(study: Study) -> list[str]:
 
 def _coordinates(study: Study) -> int:
     """Degrees of freedom of the study's model (the symbolic model, not an NLP)."""
-    from flapopt.problems.settings import check_model_options
+    from flapopt.problems.settings import ModelOptions, check_model_options
 
+    # only the kinds with an orbit ask, and they have model options and a device
+    assert isinstance(study.settings, ModelOptions) and study.device is not None
     return check_model_options(study.settings, study.device, str(study.path)).n
 
 
@@ -38,7 +44,7 @@ def _orbit_unknowns(study: Study, mesh) -> str:
 
 
 def _optimize(study: Study) -> list[str]:
-    s = study.settings
+    s = cast("optimize.Settings", study.settings)
     lines = [f"design variables: {len(s.design)}", _orbit_unknowns(study, s.mesh),
              f"multistart starts: {s.multistart.starts}"]
     if s.pareto is not None:
@@ -53,7 +59,7 @@ def _optimize(study: Study) -> list[str]:
 
 
 def _periodic(study: Study) -> list[str]:
-    s = study.settings
+    s = cast("periodic.Settings", study.settings)
     if isinstance(s.frequency, float):
         frequencies = "frequencies: 1 per drive"
     else:
@@ -65,11 +71,12 @@ def _periodic(study: Study) -> list[str]:
 
 
 def _static(study: Study) -> list[str]:
-    return [f"voltages: {len(study.settings.voltage.values())}"]
+    s = cast("static.Settings", study.settings)
+    return [f"voltages: {len(s.voltage.values())}"]
 
 
 def _freqresp(study: Study) -> list[str]:
-    s = study.settings
+    s = cast("freqresp.Settings", study.settings)
     lines = [f"environments: {len(s.environments)}",
              f"frequencies: {s.frequency.points} per environment"]
     if s.compare:
@@ -80,16 +87,24 @@ def _freqresp(study: Study) -> list[str]:
 
 
 def _sweep(study: Study) -> list[str]:
-    sizes = [len(axis.values) if axis.values is not None else axis.num
-             for axis in study.settings.over]
+    s = cast("sweep.Settings", study.settings)
+    sizes = [_axis_points(axis) for axis in s.over]
     return [f"points: {math.prod(sizes)} ({' x '.join(map(str, sizes))} over "
-            f"{', '.join(axis.path for axis in study.settings.over)})"]
+            f"{', '.join(axis.path for axis in s.over)})"]
+
+
+def _axis_points(axis: sweep.AxisSetting) -> int:
+    """An axis's points: its values, or `num` (the schema asks for one or the other)."""
+    if axis.values is not None:
+        return len(axis.values)
+    assert axis.num is not None
+    return axis.num
 
 
 def _tolerance(study: Study) -> list[str]:
     from flapopt.problems.tolerance_draws import factor_count
 
-    s = study.settings
+    s = cast("tolerance.Settings", study.settings)
     factors = factor_count(len(s.tolerances), [len(c.tolerances) for c in s.correlations])
     designs = {"monte carlo": s.samples, "sobol": s.sobol.samples * (factors + 2),
                "morris": s.morris.trajectories * (factors + 1)}

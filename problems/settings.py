@@ -12,10 +12,10 @@ from flapopt.models.common import AirModel, Kinematics
 from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
-Frequency = quantity("Hz", "a frequency", "10 Hz", positive=True)
-VoltageAny = quantity("V", "a voltage", "0 V")
-Force = quantity("N", "a force", "100 uN", positive=True)
-PositiveAngle = quantity("rad", "an angle", "60 deg", positive=True)
+Frequency = Annotated[float, quantity("Hz", "a frequency", "10 Hz", positive=True)]
+VoltageAny = Annotated[float, quantity("V", "a voltage", "0 V")]
+Force = Annotated[float, quantity("N", "a force", "100 uN", positive=True)]
+PositiveAngle = Annotated[float, quantity("rad", "an angle", "60 deg", positive=True)]
 
 
 
@@ -81,7 +81,8 @@ def check_model_options(options: ModelOptions, device: Device, source: str) -> M
 def check_rated_voltage(peak: float, device: Device, field: str) -> None:
     """A peak |voltage| within the actuator's rated voltage, if the device states one;
     ConfigError naming `field` otherwise."""
-    rated = device.config.actuator.rated_voltage
+    # every device kind's actuator states rated_voltage (None if it gives none)
+    rated = device.config.actuator.rated_voltage  # type: ignore[attr-defined]
     if rated is not None and peak > rated * (1 + 1e-12):
         raise ConfigError(f"{field}: {peak:g} V exceeds the actuator's rated voltage "
                           f"{rated:g} V")

@@ -41,7 +41,7 @@ re-solves reuse it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -215,9 +215,9 @@ class DesignProblem:
     # -- solving ----------------------------------------------------------------------
 
     def solve(self, x0: np.ndarray, p_base: np.ndarray, drive: Drive,
-              upper: dict[str, float | np.ndarray] | None = None,
+              upper: Mapping[str, float | np.ndarray] | None = None,
               limits: SolveLimits | None = None,
-              lower: dict[str, float | np.ndarray] | None = None,
+              lower: Mapping[str, float | np.ndarray] | None = None,
               objective_gradient: np.ndarray | None = None,
               variables: Sequence[DesignVariable] | None = None) -> DesignSolution:
         """Solve from x0; `drive` gives the drive settings that are not design variables;

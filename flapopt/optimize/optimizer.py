@@ -28,10 +28,11 @@ VERIFY_CONSTRAINT_EXCESS = 1e-6
 
 @dataclass(frozen=True)
 class Start:
-    """An NLP starting point: the design values, the orbit and its decision vector."""
+    """An NLP starting point: the design values, the orbit (None for a start from a
+    neighbour's solution) and its decision vector."""
 
     values: dict[str, float]
-    orbit: PeriodicOrbit
+    orbit: PeriodicOrbit | None
     x0: np.ndarray
     objective: float
     sweep: list[tuple[float, float]]   # (frequency, objective) of the initial sweep
@@ -152,10 +153,10 @@ class DesignOptimizer:
         Each: objective, how many starts reached it and which, and its design (SI)."""
         spans = np.array([hi - lo for lo, hi in (v.nlp_bounds for v in self.problem.variables)])
         found: list[dict] = []
-        order = sorted((k for k, (_, r) in enumerate(runs) if r is not None and r.success),
-                       key=lambda k: -runs[k][1].objective)
+        successful = {k: r for k, (_, r) in enumerate(runs) if r is not None and r.success}
+        order = sorted(successful, key=lambda k: -successful[k].objective)
         for k in order:
-            solution = runs[k][1]
+            solution = successful[k]
             u = solution.x[:len(spans)]
             for optimum in found:
                 same_objective = abs(solution.objective - optimum["objective"]) <= \

@@ -83,7 +83,7 @@ def grid_plan(axes: Sequence[Axis], chunk_size: int | None = None) -> Plan:
                    for index in order)
     size = chunk_size or shape[-1]
     chunks = tuple(range(s, min(s + size, len(order))) for s in range(0, len(order), size))
-    warm = [k - 1 for k in range(len(order))]
+    warm: list[int | None] = [k - 1 for k in range(len(order))]
     for chunk in chunks:
         warm[chunk.start] = None
     return Plan(points, tuple(warm), tuple(order), chunks, tuple(axes))
@@ -202,7 +202,7 @@ def spaced(start: float, stop: float, num: int, spacing: str) -> tuple[float, ..
 
 
 def gradient_table(gradient: np.ndarray, names: Sequence[str], wanted: Sequence[str],
-                   factor: float = 1.0) -> dict[str, float]:
+                   factor: float = 1.0) -> dict[str, float | None]:
     """The entries of a gradient over `names` that are `wanted`, times `factor` (the
     output's unit per SI unit)."""
     return {path: float(gradient[names.index(path)] * factor) for path in wanted}
