@@ -572,16 +572,19 @@ def monte_carlo(study, designs: dict[str, dict[str, float]]) -> dict:
         plan = sample_plan(design, device_draws(study, design, variates),
                            s.executor.chunk_size or 16)
         clock = time.perf_counter()
-        # each design's devices are a plan of their own (their own checkpoint key), the
-        # design's drive the study's (where a tuning starts)
+        # each design's devices are a plan of their own, the design's drive the study's
+        # (where a tuning starts); no checkpoint: an optimize study runs whole (the CLI
+        # says so to --resume), and one store per destination would have each design's
+        # plan discard the one before it
         settings = s.model_copy(update={
             "frequency": design["drive.frequency"],
             "drive": s.drive.model_copy(update={"dc": design["drive.dc"],
                                                 "ac": design["drive.ac"]})})
-        records, _ = run_plan(dataclasses.replace(study, name=f"{study.name}:{name}",
-                                                  settings=settings), plan,
-                              "flapopt.problems.robust.verification_context", executor,
-                              "devices")
+        devices = dataclasses.replace(
+            study, name=f"{study.name}:{name}", settings=settings,
+            execution=dataclasses.replace(study.execution, checkpoint=None))
+        records, _ = run_plan(devices, plan, "flapopt.problems.robust.verification_context",
+                              executor, "devices")
         wall = time.perf_counter() - clock
         entry[name] = _tally(records[0], records[1:], wall)
         tables.append((name, records[1:]))

@@ -278,6 +278,8 @@ def test_verification_yield_and_interval_against_an_independent_count(tmp_path, 
     out = tmp_path / "out"
     result = CliRunner().invoke(app, ["run", str(path), "--out", str(out)])
     assert result.exit_code == 0, result.output
+    # the three designs' plans keep no checkpoint (an optimize study runs whole)
+    assert "checkpoint" not in result.output
     summary = json.loads((out / "summary.json").read_text())
     mc = summary["robust"]["verification"]
     assert mc["devices"] == 120 and "robust_limits.csv" in {p.name for p in out.iterdir()}
