@@ -20,6 +20,20 @@ from flapopt.optimize.scenarios import ScenarioProblem
 from .oscillator import MASS, oscillator
 
 
+def solved_alone(model, solver, single, values, p_bases, drives, orbit_drives=None):
+    """Each device's own design NLP (`single`), from its orbit solved from rest at its
+    `orbit_drives` (its drive by default): (the solutions, the orbits)."""
+    solutions, zs = [], []
+    for p, drive, at in zip(p_bases, drives, orbit_drives or drives, strict=True):
+        orbit = solver.solve_from_rest(at, p, model.reference_coordinates(p).full().ravel())
+        assert orbit.converged
+        solution = single.solve(single.initial_x(values, orbit.z), p, drive)
+        assert solution.success, solution.status
+        solutions.append(solution)
+        zs.append(orbit.z)
+    return solutions, zs
+
+
 def spread(model, base: np.ndarray, factors: list[dict[str, float]]) -> list[np.ndarray]:
     """A device's parameters per scenario, each with the named ones multiplied."""
     names, bases = model.parameter_names, []
@@ -49,15 +63,8 @@ def test_with_the_design_fixed_each_scenario_is_its_own_design_nlp(lf1203):
     solver = PeriodicOrbitSolver(model, CollocationMesh(20, 4))
     single = DesignProblem(model, fixed, "lift_per_weight", limits, solver=solver,
                            providers=lf1203.kind.constraints)
-    independent, zs = [], []
-    for p, drive in zip(p_bases, drives, strict=True):
-        d = Drive(36.5, drive.dc, drive.ac)
-        orbit = solver.solve_from_rest(d, p, model.reference_coordinates(p).full().ravel())
-        assert orbit.converged
-        solution = single.solve(single.initial_x(values, orbit.z), p, drive)
-        assert solution.success, solution.status
-        independent.append(solution)
-        zs.append(orbit.z)
+    independent, zs = solved_alone(model, solver, single, values, p_bases, drives,
+                                   [Drive(36.5, d.dc, d.ac) for d in drives])
     problem = ScenarioProblem(model, fixed, 3, "lift_per_weight", limits, solver=solver,
                               providers=lf1203.kind.constraints)
     result = problem.solve(problem.initial_x(values, zs), p_bases, drives)
@@ -123,14 +130,7 @@ def test_with_the_design_fixed_each_scenarios_recourse_is_its_own_tuned_drive(lf
     p_bases = spread(model, base, [{"wing.pitch_hinge.width": 0.9}, {},
                                    {"environment.air_density": 1.05,
                                     "flexures.O.thickness": 1.04}])
-    tuned, zs = [], []
-    for p in p_bases:
-        orbit = solver.solve_from_rest(drive, p, model.reference_coordinates(p).full().ravel())
-        assert orbit.converged
-        solution = single.solve(single.initial_x(values, orbit.z), p, drive)
-        assert solution.success, solution.status
-        tuned.append(solution)
-        zs.append(orbit.z)
+    tuned, zs = solved_alone(model, solver, single, values, p_bases, [drive] * 3)
     problem = ScenarioProblem(model, variables, 3, "lift_per_weight", limits, solver=solver,
                               providers=lf1203.kind.constraints,
                               recourse=("drive.frequency", "drive.ac"))
