@@ -16,7 +16,7 @@ from typing import Literal
 
 import numpy as np
 from flapopt.problems.device_file import device_text, shown
-from flapopt.problems.periodic import MeshSettings, check_mesh
+from flapopt.problems.mesh_settings import MeshSettings, check_mesh
 from flapopt.problems.settings import DriveSetting, VoltageAny, check_drives
 from pydantic import Field, model_validator
 

@@ -8,7 +8,9 @@ import math
 from typing import Annotated, Literal
 
 import numpy as np
-from flapopt.problems import periodic as periodic_kind
+from flapopt.problems import orbit_sweeps
+from flapopt.problems.mesh_settings import check_mesh
+from flapopt.problems.periodic_settings import Settings as PeriodicSettings
 from flapopt.problems.settings import (
     Force,
     Frequency,
@@ -65,7 +67,7 @@ class Settings(StrictModel):
     locked: Names = []
     compare: dict[str, str] = {}
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
-    periodic: periodic_kind.Settings | None = None
+    periodic: PeriodicSettings | None = None
     reference: Reference = Reference()
 
 
@@ -89,8 +91,8 @@ def check(study) -> None:
                         f"{study.path}: settings.dc_voltage + amplitude")
     if study.settings.periodic is not None:
         check_drives(study.settings.periodic.drives, study.device, str(study.path))
-        periodic_kind.check_mesh(study.settings.periodic.mesh, model.n,
-                                 f"{study.path}: settings.periodic.mesh")
+        check_mesh(study.settings.periodic.mesh, model.n,
+                   f"{study.path}: settings.periodic.mesh")
 
 
 _UNITS = {"phi": ("deg/V", math.degrees(1.0)), "psi": ("deg/V", math.degrees(1.0)),
@@ -208,17 +210,17 @@ def _force_key(points: list[dict]) -> tuple[str, str]:
             else ("mean_lift_uN", "mean lift (uN)"))
 
 
-def _steady_states(study, summary: dict) -> periodic_kind.Sweep:
+def _steady_states(study, summary: dict) -> orbit_sweeps.Sweep:
     """The nonlinear steady states of the `periodic` settings, with the largest mean
     force per drive and the model's value at each reference frequency."""
     settings = study.settings.periodic
-    swept = periodic_kind.sweep_device(dataclasses.replace(study, settings=settings), None,
-                                       settings.kinematics)
+    swept = orbit_sweeps.sweep_device(dataclasses.replace(study, settings=settings), None,
+                                      settings.kinematics)
     key, _ = _force_key(swept.points)
     block: dict = {"drives": [d.model_dump() for d in settings.drives],
                    "complete": swept.complete, "branches": swept.branches,
                    "points": swept.points, "peaks": []}
-    groups = periodic_kind.drive_groups(swept.points)
+    groups = orbit_sweeps.drive_groups(swept.points)
     for (dc, ac), pts in groups.items():
         best = max(pts, key=lambda pt: pt.get(key) or -math.inf)
         block["peaks"].append({"voltage_dc_V": dc, "voltage_ac_V": ac, key: best.get(key),
@@ -245,7 +247,7 @@ def _steady_state_figure(study, points: list[dict]):
     key, label = _force_key(points)
     curves = {f"{dc:g} VDC / {ac:g} VAC": tuple([pt[k] for pt in pts] for k in
                                                ("frequency_hz", "phi_pp_deg", key))
-              for (dc, ac), pts in periodic_kind.drive_groups(points).items()}
+              for (dc, ac), pts in orbit_sweeps.drive_groups(points).items()}
     return plots.flap_and_lift(curves, f"{study.device.config.name}: nonlinear steady "
                                        "state by collocation", force_label=label)
 

@@ -11,8 +11,9 @@ from typing import Annotated, Literal
 
 import numpy as np
 from flapopt.problems import device_file
-from flapopt.problems.inner import ExecutorSetting, executor_of
-from flapopt.problems.periodic import MeshSettings, check_mesh, sweep_drive
+from flapopt.problems.execution import ExecutorSetting, executor_of
+from flapopt.problems.mesh_settings import MeshSettings, check_mesh
+from flapopt.problems.orbit_evaluation import sweep_drive
 from flapopt.problems.robust_settings import RobustSetting
 from flapopt.problems.settings import (
     DriveSetting,

@@ -16,6 +16,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from flapopt.problems.orbit_evaluation import OrbitEvaluator, orbit_at
 
 from flapopt.analysis.orbit_observables import OrbitObservables
 from flapopt.analysis.orbit_report import drive_output_unit, limit_ratio
@@ -91,8 +92,6 @@ class OrbitPoint:
     UNUSED_SETTINGS = ("executor", "reference", "trace_frequency")
 
     def __init__(self, study):
-        from flapopt.problems.periodic import OrbitEvaluator
-
         self.settings = s = study.settings
         self.range = not isinstance(s.frequency, float)
         if len(s.drives) != 1:
@@ -104,7 +103,6 @@ class OrbitPoint:
         self.device = study.device
         self.base_drive = {"drive.frequency": None if self.range else s.frequency,
                            "drive.dc": s.drives[0].dc, "drive.ac": s.drives[0].ac}
-        self._evaluator_type = OrbitEvaluator
         self._built: dict[int, tuple] = {}
         self._outputs = orbit_outputs(s.bound(self.device).model)
 
@@ -130,7 +128,7 @@ class OrbitPoint:
         if id(model) not in self._built:
             s = self.settings
             solver = PeriodicOrbitSolver(model, s.mesh.mesh(), tolerance=s.tolerance)
-            self._built[id(model)] = (model, solver, self._evaluator_type(
+            self._built[id(model)] = (model, solver, OrbitEvaluator(
                 solver, s.floquet, s.closure_tolerance), OrbitObservables(solver))
         return self._built[id(model)][1:]
 
@@ -241,7 +239,6 @@ class OrbitPoint:
         which changes sign there), and the observable at it; the best grid point itself
         when the derivative does not bracket a maximum (a peak at an end of the range)."""
         import scipy.optimize
-        from flapopt.problems.periodic import orbit_at
 
         seen: dict[float, tuple] = {}
 

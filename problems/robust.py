@@ -45,7 +45,8 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 from flapopt.problems import tolerance as tolerance_kind
 from flapopt.problems import tolerance_draws as draws
-from flapopt.problems.inner import device_point, executor_of, run_plan
+from flapopt.problems.execution import executor_of, run_plan
+from flapopt.problems.point_coordinates import device_point
 from flapopt.problems.robust_settings import INTERVAL_LEVEL, INTERVAL_METHOD, MIN_DEVICES
 
 from flapopt.analysis.periodic import Drive

@@ -18,7 +18,8 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from flapopt.problems.inner import Analyses, Value, analysis_of, path_unit, si_value
+from flapopt.problems.inner import Analyses, analysis_of
+from flapopt.problems.point_coordinates import Value, path_unit, si_value
 from pydantic import Field
 
 from flapopt import plots, sweep_figures

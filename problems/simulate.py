@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Annotated
 
 import numpy as np
-from flapopt.problems import periodic
+from flapopt.problems.orbit_sweeps import sweep_figure, sweep_headline
 from flapopt.problems.settings import (
     DriveSetting,
     FrequencyRange,
@@ -75,8 +75,8 @@ def run(study) -> Result:
     columns = list(dict.fromkeys(k for pt in points for k, v in pt.items()
                                  if not isinstance(v, dict | list)))
     result.table("points.csv", columns, [[pt.get(k) for k in columns] for pt in points])
-    result.figure("sweep.png", periodic.sweep_figure(study, points, [],
-                                                     "time-stepped steady state"))
+    result.figure("sweep.png", sweep_figure(study, points, [],
+                                            "time-stepped steady state"))
     return result
 
 
@@ -85,4 +85,4 @@ def headline(summary: dict) -> list[str]:
     unsteady = sum(not pt["steady"] for pt in summary["points"])
     return [f"{len(periods)} points, {min(periods)}-{max(periods)} periods to steady state"
             f"{f', {unsteady} not steady' if unsteady else ''}",
-            *periodic.headline(summary)]
+            *sweep_headline(summary)]

@@ -15,17 +15,9 @@ import time
 from typing import Annotated, Literal
 
 import numpy as np
-from flapopt.problems.inner import (
-    Analyses,
-    ExecutorSetting,
-    Value,
-    analysis_of,
-    device_point,
-    executor_of,
-    point_path_unit,
-    run_plan,
-    si_value,
-)
+from flapopt.problems.execution import ExecutorSetting, executor_of, run_plan
+from flapopt.problems.inner import Analyses, analysis_of
+from flapopt.problems.point_coordinates import Value, device_point, point_path_unit, si_value
 from flapopt.problems.tuned_point import TuneSetting
 from pydantic import Field, model_validator
 

@@ -29,17 +29,9 @@ from typing import Annotated
 
 import numpy as np
 from flapopt.problems import tolerance_draws as draws
-from flapopt.problems.inner import (
-    Analyses,
-    ExecutorSetting,
-    analysis_of,
-    device_point,
-    executor_of,
-    path_unit,
-    point_path_unit,
-    run_plan,
-    si_value,
-)
+from flapopt.problems.execution import ExecutorSetting, executor_of, run_plan
+from flapopt.problems.inner import Analyses, analysis_of
+from flapopt.problems.point_coordinates import device_point, path_unit, point_path_unit, si_value
 from flapopt.problems.tolerance_draws import (
     Correlation,
     Tolerance,

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from flapopt.problems.inner import Value
+from flapopt.problems.point_coordinates import Value
 from flapopt.problems.tolerance_draws import matrix_problem
 from pydantic import Field, model_validator
 

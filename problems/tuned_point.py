@@ -25,8 +25,8 @@ from collections.abc import Mapping, Sequence
 from typing import Annotated, Any, Literal
 
 from flapopt.problems import optimize as optimize_kind
-from flapopt.problems.inner import si_value
 from flapopt.problems.orbit_point import OrbitPoint
+from flapopt.problems.point_coordinates import si_value
 from flapopt.problems.settings import DriveSetting, TunedDriveSetting
 from pydantic import Field, model_validator
 

@@ -14,7 +14,7 @@ import pytest
 import yaml
 from flapopt.problems import KINDS
 from flapopt.problems.describing import resonant_amplitude
-from flapopt.problems.inner import device_point
+from flapopt.problems.point_coordinates import device_point
 from flapopt.problems.sweep import prepared
 
 from flapopt.config import load_device

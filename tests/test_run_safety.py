@@ -27,7 +27,7 @@ import psutil
 import pytest
 import yaml
 from flapopt.problems import KINDS
-from flapopt.problems.inner import plan_key
+from flapopt.problems.execution import plan_key
 from flapopt.problems.sweep import prepared
 from typer.testing import CliRunner
 

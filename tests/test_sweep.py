@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import yaml
 from flapopt.problems import KINDS
-from flapopt.problems.inner import device_point
+from flapopt.problems.point_coordinates import device_point
 from flapopt.problems.sweep import prepared
 
 from flapopt.parameters import DRIVE_UNITS
