@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 from flapopt.problems import KINDS
-from flapopt.problems.optimize import design_variables, limits_of, start_window
+from flapopt.problems.design_settings import design_variables, limits_of, start_window
 from scipy.optimize import minimize
 
 from flapopt.analysis.collocation import CollocationMesh

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 from flapopt.problems import KINDS
-from flapopt.problems.optimize import design_variables, limits_of
+from flapopt.problems.design_settings import design_variables, limits_of
 
 from flapopt import compiled
 from flapopt.analysis.collocation import CollocationMesh

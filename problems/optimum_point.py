@@ -20,6 +20,7 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+from flapopt.problems.design_settings import design_variables, limits_of, start_window
 
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.device import Device
@@ -38,17 +39,14 @@ class OptimumPoint:
                        "sensitivities", "solve_time_limit")
 
     def __init__(self, study):
-        from flapopt.problems import optimize as optimize_kind
-
         s = study.settings
         if s.multistart.starts:
             raise ValueError("multistart is not run point by point (each point starts from "
                              "its neighbour's optimum); set multistart.starts: 0")
         self.settings = s
-        self.kind = optimize_kind
-        self.variables = optimize_kind.design_variables(s, study.device, str(study.path))
-        self.limits = optimize_kind.limits_of(s, study.device, self.variables)
-        window = optimize_kind.start_window(s, self.variables)
+        self.variables = design_variables(s, study.device, str(study.path))
+        self.limits = limits_of(s, study.device, self.variables)
+        window = start_window(s, self.variables)
         self.window = None if window is None else (window.start, window.stop, window.points)
         self._units = study.device.parameter_units
         self._built: dict[int, tuple] = {}

@@ -491,7 +491,7 @@ def tuned_point(study, field: str = "settings.robust.verify.tune"):
 def verification_context(study) -> tuple:
     """What evaluates the verification devices, built from the study alone (any
     process): (LimitsPoint, device at coordinates, no sensitivities)."""
-    from flapopt.problems.optimize import design_variables, limits_of
+    from flapopt.problems.design_settings import design_variables, limits_of
 
     s = study.settings
     limits = limits_of(s, study.device, design_variables(s, study.device, str(study.path)))

@@ -15,6 +15,7 @@ import time
 from typing import Annotated, Literal
 
 import numpy as np
+from flapopt.problems.design_settings import design_variables, limits_of
 from flapopt.problems.execution import ExecutorSetting, executor_of, run_plan
 from flapopt.problems.inner import Analyses, analysis_of
 from flapopt.problems.point_coordinates import Value, device_point, point_path_unit, si_value
@@ -190,7 +191,6 @@ def check_drive_axes(study, axes: list[Axis], inners: list) -> None:
     """A swept AC or DC voltage stays within the rating with the other drive setting of
     each inner analysis that has a drive: an optimum's designed voltage at its widest
     bound, unless its NLP holds the rating itself."""
-    from flapopt.problems import optimize as optimize_kind
     from flapopt.problems.settings import check_rated_voltage
 
     swept = {a.path: max(abs(v) for v in a.values) for a in axes
@@ -202,10 +202,8 @@ def check_drive_axes(study, axes: list[Axis], inners: list) -> None:
             continue
         peak = {"drive.dc": abs(drive.dc), "drive.ac": abs(drive.ac)}
         if inner.problem == "optimize":
-            variables = optimize_kind.design_variables(inner.settings, study.device,
-                                                       str(study.path))
-            if optimize_kind.limits_of(inner.settings, study.device,
-                                       variables).rated_voltage is not None:
+            variables = design_variables(inner.settings, study.device, str(study.path))
+            if limits_of(inner.settings, study.device, variables).rated_voltage is not None:
                 peak = dict.fromkeys(peak, 0.0)     # |dc| + |ac| is a constraint of its NLP
             else:
                 peak.update({v.name: max(abs(v.lower), abs(v.upper)) for v in variables

@@ -24,7 +24,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Annotated, Any, Literal
 
-from flapopt.problems import optimize as optimize_kind
+from flapopt.problems.design_settings import LimitSettings, limits_from
 from flapopt.problems.orbit_point import OrbitPoint
 from flapopt.problems.point_coordinates import si_value
 from flapopt.problems.settings import DriveSetting, TunedDriveSetting
@@ -59,7 +59,7 @@ class TuneSetting(StrictModel):
     variables: Annotated[list[TunedDriveSetting], Field(min_length=1, max_length=3)]
     track: Literal["lift_peak"] | None = None
     objective: Literal["lift_per_weight", "lift", "lift_per_power"] = "lift_per_weight"
-    limits: optimize_kind.LimitSettings = optimize_kind.LimitSettings()
+    limits: LimitSettings = LimitSettings()
     tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
 
     @model_validator(mode="after")
@@ -147,8 +147,7 @@ class TunedOrbitPoint:
         """The limits at a point's fixed drive settings (the rating is a row of the NLP
         when the tuned bounds allow |V_DC| + V_AC beyond it)."""
         drive = DriveSetting.model_construct(dc=fixed["drive.dc"], ac=fixed["drive.ac"])
-        return optimize_kind.limits_from(self.tune.limits, drive, self.device,
-                                         self.variables)
+        return limits_from(self.tune.limits, drive, self.device, self.variables)
 
     def problem(self, model: Model, fixed: Mapping[str, float]) -> DesignProblem:
         """The drive NLP of a model at a point's fixed drive settings, built once per

@@ -372,7 +372,7 @@ def test_tied_variable_sets_every_parameter_it_names():
     (["flexures.O.thickness"], "designed twice"),
 ])
 def test_bad_tied_variable_names_the_field(tied, message):
-    from flapopt.problems.optimize import Settings, design_variables
+    from flapopt.problems.design_settings import Settings, design_variables
 
     from flapopt.schema import ConfigError
 
@@ -390,7 +390,7 @@ def test_bad_tied_variable_names_the_field(tied, message):
 
 
 def test_tied_parameter_must_share_the_unit():
-    from flapopt.problems.optimize import Settings, design_variables
+    from flapopt.problems.design_settings import Settings, design_variables
 
     from flapopt.schema import ConfigError
 

@@ -2,7 +2,9 @@
 no problem kind imports another (docs/architecture.md). Every import counts, at module
 level or inside a function (a lazy import hides a cycle, it does not break it), and so
 does `importlib.import_module` of a literal name; imports under `if TYPE_CHECKING:` do
-not. A package's `__init__` is an edge only where an import names the package itself."""
+not. A package's `__init__` is an edge only where an import names the package itself.
+The kinds themselves are imported by name (`flapopt.problems.registry`), not by a
+literal import, so the registry is no edge to them."""
 
 from __future__ import annotations
 
@@ -163,11 +165,14 @@ def test_the_import_graph_has_no_cycle():
 
 
 def test_no_problem_kind_imports_another():
+    """A kind is orchestration only: it imports the modules below the kinds, and none of
+    those imports a kind either (only the CLI, outside flapopt.problems, runs them)."""
     graph = import_graph()
     kinds = {f"flapopt.problems.{name}" for name in KINDS}
-    crossing = sorted(f"{kind} -> {target}" for kind in kinds
-                      for target in sorted(graph[kind] & kinds))
-    assert not crossing, "problem kinds importing kinds: " + ", ".join(crossing)
+    crossing = sorted(f"{module} -> {target}" for module in graph
+                      if module.startswith("flapopt.problems")
+                      for target in sorted(graph[module] & kinds))
+    assert not crossing, "problem modules importing kinds: " + ", ".join(crossing)
 
 
 def test_the_cycle_finder_reports_a_cycle():

@@ -10,7 +10,7 @@ import casadi as ca
 import numpy as np
 import pytest
 from flapopt.problems import KINDS
-from flapopt.problems.optimize import design_variables, limits_of
+from flapopt.problems.design_settings import design_variables, limits_of
 
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver

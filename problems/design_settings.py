@@ -1,0 +1,296 @@
+"""The settings of an optimize study (`problem: optimize`) and what they give in SI: the
+design variables, checked against the device and the fabrication process, the limits of
+the design NLP, and the frequency window of its start sweep. The optimize kind, its
+point analysis (`optimum_point`), robust design, a tuned drive (`tuned_point`) and a
+sweep over optimums all read them here."""
+
+from __future__ import annotations
+
+import difflib
+from typing import Annotated, Literal
+
+from flapopt.problems.execution import ExecutorSetting
+from flapopt.problems.mesh_settings import MeshSettings
+from flapopt.problems.robust_settings import RobustSetting
+from flapopt.problems.settings import (
+    DriveSetting,
+    Force,
+    Frequency,
+    FrequencyRange,
+    ModelOptions,
+    PositiveAngle,
+)
+from pydantic import Field
+
+from flapopt.device import Device
+from flapopt.optimize.constraints import Limits
+from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
+from flapopt.optimize.ipopt import MAX_ITERATIONS
+from flapopt.optimize.processes import PROCESSES, thickness_limit
+from flapopt.schema import ConfigError, Duration, LengthOrZero, Seed, StrictModel
+from flapopt.units import UnitError, to_si
+
+Value = str | float
+
+
+class DesignSetting(StrictModel):
+    """One design variable: a device parameter by config path, or drive.frequency /
+    drive.dc / drive.ac; values carry the parameter's unit. `initial` defaults to the
+    device's (or drive's) value, `scale` to the initial value's magnitude."""
+
+    path: str
+    lower: Value
+    upper: Value
+    initial: Value | None = None
+    scale: Value | None = None
+    transform: Literal["linear", "log"] = "linear"
+    #: further device parameters set to this variable's value (one exposure dose makes
+    #: every hinge of a film one thickness), each with the same unit
+    tied: list[str] = []
+
+
+class BucklingSetting(StrictModel):
+    """Buckling of the coupler hinges (3.2) under the compressive actuator force."""
+
+    safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    end_condition: Literal["fixed-free", "pinned-pinned", "fixed-fixed"] = "fixed-free"
+    hinges: list[Literal["O", "A", "B"]] = ["A", "B"]
+
+
+class LimitSettings(StrictModel):
+    yield_safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    buckling: BucklingSetting | None = BucklingSetting()
+    max_flap_pp: PositiveAngle | None = None
+    max_pitch: PositiveAngle | None = None
+    toggle_margin: PositiveAngle | None = None
+    #: bending strain at the actuator's root from the transmission's load (a number, e.g. 5.0e-4)
+    max_actuator_strain: Annotated[float, Field(gt=0, lt=0.1)] | None = None
+    #: every piezo layer's field within its material's limits along and against poling
+    #: over the whole cycle, with this safety factor (>= 1); the actuator's voltage
+    #: rating then stays the amplifier's fixed rating
+    piezo_field_safety_factor: Annotated[float, Field(ge=1.0)] | None = None
+    #: the wing's structural veins within their strength with this safety factor, and
+    #: their tip deflection within this fraction of the span, at every mesh point
+    wing_safety_factor: Annotated[float, Field(ge=1.0)] | None = None
+    max_wing_tip_deflection: Annotated[float, Field(gt=0, lt=1)] | None = None
+    #: the least margin of the assembly condition (4.1) the design keeps; 0 allows the
+    #: degenerate slider-rocker whose toggle slider position r1_0 (4.3) is 0
+    min_assembly_margin: LengthOrZero = 0.0
+    min_mean_lift: Force | None = None
+    min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
+
+
+class MultistartSetting(StrictModel):
+    """`starts` more solves from designs spread over the bounds (`random` draws or a
+    `latin_hypercube`), each from its start sweep; the best verified optimum is kept and
+    the distinct local optima are reported. Each start's IPOPT solve takes at most
+    `max_iterations` iterations (one that reaches them is reported as
+    Maximum_Iterations_Exceeded, never as an optimum), so which starts finish does not
+    depend on the machine's speed."""
+
+    starts: Annotated[int, Field(ge=0, le=1000)] = 0
+    seed: Seed = 0
+    sampling: Literal["random", "latin_hypercube"] = "random"
+    max_iterations: Annotated[int, Field(ge=1, le=MAX_ITERATIONS)] = MAX_ITERATIONS
+
+
+class ParetoSetting(StrictModel):
+    """The objective against mean input power by epsilon-constraint: `points` designs
+    (the optimum included) with the mean input power held at most a fraction of the
+    optimum's, from 1 down to `lowest`."""
+
+    points: Annotated[int, Field(ge=2, le=50)] = 5
+    lowest: Annotated[float, Field(gt=0, lt=1)] = 0.2
+
+
+class Settings(ModelOptions):
+    """`drive` and `frequency` are the fixed drive, or the initial values of the drive
+    settings that are design variables. `start` is the frequency window of the sweep that
+    initialises the NLP (default: the frequency bounds); `compare` the window of the lift
+    against frequency of the initial and optimal designs (default: `start`)."""
+
+    drive: DriveSetting
+    frequency: Frequency
+    design: Annotated[list[DesignSetting], Field(min_length=1)]
+    objective: Literal["lift_per_weight", "lift", "lift_per_power"] = "lift_per_weight"
+    process: Literal[tuple(PROCESSES)] = "suex"  # type: ignore[valid-type]
+    limits: LimitSettings = LimitSettings()
+    mesh: MeshSettings = MeshSettings()
+    start: FrequencyRange | None = None
+    compare: FrequencyRange | None = None
+    multistart: MultistartSetting = MultistartSetting()
+    tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
+    #: wall-clock limit of the IPOPT solve of each multi-start start, a safety net far
+    #: above a normal solve (one that reaches it is reported as Maximum_WallTime_Exceeded,
+    #: never as an optimum; what a start may do is its `multistart.max_iterations`); the
+    #: main solve, the Pareto points and the re-solves have none
+    solve_time_limit: Duration | None = None
+    executor: ExecutorSetting = ExecutorSetting()
+    #: verify the optimum with the exact slider-rocker kinematics as well
+    check_exact_kinematics: bool = False
+    #: exact sensitivities of the optimal objective to every device parameter
+    sensitivities: bool = False
+    pareto: ParetoSetting | None = None
+    #: robust design under fabrication tolerances, verified by Monte-Carlo (`robust`)
+    robust: RobustSetting | None = None
+
+
+def _parse(value: Value, unit: str, field: str) -> float:
+    try:
+        return to_si(value, unit, f"a value in {unit}" if unit else "a number",
+                     f"1 {unit}".strip())
+    except UnitError as err:
+        raise ConfigError(f"{field}: {err}") from None
+
+
+def design_variables(settings: Settings, device: Device, source: str) -> list[DesignVariable]:
+    """The SI design variables of the settings, checked against the device and the
+    fabrication process; errors name the field."""
+    drive_values = {"drive.frequency": settings.frequency, "drive.dc": settings.drive.dc,
+                    "drive.ac": settings.drive.ac}
+    variables, seen = [], set()
+    for i, item in enumerate(settings.design):
+        field = f"{source}: settings.design.{i}"
+        for k, path in enumerate([item.path, *item.tied]):
+            where = f"{field}.path" if k == 0 else f"{field}.tied.{k - 1}"
+            if path in seen:
+                raise ConfigError(f"{where}: {path!r} is designed twice")
+            seen.add(path)
+        _check_tied(item, device, field)
+        if item.path in DRIVE_VARIABLES:
+            default = drive_values[item.path]
+        elif item.path in device.parameters:
+            default = device.parameters[item.path]
+        else:
+            close = difflib.get_close_matches(item.path, [*device.parameters, *DRIVE_VARIABLES])
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ConfigError(f"{field}.path: {item.path!r} is not a parameter of device "
+                              f"{device.config.name} nor a drive setting{hint}")
+        unit = device.parameter_space.si_unit(item.path)
+        lower = _parse(item.lower, unit, f"{field}.lower")
+        upper = _parse(item.upper, unit, f"{field}.upper")
+        if not lower < upper:
+            raise ConfigError(f"{field}.upper: expected upper > lower "
+                              f"(got {item.lower} and {item.upper})")
+        initial = default if item.initial is None else _parse(item.initial, unit,
+                                                              f"{field}.initial")
+        if not lower <= initial <= upper:
+            raise ConfigError(f"{field}.initial: {initial:g} {unit} is outside "
+                              f"[{item.lower}, {item.upper}]")
+        if item.transform == "log" and lower <= 0:
+            raise ConfigError(f"{field}.lower: a log transform needs lower > 0")
+        limit = thickness_limit(settings.process, item.path)
+        if limit is not None:
+            for name, value in (("lower", lower), ("upper", upper)):
+                if not limit.lower * (1 - 1e-9) <= value <= limit.upper * (1 + 1e-9):
+                    raise ConfigError(
+                        f"{field}.{name}: {value * 1e6:g} um is outside the {settings.process}"
+                        f" process limits {limit.lower * 1e6:g}-{limit.upper * 1e6:g} um "
+                        f"({limit.reason})")
+        scale = (abs(initial) or abs(upper)) if item.scale is None else _parse(
+            item.scale, unit, f"{field}.scale")
+        if scale <= 0:
+            raise ConfigError(f"{field}.scale: expected a positive scale")
+        for k, path in enumerate(item.tied):
+            tied_limit = thickness_limit(settings.process, path)
+            if tied_limit is not None and not (
+                    tied_limit.lower * (1 - 1e-9) <= lower
+                    and upper <= tied_limit.upper * (1 + 1e-9)):
+                raise ConfigError(
+                    f"{field}.tied.{k}: {path} is limited to {tied_limit.lower * 1e6:g}-"
+                    f"{tied_limit.upper * 1e6:g} um by the {settings.process} process "
+                    f"({tied_limit.reason}); the bounds {lower * 1e6:g}-{upper * 1e6:g} um "
+                    "exceed it")
+        variables.append(DesignVariable(item.path, lower, upper, initial, scale,
+                                        item.transform == "log", tuple(item.tied)))
+    return variables
+
+
+def _check_tied(item: DesignSetting, device: Device, field: str) -> None:
+    """Tied parameters are device parameters with the variable's unit."""
+    if item.tied and item.path in DRIVE_VARIABLES:
+        raise ConfigError(f"{field}.tied: a drive setting cannot be tied to parameters")
+    space = device.parameter_space
+    for k, path in enumerate(item.tied):
+        if path not in device.parameters:
+            close = difflib.get_close_matches(path, list(device.parameters))
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ConfigError(f"{field}.tied.{k}: {path!r} is not a parameter of device "
+                              f"{device.config.name}{hint}")
+        if space.si_unit(path) != space.si_unit(item.path):
+            raise ConfigError(f"{field}.tied.{k}: {path} is in {space.si_unit(path) or '1'},"
+                              f" {item.path} in {space.si_unit(item.path) or '1'}; expected "
+                              "the same unit")
+
+
+def start_window(settings: Settings, variables: list[DesignVariable]) -> FrequencyRange | None:
+    """Frequency window of the sweep that starts the NLP: `start`, or the bounds of
+    drive.frequency; None when the frequency is fixed."""
+    for v in variables:
+        if v.name == "drive.frequency":
+            # the bounds are validated SI floats already: no round trip through text
+            return settings.start or FrequencyRange.model_construct(start=v.lower,
+                                                                    stop=v.upper, points=41)
+    return None
+
+
+#: scale [W] of the mean-input-power row of the Pareto front (insect-scale devices draw
+#: 1e-5 to 1e-3 W)
+POWER_SCALE = 1e-4
+
+
+def limits_of(settings: Settings, device: Device, variables: list[DesignVariable]) -> Limits:
+    """The NLP limits of the settings (`limits_from`)."""
+    return limits_from(settings.limits, settings.drive, device, variables,
+                       settings.pareto is not None)
+
+
+#: the parameter whose value a rated field multiplies into the actuator's voltage rating
+RATED_FIELD_PARAMETER = "actuator.piezo_thickness"
+
+
+def rated_field_parameter(lim: LimitSettings, designed: list[str]) -> str | None:
+    """The parameter the voltage rating is proportional to when it is designed (a rated
+    field: the rating follows the piezo-layer thickness), unless the layer fields are
+    limited themselves and the rating is the amplifier's; None otherwise."""
+    if RATED_FIELD_PARAMETER in designed and lim.piezo_field_safety_factor is None:
+        return RATED_FIELD_PARAMETER
+    return None
+
+
+def limits_from(lim: LimitSettings, drive: DriveSetting, device: Device,
+                variables: list[DesignVariable], pareto: bool = False) -> Limits:
+    """The NLP limits of `limits:` settings, for design variables around a drive (the
+    fixed drive settings, or the initial values of the designed ones). Buckling is on by
+    default for devices that provide it, and a study that asks for it on one that does
+    not is refused. The voltage rating becomes a constraint only when the bounds of the
+    drive voltages allow |V_DC| + V_AC above it (otherwise the bounds, or the fixed drive
+    checked at load, already keep it, and a duplicate constraint would share the
+    multiplier of the bound); `pareto` keeps the mean-input-power row."""
+    buckling = lim.buckling
+    if "buckling" not in lim.model_fields_set and not any(
+            c.limit == "buckling_safety_factor" for c in device.kind.constraints):
+        buckling = None      # the default applies only to devices with coupler hinges
+    bounds = {v.name: (v.lower, v.upper) for v in variables}
+    dc_lo, dc_hi = bounds.get("drive.dc", (drive.dc, drive.dc))
+    ac_hi = bounds.get("drive.ac", (drive.ac, drive.ac))[1]
+    # every device kind's actuator states rated_voltage (None if it gives none)
+    rated = device.config.actuator.rated_voltage  # type: ignore[attr-defined]
+    per = rated_field_parameter(lim, list(bounds))
+    lowest = bounds[per][0] / device.parameters[per] if per else 1.0   # thinnest layers
+    if rated is not None and max(abs(dc_lo), abs(dc_hi)) + abs(ac_hi) <= (
+            rated * min(lowest, 1.0) * (1 + 1e-12)):
+        rated = None
+    return Limits(
+        yield_safety_factor=lim.yield_safety_factor,
+        buckling_safety_factor=None if buckling is None else buckling.safety_factor,
+        buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
+        buckling_hinges=() if buckling is None else tuple(buckling.hinges),
+        rated_voltage=rated, rated_voltage_per=per if rated is not None else None,
+        max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch, toggle_margin=lim.toggle_margin,
+        min_assembly_margin=lim.min_assembly_margin, max_actuator_strain=lim.max_actuator_strain,
+        piezo_field_safety_factor=lim.piezo_field_safety_factor,
+        wing_safety_factor=lim.wing_safety_factor,
+        max_wing_tip_deflection=lim.max_wing_tip_deflection,
+        min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight,
+        power_scale=POWER_SCALE if pareto else None)
