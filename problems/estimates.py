@@ -13,7 +13,14 @@ from typing import TYPE_CHECKING, cast
 from flapopt.study import Study
 
 if TYPE_CHECKING:   # each estimator reads its own kind's settings
-    from flapopt.problems import freqresp, optimize, periodic, static, sweep, tolerance
+    from flapopt.problems import (
+        design_settings,
+        freqresp,
+        periodic_settings,
+        static,
+        sweep,
+        tolerance,
+    )
 
 Estimator = Callable[[Study], list[str]]
 
@@ -44,7 +51,7 @@ def _orbit_unknowns(study: Study, mesh) -> str:
 
 
 def _optimize(study: Study) -> list[str]:
-    s = cast("optimize.Settings", study.settings)
+    s = cast("design_settings.Settings", study.settings)
     lines = [f"design variables: {len(s.design)}", _orbit_unknowns(study, s.mesh),
              f"multistart starts: {s.multistart.starts}"]
     if s.pareto is not None:
@@ -59,7 +66,7 @@ def _optimize(study: Study) -> list[str]:
 
 
 def _periodic(study: Study) -> list[str]:
-    s = cast("periodic.Settings", study.settings)
+    s = cast("periodic_settings.Settings", study.settings)
     if isinstance(s.frequency, float):
         frequencies = "frequencies: 1 per drive"
     else:

@@ -1,5 +1,5 @@
 """The inner analysis of a sweep, sensitivity or tolerance study: any problem kind that
-can evaluate one design point (`POINT_KINDS`), with that kind's own settings."""
+can evaluate one design point (`registry.POINT_KINDS`), with that kind's own settings."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ from collections.abc import Mapping, Sequence
 from typing import Annotated, Any
 
 from flapopt.problems import orbit_point
+from flapopt.problems.registry import KINDS, POINT_KINDS
+from flapopt.problems.tuned_point import TunedOrbitPoint
 from pydantic import Field
 
 from flapopt.config import validate
@@ -28,26 +30,12 @@ Analyses = InnerAnalysis | Annotated[list[InnerAnalysis], Field(min_length=1, ma
 """`analysis:` one inner analysis, or a list evaluated side by side at every point."""
 
 
-def point_kinds() -> dict[str, Any]:
-    """Problem kinds that evaluate one design point -> their PointAnalysis class."""
-    from flapopt.problems import describing, kinematics, linear_point, optimum_point
-
-    return {"describing": describing.DescribingPoint, "periodic": orbit_point.OrbitPoint,
-            "static": linear_point.StaticPoint,
-            "kinematics": kinematics.KinematicsPoint,
-            "freqresp": linear_point.FrequencyResponsePoint,
-            "optimize": optimum_point.OptimumPoint}
-
-
 def inner_study(study, analysis: InnerAnalysis, field: str):
     """The study of the inner analysis (same device and path), its settings validated by
     its kind and checked against the device; errors name `field`."""
-    from flapopt.problems import KINDS
-
-    kinds = point_kinds()
-    if analysis.problem not in kinds:
+    if analysis.problem not in POINT_KINDS:
         raise ConfigError(f"{study.path}: {field}.problem: {excerpt(analysis.problem)} cannot "
-                          f"be evaluated point by point; expected one of {sorted(kinds)}")
+                          f"be evaluated point by point; expected one of {sorted(POINT_KINDS)}")
     kind = KINDS[analysis.problem]
     try:
         settings = validate(kind.Settings, analysis.settings, str(study.path))
@@ -66,7 +54,7 @@ def inner_study(study, analysis: InnerAnalysis, field: str):
 def point_analysis(inner, field: str) -> PointAnalysis:
     """The PointAnalysis of an inner study; ConfigError naming `field` if its settings
     describe more than one point or give a setting a point does not use."""
-    kind = point_kinds()[inner.problem]
+    kind = POINT_KINDS[inner.problem]
     unused = [name for name in kind.UNUSED_SETTINGS if name in inner.settings.model_fields_set]
     if unused:
         raise ConfigError(f"{inner.path}: {field}.settings.{unused[0]}: not used point by "
@@ -157,8 +145,6 @@ def _tuned(points: list[PointAnalysis], study, tune, field: str) -> list[PointAn
     ConfigError naming `field` when there is none to tune."""
     if tune is None:
         return points
-    from flapopt.problems.tuned_point import TunedOrbitPoint
-
     if not any(isinstance(p, orbit_point.OrbitPoint) for p in points):
         raise ConfigError(f"{study.path}: {field}: tunes the drive of a periodic analysis; "
                           "the study has none")

@@ -8,7 +8,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from flapopt.problems import device_file
+from flapopt.problems import device_file, robust
 from flapopt.problems.design_settings import (
     RATED_FIELD_PARAMETER,
     Settings,
@@ -65,8 +65,6 @@ def check(study) -> None:
         raise ConfigError(f"{source}: settings.check_exact_kinematics: the study's "
                           "kinematics are exact already; it checks a linearised optimum")
     if settings.robust is not None:
-        from flapopt.problems import robust
-
         if limits_of(settings, device, variables).rated_voltage_per is not None:
             raise ConfigError(f"{source}: settings.robust: a rated field (the voltage rating "
                               f"following a designed {RATED_FIELD_PARAMETER}) is not "
@@ -186,8 +184,6 @@ def run(study) -> Result:
             solution = max(better, key=lambda r: r.objective)
     nominal, robust_entry = solution, None
     if s.robust is not None:
-        from flapopt.problems import robust
-
         solution, robust_entry = robust.robust_design(study, built, solution)
     verification, orbit = optimizer.verify(solution)
     say(f"verification: {'passed' if verification['verified'] else 'FAILED'} "
@@ -524,7 +520,7 @@ def headline(summary: dict) -> list[str]:
             f"{p['lift_to_weight']:.3g} at {p['mean_input_power_uW']:.4g} uW"
             + ("" if p["success"] else " (not converged)") for p in summary["pareto"])]
           if summary.get("pareto") else []),
-        *(robust_headline(summary["robust"]) if summary.get("robust") else []),
+        *(robust.headline(summary["robust"]) if summary.get("robust") else []),
         *([f"multi-start ({summary['multistart']['sampling']}): "
            f"{summary['multistart']['succeeded']} of {summary['multistart']['starts']} "
            "starts succeeded; local optima (objective x starts): " + ", ".join(
@@ -533,8 +529,3 @@ def headline(summary: dict) -> list[str]:
           if summary.get("multistart") else []),
     ]
 
-
-def robust_headline(entry: dict) -> list[str]:
-    from flapopt.problems import robust
-
-    return robust.headline(entry)

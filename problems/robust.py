@@ -40,14 +40,18 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, cast
 
 import numpy as np
-from flapopt.problems import tolerance as tolerance_kind
 from flapopt.problems import tolerance_draws as draws
+from flapopt.problems import tolerance_values
+from flapopt.problems.design_settings import design_variables, limits_of
 from flapopt.problems.execution import executor_of, run_plan
+from flapopt.problems.inner import InnerAnalysis, inner_study, point_analysis
+from flapopt.problems.orbit_point import OrbitPoint
 from flapopt.problems.point_coordinates import device_point
 from flapopt.problems.robust_settings import INTERVAL_LEVEL, INTERVAL_METHOD, MIN_DEVICES
+from flapopt.problems.tuned_point import TunedOrbitPoint, TuneSetting
 
 from flapopt.analysis.periodic import Drive
 from flapopt.console import say
@@ -69,9 +73,6 @@ from flapopt.optimize.sweep import PointOutcome, sample_plan
 from flapopt.optimize.sweep_output import tidy_table
 from flapopt.results import SolverError
 from flapopt.schema import ConfigError
-
-if TYPE_CHECKING:
-    from flapopt.problems.orbit_point import OrbitPoint
 
 
 class _DevicePaths:
@@ -98,11 +99,11 @@ def tolerances_of(study) -> tuple[list[draws.Tolerance], list[draws.Correlation]
                 where = f"{field}.{k}.path" if t.path else f"{field}.{k}.paths.{j}"
                 raise ConfigError(f"{where}: {path} is a drive setting; a tolerance is of "
                                   "a device parameter (the drive is the design's)")
-    tolerances = [tolerance_kind._tolerance(study, _DevicePaths, t, f"{field}.{k}")
+    tolerances = [tolerance_values.tolerance_of(study, _DevicePaths, t, f"{field}.{k}")
                   for k, t in enumerate(robust.tolerances)]
-    tolerance_kind.check_distinct(tolerances, field)
-    correlations = tolerance_kind._correlations(study, tolerances, robust.correlations,
-                                                "settings.robust.correlations")
+    tolerance_values.check_distinct(tolerances, field)
+    correlations = tolerance_values.correlations_of(study, tolerances, robust.correlations,
+                                                    "settings.robust.correlations")
     return tolerances, correlations
 
 
@@ -188,7 +189,7 @@ def confidence_factors(study, problem: DesignProblem) -> tuple[dict[str, float],
 
 def tolerance_record(tolerances, correlations) -> dict:
     """The tolerances (and correlation groups) in the summary, as a tolerance study's."""
-    return {"tolerances": [tolerance_kind._tolerance_entry(t) for t in tolerances],
+    return {"tolerances": [tolerance_values.tolerance_entry(t) for t in tolerances],
             **({"correlations": [{"name": c.name, "tolerances": [tolerances[j].name
                                                                  for j in c.members],
                                   "matrix": c.matrix.tolist()} for c in correlations]}
@@ -471,9 +472,6 @@ def tuned_point(study, field: str = "settings.robust.verify.tune"):
     """The per-device drive tuning of the verification (`tuned_point.TunedOrbitPoint`):
     a periodic analysis of the study's model and mesh at its drive, the drive settings
     named tuned within their bounds under the study's limits and objective."""
-    from flapopt.problems.inner import InnerAnalysis, inner_study, point_analysis
-    from flapopt.problems.tuned_point import TunedOrbitPoint, TuneSetting
-
     s = study.settings
     periodic = {"environment": s.environment, "kinematics": s.kinematics,
                 "d31_model": s.d31_model, "air_model": s.air_model,
@@ -491,8 +489,6 @@ def tuned_point(study, field: str = "settings.robust.verify.tune"):
 def verification_context(study) -> tuple:
     """What evaluates the verification devices, built from the study alone (any
     process): (LimitsPoint, device at coordinates, no sensitivities)."""
-    from flapopt.problems.design_settings import design_variables, limits_of
-
     s = study.settings
     limits = limits_of(s, study.device, design_variables(s, study.device, str(study.path)))
     return LimitsPoint(study, limits), device_point(study, "settings.robust.verify"), []
