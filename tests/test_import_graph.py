@@ -157,6 +157,24 @@ def test_the_graph_sees_lazy_relative_and_importlib_imports():
     assert len(graph) > 100
     assert "flapopt.problems.static" in graph["flapopt.cli"]  # inside a function
     assert "flapopt.plots" in graph["flapopt.problems.static"]  # from flapopt import plots
+    source = """
+from typing import TYPE_CHECKING
+from . import sweep
+from .nlp import DesignProblem
+from .. import units
+if TYPE_CHECKING:
+    from flapopt.device import Device
+else:
+    import flapopt.results
+def later():
+    import importlib
+    from flapopt.analysis import periodic
+    return importlib.import_module("flapopt.plots")
+"""
+    visitor = _Imports("flapopt.optimize.example", False, set(module_files()))
+    visitor.visit(ast.parse(source))
+    assert visitor.found == {"flapopt.optimize.sweep", "flapopt.optimize.nlp", "flapopt.units",
+                             "flapopt.results", "flapopt.analysis.periodic", "flapopt.plots"}
 
 
 def test_the_import_graph_has_no_cycle():
