@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import json
 import os
 from pathlib import Path
 from typing import Any
@@ -21,7 +22,7 @@ from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 
 from flapopt.devices import schema_for
-from flapopt.schema import ConfigError, DeviceBase, FieldError
+from flapopt.schema import SI_VALUES, ConfigError, DeviceBase, FieldError
 from flapopt.yaml_input import YamlInputError, parse_yaml_mapping, read_input_bytes
 
 
@@ -42,10 +43,13 @@ def _explain(error: ErrorDetails) -> str:
     return message
 
 
-def validate(model: type[BaseModel], data: dict[str, Any], source: str) -> Any:
-    """Validate `data` against a schema; raise one ConfigError naming the first bad field."""
+def validate(model: type[BaseModel], data: dict[str, Any], source: str,
+             si_values: bool = False) -> Any:
+    """Validate `data` against a schema; raise one ConfigError naming the first bad field.
+    `si_values`: a quantity given as a bare number is its SI value (a document flapopt
+    wrote in SI, such as config.resolved.json; see `flapopt.schema.SI_VALUES`)."""
     try:
-        return model.model_validate(data)
+        return model.model_validate(data, context={SI_VALUES: True} if si_values else None)
     except FieldError as err:
         raise ConfigError(f"{source}: {err.field}: {err}") from None
     except ValidationError as err:
@@ -58,13 +62,14 @@ def validate(model: type[BaseModel], data: dict[str, Any], source: str) -> Any:
         raise ConfigError(f"{source}: {where}: {_explain(first)}") from None
 
 
-def validate_device(data: dict[str, Any], source: str) -> DeviceBase:
-    """A device mapping validated against the schema of its kind (its `model` key)."""
+def validate_device(data: dict[str, Any], source: str, si_values: bool = False) -> DeviceBase:
+    """A device mapping validated against the schema of its kind (its `model` key);
+    `si_values` as for `validate`."""
     try:
         schema = schema_for(data)
     except KeyError as err:
         raise ConfigError(f"{source}: model: {err.args[0]}") from None
-    return validate(schema, data, source)
+    return validate(schema, data, source, si_values)
 
 
 def with_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -104,6 +109,22 @@ class Inputs:
             except YamlInputError as err:
                 raise ConfigError(f"{path}: {err}") from None
         return copy.deepcopy(self._files[key][1])
+
+    def provide(self, path: str | Path, mapping: dict[str, Any]) -> None:
+        """Hold a document given in Python as if read from `path` (which need not exist),
+        with the SHA-256 of its canonical JSON."""
+        text = json.dumps(mapping, sort_keys=True, default=str).encode()
+        self._files[os.path.abspath(path)] = (hashlib.sha256(text).hexdigest(),
+                                              copy.deepcopy(mapping))
+
+    def holds(self, path: str | Path) -> bool:
+        """Whether this run has read, or been given, the document of `path`."""
+        return os.path.abspath(path) in self._files
+
+    def digest(self, path: str | Path) -> str | None:
+        """The SHA-256 of the document of `path` as this run read it, None if it did not."""
+        entry = self._files.get(os.path.abspath(path))
+        return None if entry is None else entry[0]
 
     def record(self, folder: Path) -> dict[str, str]:
         """What was read: each file's path relative to `folder` -> SHA-256 of its bytes."""

@@ -16,16 +16,24 @@ def note(message: str) -> None:
     print(f"note: {message}", file=sys.stderr, flush=True)
 
 
-def progress(total: float, desc: str, unit: str = "point", **options):
-    """A progress bar on standard error, shown only on a terminal (a log or a pipe gets
-    the run's lines, not hundreds of bar updates), cleared when done."""
-    from tqdm import tqdm
+def _bar() -> tuple[type, bool | None]:
+    """tqdm's bar for where the run is (`tqdm.auto`: a widget in a Jupyter notebook, text
+    on a terminal) and its `disable`: a terminal's shows only on a TTY (a log or a pipe
+    gets the run's lines, not hundreds of bar updates), a notebook's always (its output
+    is no TTY)."""
+    from tqdm.auto import tqdm
+    from tqdm.std import tqdm as text_bar
 
-    return tqdm(total=total, desc=desc, unit=unit, leave=False, disable=None, **options)
+    return tqdm, (None if tqdm is text_bar else False)
+
+
+def progress(total: float, desc: str, unit: str = "point", **options):
+    """A progress bar (see `_bar`), cleared when done."""
+    bar, disable = _bar()
+    return bar(total=total, desc=desc, unit=unit, leave=False, disable=disable, **options)
 
 
 def progress_over(items, desc: str, unit: str = "point"):
     """`items` with a progress bar, as `progress`."""
-    from tqdm import tqdm
-
-    return tqdm(items, desc=desc, unit=unit, leave=False, disable=None)
+    bar, disable = _bar()
+    return bar(items, desc=desc, unit=unit, leave=False, disable=disable)

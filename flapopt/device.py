@@ -10,25 +10,19 @@ it follows symbolically.
 from __future__ import annotations
 
 import json
-import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel
 
 from flapopt.components.materials import LIBRARY, PARAMETER_PROPERTIES
 from flapopt.devices.registry import DeviceKind, kind_of
+from flapopt.documents import unit_tag
 from flapopt.mathops import Scalar
 from flapopt.parameters import DRIVE_UNITS, ParameterSpace
-from flapopt.schema import DeviceBase, UnitTag
-
-
-def _unit_tag(info: Any) -> UnitTag | None:
-    candidates = list(info.metadata)
-    for arg in typing.get_args(info.annotation):
-        candidates.extend(getattr(arg, "__metadata__", ()))
-    return next((m for m in candidates if isinstance(m, UnitTag)), None)
+from flapopt.schema import DeviceBase
 
 
 def used_materials(cfg: BaseModel) -> set[str]:
@@ -55,7 +49,7 @@ def _flatten(model: BaseModel, prefix: str, values: dict, units: dict) -> None:
         if isinstance(value, BaseModel):
             _flatten(value, key + ".", values, units)
         elif isinstance(value, float) and not isinstance(value, bool):
-            tag = _unit_tag(info)
+            tag = unit_tag(info)
             values[key] = value
             units[key] = (tag.si_unit, tag.display_unit) if tag else ("", "")
 
@@ -74,20 +68,32 @@ def _material_parameters(cfg: DeviceBase, values: dict, units: dict) -> None:
 
 
 @dataclass(frozen=True)
+class DeviceOrigin:
+    """Where a device loaded through the Python API came from: its device file (None for
+    a document given in Python), the document as read and the values replaced in it by
+    dotted path; a study of the device is built from these (`flapopt.api.study`)."""
+
+    path: Path | None
+    document: dict[str, Any]
+    overrides: dict[str, Any]
+
+
+@dataclass(frozen=True)
 class Device:
     """A validated device config with its flat SI parameters."""
 
     config: DeviceBase  # the schema of its kind
     parameters: dict[str, float] = field(default_factory=dict)
     parameter_units: dict[str, tuple[str, str]] = field(default_factory=dict)
+    origin: DeviceOrigin | None = field(default=None, compare=False, repr=False)
 
     @classmethod
-    def from_config(cls, cfg: DeviceBase) -> Device:
+    def from_config(cls, cfg: DeviceBase, origin: DeviceOrigin | None = None) -> Device:
         values: dict[str, float] = {}
         units: dict[str, tuple[str, str]] = {}
         _flatten(cfg, "", values, units)
         _material_parameters(cfg, values, units)
-        return cls(cfg, values, units)
+        return cls(cfg, values, units, origin)
 
     def structure_key(self) -> str:
         """The config with every parameter value blanked: devices with equal keys have the

@@ -8,6 +8,7 @@ kinds build their settings from them."""
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Iterator
 from typing import Annotated
 
@@ -18,6 +19,7 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    ValidationInfo,
     WithJsonSchema,
 )
 
@@ -27,6 +29,11 @@ from flapopt.units import UnitError, to_si
 
 class ConfigError(ValueError):
     """Invalid input; the message names the file, the field and what was expected."""
+
+
+#: the validation context key under which a quantity's bare number is its SI value (the
+#: settings and device of a config.resolved.json, which flapopt writes in SI)
+SI_VALUES = "si_values"
 
 
 class UnitTag:
@@ -48,7 +55,13 @@ class Quantity(UnitTag, GroupedMetadata):
         self.kind, self.example = kind, example
         self.positive, self.nonnegative = positive, nonnegative
 
-    def parse(self, value: object) -> float:
+    def parse(self, value: object, info: ValidationInfo) -> float:
+        """The value in SI; under the validation context `SI_VALUES` (a document written
+        by flapopt in SI, such as config.resolved.json) a bare number is taken as SI."""
+        if (isinstance(info.context, dict) and info.context.get(SI_VALUES)
+                and isinstance(value, int | float) and not isinstance(value, bool)
+                and math.isfinite(value)):
+            return float(value)
         try:
             return to_si(value, self.si_unit, self.kind, self.example)
         except UnitError as err:

@@ -22,6 +22,7 @@ folder).
 
 from __future__ import annotations
 
+import json
 import os
 import re
 from collections.abc import Mapping, Sequence
@@ -31,8 +32,10 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, BaseModel
 
-from flapopt.config import Inputs, load_device_with_overrides, validate
+from flapopt.config import Inputs, load_device_with_overrides, validate, validate_device
 from flapopt.device import Device
+from flapopt.devices import schema_for
+from flapopt.documents import document_of, given_values
 from flapopt.overrides import apply_sets
 from flapopt.schema import ConfigError, StrictModel
 from flapopt.units import excerpt
@@ -119,8 +122,18 @@ def load_study(path: str | Path, problem_kinds: Mapping[str, Any],
         raise ConfigError(f"{path}: " + ("is a folder, expected a YAML file" if path.is_dir()
                                          else "file not found"))
     inputs = Inputs()
-    spec = validate(StudyFile, apply_sets(_study_mapping(path, (), inputs), list(sets)),
-                    str(path))
+    return study_of(apply_sets(_study_mapping(path, (), inputs), list(sets)), path,
+                    problem_kinds, inputs)
+
+
+def study_of(document: dict[str, Any], path: Path, problem_kinds: Mapping[str, Any],
+             inputs: Inputs, si_values: bool = False) -> Study:
+    """A study document (a study file's mapping with its `extends` merged) validated as
+    the study at `path`: relative paths in it are relative to `path`'s folder, errors
+    name `path`, and its device is read into `inputs` unless they hold it already (a
+    document given in Python). `si_values`: the settings' quantities may be bare SI
+    numbers (a config.resolved.json)."""
+    spec = validate(StudyFile, document, str(path))
     if spec.problem not in problem_kinds:
         raise ConfigError(f"{path}: problem: unknown problem kind {excerpt(spec.problem)}; "
                           f"expected one of {sorted(problem_kinds)}")
@@ -128,7 +141,7 @@ def load_study(path: str | Path, problem_kinds: Mapping[str, Any],
     device_path = device = None
     if spec.device is not None:
         device_path = (path.resolve().parent / spec.device).resolve()
-        if not device_path.is_file():
+        if not (inputs.holds(device_path) or device_path.is_file()):
             raise ConfigError(f"{path}: device: device file not found: {device_path}")
         device = _device(device_path, spec.device_overrides, f"{path}: device_overrides",
                          inputs)
@@ -137,7 +150,7 @@ def load_study(path: str | Path, problem_kinds: Mapping[str, Any],
     elif spec.device_overrides:
         raise ConfigError(f"{path}: device_overrides: given without a device")
     try:
-        settings = validate(kind.Settings, spec.settings, str(path))
+        settings = validate(kind.Settings, spec.settings, str(path), si_values)
     except ConfigError as err:
         prefix = f"{path}: "
         raise ConfigError(f"{prefix}settings.{str(err).removeprefix(prefix)}") from None
@@ -193,3 +206,53 @@ def device_study(device_path: Path, device: Device, problem: str, settings: Base
 def _device(path: Path, overrides: dict[str, Any], source: str, inputs: Inputs) -> Device:
     return Device.from_config(load_device_with_overrides(
         path, overrides, source if overrides else str(path), inputs))
+
+
+#: the file of a result folder that records the study it ran
+RESOLVED_FILE = "config.resolved.json"
+
+
+def load_resolved(path: str | Path, problem_kinds: Mapping[str, Any],
+                  study_folder: str | Path | None = None) -> Study:
+    """The study a result folder ran (its config.resolved.json, or that file), to run
+    again: its settings as given (`given_values` of the SI dump, read with bare numbers
+    as SI), its device from its device file when that file, relative to `study_folder`
+    (the folder of the study file that ran; default the result folder), is still the
+    one the run read (same SHA-256), and otherwise from the device recorded in SI (the
+    same device, read from this run's record instead of a file). Other files a study
+    names (a freqresp study's `compare` devices) are relative to `study_folder` too."""
+    path = Path(path)
+    file = path / RESOLVED_FILE if path.is_dir() else path
+    source = str(file)
+    try:
+        config = json.loads(file.read_text())["config"]
+        name, problem = config["study"], config["problem"]
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise ConfigError(f"{source}: expected the config.resolved.json of a flapopt result "
+                          f"({type(err).__name__}: {excerpt(str(err))})") from None
+    if problem not in problem_kinds:
+        raise ConfigError(f"{source}: problem: unknown problem kind {excerpt(problem)}")
+    folder = Path(study_folder) if study_folder is not None else file.parent
+    study_path = folder / f"{name}.yaml"
+    inputs = Inputs()
+    document: dict[str, Any] = {
+        "name": name, "problem": problem,
+        "settings": given_values(problem_kinds[problem].Settings, config["settings"])}
+    device_file = config.get("device_file")
+    if device_file is not None:
+        recorded = config.get("inputs", {}).get(os.path.normpath(device_file))
+        device_path = (folder / device_file).resolve()
+        if recorded is not None and device_path.is_file() and \
+                inputs.mapping(device_path) is not None and \
+                inputs.digest(device_path) == recorded:
+            document.update(device=device_file,
+                            device_overrides=config.get("device_overrides", {}))
+        else:
+            dump = config["device"]
+            recorded_device = validate_device(given_values(schema_for(dump), dump),
+                                              f"{source}: device", si_values=True)
+            stand_in = folder / f"<{name} device>"
+            inputs = Inputs()
+            inputs.provide(stand_in, document_of(recorded_device))
+            document["device"] = str(stand_in.resolve())
+    return study_of(document, study_path, problem_kinds, inputs, si_values=True)

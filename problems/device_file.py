@@ -17,12 +17,7 @@ import yaml
 
 from flapopt.config import with_overrides
 from flapopt.device import Device
-
-
-def exact_quantity(value: float, unit: str) -> str | float:
-    """A SI value as a quantity text that reads back to the same float (`repr`), or the
-    number itself when it has no unit."""
-    return f"{float(value)!r} {unit}" if unit else float(value)
+from flapopt.documents import exact_text
 
 
 def device_text(study, values: Mapping[str, float], header: list[str],
@@ -31,7 +26,7 @@ def device_text(study, values: Mapping[str, float], header: list[str],
     description amended with `describe` and `header` as its leading comment lines."""
     units = study.device.parameter_units
     data = with_overrides(study.inputs.mapping(study.device_path), study.device_overrides)
-    data = with_overrides(data, {path: exact_quantity(value, units.get(path, ("", ""))[0])
+    data = with_overrides(data, {path: exact_text(value, units.get(path, ("", ""))[0])
                                  for path, value in values.items()})
     data["description"] = f"{data.get('description', '')} ({describe})".strip()
     return "\n".join(f"# {line}".rstrip() for line in header) + "\n" + yaml.safe_dump(
@@ -47,7 +42,7 @@ def shown(device: Device, path: str, value: float) -> str:
 def optimal_drive(frequency: float, dc: float, ac: float) -> dict[str, str]:
     """An optimum's drive as quantity texts a study takes (`frequency:`, `drives:`),
     exact."""
-    return {name: str(exact_quantity(value, unit)) for name, value, unit in
+    return {name: str(exact_text(value, unit)) for name, value, unit in
             (("frequency", frequency, "Hz"), ("dc", dc, "V"), ("ac", ac, "V"))}
 
 

@@ -9,11 +9,11 @@ from collections.abc import Mapping, Sequence
 from typing import Annotated, Any, Literal
 
 from flapopt.problems import orbit_point
-from flapopt.problems.device_file import exact_quantity
 from pydantic import AfterValidator, Field, model_validator
 
 from flapopt.config import validate
 from flapopt.device import Device
+from flapopt.documents import exact_text
 from flapopt.limits import check_workers
 from flapopt.optimize.executors import scheduler_address
 from flapopt.optimize.sweep import PointAnalysis, PointOutcome
@@ -318,7 +318,7 @@ def device_point(study, field: str):
             if path in DRIVE_UNITS:
                 continue
             if path in study.device.parameters:
-                overrides[path] = exact_quantity(value, units.get(path, ("", ""))[0])
+                overrides[path] = exact_text(value, units.get(path, ("", ""))[0])
             else:
                 overrides[path] = value
         if not overrides:
