@@ -20,8 +20,8 @@ __version__ = "0.1.0"
 #: the public names and the module each comes from
 _PUBLIC = {
     **{name: "flapopt.api" for name in (
-        "load_device", "load_study", "study", "run", "periodic", "freqresp", "static",
-        "optimize", "sweep", "sensitivity", "tolerance", "design_problem")},
+        "load_device", "load_study", "build_study", "run", "periodic", "freqresp", "static",
+        "optimize_design", "sweep", "sensitivity", "tolerance", "design_problem")},
     **{name: "flapopt.typed_results" for name in (
         "load_result", "StudyResult", "OrbitResult", "LinearResult", "DesignResult",
         "SweepResult", "ToleranceResult", "CalibrationResult")},
@@ -32,22 +32,22 @@ _PUBLIC = {
 __all__ = [
     "CalibrationResult", "ConfigError", "DesignResult", "Device", "Interrupted",
     "LinearResult", "OrbitResult", "SolverError", "Study", "StudyResult", "SweepResult",
-    "ToleranceResult", "__version__", "design_problem", "freqresp", "load_device",
-    "load_result", "load_study", "optimize", "periodic", "run", "sensitivity", "static",
-    "study", "sweep", "tolerance", "ureg"]
+    "ToleranceResult", "__version__", "build_study", "design_problem", "freqresp",
+    "load_device", "load_result", "load_study", "optimize_design", "periodic", "run",
+    "sensitivity", "static", "sweep", "tolerance", "ureg"]
 
 if TYPE_CHECKING:
     from flapopt.api import (
+        build_study,
         design_problem,
         freqresp,
         load_device,
         load_study,
-        optimize,
+        optimize_design,
         periodic,
         run,
         sensitivity,
         static,
-        study,
         sweep,
         tolerance,
     )

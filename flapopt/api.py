@@ -32,8 +32,11 @@ from flapopt.study import RESOLVED_FILE, Execution, Study, load_resolved, study_
 from flapopt.study import load_study as load_study_file
 from flapopt.typed_results import StudyResult, load_result, typed_result
 
-__all__ = ["load_device", "load_study", "study", "run", "load_result", "periodic",
-           "freqresp", "static", "optimize", "sweep", "sensitivity", "tolerance",
+# not `study` nor `optimize`: those are flapopt's modules flapopt.study and
+# flapopt.optimize, which an import binds as attributes of the package, hiding a function
+# of that name
+__all__ = ["load_device", "load_study", "build_study", "run", "load_result", "periodic",
+           "freqresp", "static", "optimize_design", "sweep", "sensitivity", "tolerance",
            "design_problem", "plain"]
 
 
@@ -124,7 +127,7 @@ def load_study(source: str | Path | Mapping[str, Any],
     return load_study_file(path, KINDS, list(sets.items()))
 
 
-def study(problem: str, settings: Mapping[str, Any] | None = None, *,
+def build_study(problem: str, settings: Mapping[str, Any] | None = None, *,
           device: str | Path | Mapping[str, Any] | Device | None = None,
           name: str | None = None, description: str = "",
           device_overrides: Mapping[str, Any] | None = None) -> Study:
@@ -198,7 +201,7 @@ def run(target: Study | str | Path, *, out: str | Path | None = None,
 
 def _kind_run(problem: str, device: Any, settings: dict[str, Any], name: str | None,
               out: str | Path | None) -> StudyResult:
-    return run(study(problem, settings, device=device, name=name), out=out)
+    return run(build_study(problem, settings, device=device, name=name), out=out)
 
 
 def periodic(device: str | Path | Mapping[str, Any] | Device, *,
@@ -225,7 +228,7 @@ def static(device: str | Path | Mapping[str, Any] | Device, *, name: str | None 
     return _kind_run("static", device, settings, name, out)
 
 
-def optimize(device: str | Path | Mapping[str, Any] | Device, *, name: str | None = None,
+def optimize_design(device: str | Path | Mapping[str, Any] | Device, *, name: str | None = None,
              out: str | Path | None = None, **settings: Any) -> StudyResult:
     """A design optimisation (problem kind `optimize`: `design=[...]`, `objective=...`,
     `limits={...}`, ... as keywords): the same NLP, limits and process rules as a study

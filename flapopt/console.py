@@ -22,9 +22,9 @@ def _bar() -> tuple[type, bool | None]:
     gets the run's lines, not hundreds of bar updates), a notebook's always (its output
     is no TTY)."""
     from tqdm.auto import tqdm
-    from tqdm.std import tqdm as text_bar
 
-    return tqdm, (None if tqdm is text_bar else False)
+    notebook = any(cls.__module__ == "tqdm.notebook" for cls in tqdm.__mro__)
+    return tqdm, (False if notebook else None)
 
 
 def progress(total: float, desc: str, unit: str = "point", **options):
