@@ -141,6 +141,7 @@ class StudyResult:
         else:
             header, rows = found
             frame = pd.DataFrame([list(row) for row in rows], columns=list(header))
+            frame = frame.apply(_as_read)
         frame.attrs["units"] = {column: unit_of(str(column))[1] for column in frame.columns}
         return frame
 
@@ -371,6 +372,20 @@ class CalibrationResult(StudyResult):
     def device(self):
         """The calibrated device (its calibrated_device.yaml, loaded as a Device)."""
         return _device_of(self, "calibrated_device.yaml")
+
+
+def _as_read(column):
+    """A column of a table kept in memory typed as reading its CSV types it: numbers
+    (with empty cells and None as NaN) when every entry is one, as they are."""
+    import pandas as pd
+
+    if column.dtype != object:
+        return column
+    blank = column.isna() | column.map(lambda v: isinstance(v, str) and not v.strip())
+    if column.map(lambda v: isinstance(v, bool)).any():
+        return column
+    numbers = pd.to_numeric(column.where(~blank), errors="coerce")
+    return numbers if not (numbers.isna() & ~blank).any() else column
 
 
 def _unit(text: Any) -> str | None:
