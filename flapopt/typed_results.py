@@ -41,11 +41,13 @@ _BRACKETS = re.compile(r"^(?P<name>.*\S)\s*\[(?P<unit>[^\]]*)\]$")
 
 def unit_of(key: str) -> tuple[str, str | None]:
     """(name, unit) of a summary key or column header: `name [unit]`, or a name ending
-    in a unit suffix of `SUFFIX_UNITS` (`mean_lift_uN` -> ('mean_lift', 'uN')); (key,
-    None) when it names no unit."""
+    in a unit suffix of `SUFFIX_UNITS` (`mean_lift_uN` -> ('mean_lift', 'uN'), and
+    `mean_lift_uN [uN]` too); (key, None) when it names no unit."""
     match = _BRACKETS.match(key)
     if match:
-        return match["name"], match["unit"] or "1"
+        name, unit = match["name"], match["unit"] or "1"
+        stem, suffix = unit_of(name)          # 'mean_lift_uN [uN]' is mean_lift in uN
+        return (stem if suffix == SUFFIX_UNITS.get(unit, unit) else name), unit
     for suffix in sorted(SUFFIX_UNITS, key=len, reverse=True):
         if key.endswith(f"_{suffix}") and len(key) > len(suffix) + 1:
             return key[:-len(suffix) - 1], SUFFIX_UNITS[suffix]

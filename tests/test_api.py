@@ -352,3 +352,33 @@ def test_no_public_name_is_a_module_of_flapopt():
 
     modules = {m.name for m in pkgutil.iter_modules(fo.__path__)}
     assert not modules & set(fo._PUBLIC), modules & set(fo._PUBLIC)
+
+
+def test_importing_the_problem_kinds_leaves_matplotlib_alone():
+    """No global backend switch and no pyplot: a notebook keeps its inline figures."""
+    import subprocess
+    import sys
+
+    code = ("import sys, matplotlib\n"
+            "before = dict.__getitem__(matplotlib.rcParams, 'backend')\n"
+            "from flapopt.problems import KINDS\n"
+            "for name in KINDS: KINDS[name]\n"
+            "import flapopt as fo; fo.run\n"
+            "after = dict.__getitem__(matplotlib.rcParams, 'backend')\n"
+            "print(before == after, 'matplotlib.pyplot' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={**os.environ, "MPLBACKEND": ""}).stdout.split()
+    assert out == ["True", "False"]
+
+
+@pytest.mark.parametrize("key, expected", [
+    ("mean_lift_uN", ("mean_lift", "uN")), ("frequency_hz", ("frequency", "Hz")),
+    ("mean_lift_uN [uN]", ("mean_lift", "uN")), ("wing.span [m]", ("wing.span", "m")),
+    ("d(psi_pp_deg)/d(wing.pitch_hinge.width) [deg/m]",
+     ("d(psi_pp_deg)/d(wing.pitch_hinge.width)", "deg/m")),
+    ("actuator.layer_a.field_high_V_per_um", ("actuator.layer_a.field_high", "V/um")),
+    ("pitch_hinge_stiffness_uNm", ("pitch_hinge_stiffness", "uN*m")),
+    ("closure_error", ("closure_error", None)), ("stable", ("stable", None)),
+    ("lift_to_weight", ("lift_to_weight", None))])
+def test_unit_of_reads_both_header_conventions(key, expected):
+    assert unit_of(key) == expected
