@@ -161,10 +161,12 @@ def build_study(problem: str, settings: Mapping[str, Any] | None = None, *,
 
 
 def run(target: Study | str | Path, *, out: str | Path | None = None,
-        workers: int | None = None) -> StudyResult:
+        workers: int | None = None, resume: bool = False,
+        retry_failed: bool = False) -> StudyResult:
     """Run a study (or the study file at a path) in this process and return its typed
     result; with `out`, also publish its result folder there, as `flapopt run --out`
-    does. SIGINT and SIGTERM stop it (`flapopt.interrupts.Interrupted`, a
+    does (`workers`, `resume`, `retry_failed` as its options; a checkpoint is kept only
+    with `out`). SIGINT and SIGTERM stop it (`flapopt.interrupts.Interrupted`, a
     KeyboardInterrupt; nothing is written); a solver that cannot produce the result
     raises SolverError with its status (with `out`, its diagnostics are published into
     `<out>.failed/`)."""
@@ -179,8 +181,11 @@ def run(target: Study | str | Path, *, out: str | Path | None = None,
     if workers is not None:
         check_workers(workers)
     folder = destination(Path(out), "out") if out is not None else None
+    if (resume or retry_failed) and folder is None:
+        raise ConfigError("resume: continues the checkpoint of a result folder; give out=")
     the_study = dataclasses.replace(the_study, execution=Execution(
-        workers, checkpoint=None if folder is None else folder.checkpoint))
+        workers, resume or retry_failed, retry_failed,
+        None if folder is None else folder.checkpoint))
     kind = KINDS[the_study.problem]
     resolved = the_study.resolved()
     with checkpoints.claims(), interrupts.handling():

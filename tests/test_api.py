@@ -247,6 +247,8 @@ def test_every_committed_result_loads_typed(folder):
     problem = json.loads((folder / "config.resolved.json").read_text())["config"]["problem"]
     assert type(result) is RESULT_TYPES.get(problem, StudyResult)
     assert result.name == folder.name
+    assert repr(result).startswith(f"<{type(result).__name__} {folder.name!r}")
+    assert result.headline() and folder.name in result._repr_html_()
     manifest = json.loads((folder / "manifest.json").read_text())["files"]
     assert sorted(result.tables) == sorted(n for n in manifest if n.endswith(".csv"))
     for name in result.tables:
@@ -382,3 +384,22 @@ def test_importing_the_problem_kinds_leaves_matplotlib_alone():
     ("lift_to_weight", ("lift_to_weight", None))])
 def test_unit_of_reads_both_header_conventions(key, expected):
     assert unit_of(key) == expected
+
+
+def test_a_sweep_run_with_out_resumes_its_checkpoint(tmp_path):
+    """`resume` continues the checkpoint of the folder given as `out` (as `--resume`):
+    a finished sweep's folder is published and its checkpoint dropped; without `out`
+    there is nothing to resume."""
+    sweep = fo.build_study("sweep", {
+        "over": [{"path": "wing.pitch_hinge.width", "values": ["2 mm", "3 mm"]}],
+        "analysis": [{"problem": "periodic", "settings": {
+            "kinematics": "linearised", "drives": [{"dc": "75 V", "ac": "75 V"}],
+            "frequency": "37 Hz", "mesh": {"intervals": 20}}}],
+        "outputs": ["mean_lift_uN"]}, device=DEVICES / "lf1203.yaml", name="api_sweep")
+    with pytest.raises(fo.ConfigError, match="give out="):
+        fo.run(sweep, resume=True)
+    result = fo.run(sweep, out=tmp_path / "sweep", resume=True)
+    assert result.summary["converged_points"] == 2
+    assert [p for p in tmp_path.glob(".*checkpoint*") if p.suffix != ".lock"] == []
+    np.testing.assert_array_equal(fo.load_result(tmp_path / "sweep").get("mean_lift"),
+                                  result.get("mean_lift"))
