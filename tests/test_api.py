@@ -401,5 +401,5 @@ def test_a_sweep_run_with_out_resumes_its_checkpoint(tmp_path):
     result = fo.run(sweep, out=tmp_path / "sweep", resume=True)
     assert result.summary["converged_points"] == 2
     assert [p for p in tmp_path.glob(".*checkpoint*") if p.suffix != ".lock"] == []
-    np.testing.assert_array_equal(fo.load_result(tmp_path / "sweep").get("mean_lift"),
-                                  result.get("mean_lift"))
+    np.testing.assert_allclose(fo.load_result(tmp_path / "sweep").get("mean_lift"),
+                               result.get("mean_lift"), rtol=1e-9)   # the CSV's 10 digits
