@@ -34,10 +34,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 from flapopt.problems import KINDS
-from flapopt.problems.device_file import exact_quantity
 from flapopt.problems.tolerance import prepared
 from flapopt.problems.tolerance_draws import monte_carlo, parameter_values
 
+from flapopt.documents import exact_text
 from flapopt.study import load_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -100,7 +100,7 @@ def main() -> None:
     study, _, (tolerances, correlations), _ = built["orbit"]
     draws = monte_carlo(tolerances, correlations, DEVICES, seed=1)
     units = study.device.parameter_units
-    devices = [{path: exact_quantity(value, units[path][0]) for path, value in values.items()}
+    devices = [{path: exact_text(value, units[path][0]) for path, value in values.items()}
                for values in parameter_values(tolerances, draws)]
     seconds, outcomes = {}, {}
     for name, (study_k, point, _, _) in built.items():

@@ -6,9 +6,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from flapopt.problems.device_file import exact_quantity
-
 from flapopt.device import Device
+from flapopt.documents import exact_text
 from flapopt.optimize.sweep import PointAnalysis
 from flapopt.parameters import DRIVE_UNITS
 from flapopt.schema import ConfigError
@@ -84,7 +83,7 @@ def device_point(study, field: str):
             if path in DRIVE_UNITS:
                 continue
             if path in study.device.parameters:
-                overrides[path] = exact_quantity(value, units.get(path, ("", ""))[0])
+                overrides[path] = exact_text(value, units.get(path, ("", ""))[0])
             else:
                 overrides[path] = value
         if not overrides:
