@@ -242,13 +242,15 @@ def open_checkpoint(path: Path, study_hash: str, resume: bool, points: int | Non
         raise CheckpointError(f"{path}: the checkpoint is read-only; flapopt neither "
                               "resumes into it nor replaces it: make it writable (chmod "
                               "u+w) or move it away")
-    if exists and not _written_by_flapopt(path):
-        raise CheckpointError(f"{path}: exists and is not a readable flapopt checkpoint; "
-                              "move it away (flapopt keeps the checkpoint of a study there)")
+    # a live run's store is asked about before it is read: mid-transaction (or stopped
+    # there) it may not be readable by another connection, and the run is the reason
     holder = publish.lock_holder(_lock_of(path))
     if holder is not None and path not in _claimed:
         raise CheckpointError(f"another flapopt run ({holder}) is {_writing(path)}; run "
                               "again when it has finished, or choose another --out")
+    if exists and not _written_by_flapopt(path):
+        raise CheckpointError(f"{path}: exists and is not a readable flapopt checkpoint; "
+                              "move it away (flapopt keeps the checkpoint of a study there)")
     finished = seen = None
     if exists and resume and not Path(f"{path}-journal").exists():
         # checked read-only first (a journal left by a killed run is rolled back by a

@@ -33,6 +33,7 @@ from typer.testing import CliRunner
 
 from flapopt import checkpoints, publish
 from flapopt.checkpoints import (
+    CheckpointError,
     code_roots,
     decode,
     encode,
@@ -739,3 +740,16 @@ def test_a_signal_turned_into_an_error_inside_casadi_exits_as_the_signal(tmp_pat
     assert result.exit_code == 143, result.output
     assert "interrupted (SIGTERM)" in result.output and "Traceback" not in result.output
     assert not out.exists()
+
+
+def test_a_live_runs_store_that_cannot_be_read_now_names_the_run(tmp_path, monkeypatch):
+    """A store held by another live run is that run's, even when another connection
+    cannot read it at this moment (its writer stopped inside a transaction, SQLite
+    'database is locked'): the refusal names the run, not an unreadable file (seen under
+    load in test_a_second_run_into_the_same_destination_is_refused)."""
+    store = tmp_path / ".out.checkpoint"
+    store.write_bytes(b"not readable right now")
+    monkeypatch.setattr(publish, "lock_holder", lambda path: "process 4242 on this host")
+    with pytest.raises(CheckpointError, match=r"another flapopt run \(process 4242"):
+        open_checkpoint(store, "hash", resume=False, points=3)
+    assert store.read_bytes() == b"not readable right now"
