@@ -256,18 +256,33 @@ def check(
 
 @app.command()
 def schema(
-    kind: Annotated[str, typer.Argument(help="a problem kind (e.g. optimize), or device")],
+    kind: Annotated[str | None, typer.Argument(
+        help="a problem kind (e.g. optimize), or device")] = None,
     device_kind: Annotated[str | None, typer.Option(
         "--kind", help="with device: the device kind (its `model:`)")] = None,
+    markdown: Annotated[bool, typer.Option(
+        "--markdown", help="instead: the settings reference of every problem and device "
+        "kind (docs/settings.md)")] = False,
 ) -> None:
-    """Print the JSON Schema of a problem kind's study settings, or of a device file."""
+    """Print the JSON Schema of a problem kind's study settings, or of a device file; with
+    --markdown, the settings reference of every kind."""
     import json
 
     from flapopt.json_schemas import DEVICE, device_schema, settings_schema
     from flapopt.problems import KINDS
     from flapopt.schema import ConfigError
 
+    if markdown:
+        if kind is not None or device_kind is not None:
+            _fail("--markdown: the reference of every kind; give no KIND or --kind")
+        from flapopt.settings_reference import markdown as reference
+
+        typer.echo(reference(KINDS), nl=False)
+        return
     try:
+        if kind is None:
+            raise ConfigError(f"KIND: required (a problem kind {sorted(KINDS)} or "
+                              f"{DEVICE!r}), or --markdown")
         if device_kind is not None and kind != DEVICE:
             raise ConfigError(f"--kind: a device kind, given only with {DEVICE!r}")
         found = device_schema(device_kind) if kind == DEVICE else settings_schema(kind, KINDS)

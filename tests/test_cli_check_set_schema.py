@@ -270,6 +270,40 @@ def test_schema_of_an_unknown_kind_exits_2_listing_the_kinds(args, named, tmp_pa
         assert all(kind in result.output for kind in KINDS)
 
 
+@pytest.mark.parametrize("args", [["static", "--markdown"], ["device", "--kind", "clapping",
+                                                             "--markdown"], []])
+def test_schema_markdown_takes_no_kind_and_a_kind_needs_no_markdown(args, tmp_path,
+                                                                    monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["schema", *args])
+    named = "KIND: required" if not args else "--markdown: the reference of every kind"
+    assert_refused(result.exit_code, result.output, named, {}, tmp_path, result.exception)
+
+
+def test_settings_reference_is_generated_from_the_models():
+    """docs/settings.md is `flapopt schema --markdown`; after changing a schema,
+    regenerate it with `flapopt schema --markdown > docs/settings.md`."""
+    from flapopt.settings_reference import REGENERATE
+
+    result = runner.invoke(app, ["schema", "--markdown"])
+    assert result.exit_code == 0, result.output
+    committed = (DEVICES.parents[1] / "docs" / "settings.md").read_text()
+    assert result.output == committed, f"docs/settings.md is out of date: run `{REGENERATE}`"
+
+
+def test_settings_reference_lists_every_kind_with_units_and_defaults():
+    text = (DEVICES.parents[1] / "docs" / "settings.md").read_text()
+    for kind in KINDS:
+        assert f"### `problem: {kind}`" in text
+    from flapopt.devices import kinds
+
+    for name, kind in kinds().items():
+        assert (f"### `model: {name}`" in text) == (kind.family != "tests"), name
+    # a nested quantity: its path, SI unit with an example, and its default in SI
+    assert ("| `drives.<i>.dc` | quantity | V (e.g. `0 V`) | 0 V | a voltage |") in text
+    assert "| `mesh.intervals` | int (>= 1, <= 2000) |  | `40` |" in text
+
+
 def test_set_of_a_device_override_is_one_dotted_key():
     study = load_study(STUDIES / "lf1203_periodic.yaml", KINDS, [
         ("device_overrides.transmission.initial_flap_angle", "5 deg")])
