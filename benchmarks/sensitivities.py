@@ -56,8 +56,8 @@ def main() -> None:
     observables = OrbitObservables(solver)
     orbit = solver.solve_from_rest(DRIVE, bound.p, bound.reference)
     assert orbit.converged, orbit.status
-    names = sorted({obs for _, obs, _ in orbit_outputs(model).values()
-                    if obs is not None and obs not in ("lift_to_weight", "largest_bending")})
+    names = sorted({q.observable for q in orbit_outputs(model).values()
+                    if q.exact and q.observable not in ("lift_to_weight", "largest_bending")})
     parameters = len(model.parameter_names) + 3
 
     def newton_step():

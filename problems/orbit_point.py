@@ -11,66 +11,27 @@ sensitivities are not reported."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from flapopt.analysis.orbit_observables import OrbitObservables
-from flapopt.analysis.orbit_report import drive_output_unit, limit_ratio
+from flapopt.analysis.orbit_observables import OrbitObservables, lift_to_weight_observation
 from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.device import Device
 from flapopt.models import Model
 from flapopt.optimize.sweep import PointOutcome, finite_or_none, gradient_table
+from flapopt.outputs import MICRONEWTON, Quantity, key, lift_to_weight, point_quantities
 from flapopt.parameters import DRIVE_UNITS
 
 #: a Floquet multiplier closer than this to +1 marks a point near a fold
 FOLD_MARGIN = 1e-3
 
-DEG = math.degrees(1.0)
 
-
-def orbit_outputs(model: Model) -> dict[str, tuple[str, str | None, float]]:
-    """Output name -> (unit, orbit observable it is, factor from SI); an observable of
-    None has no sensitivity (Floquet, closure). lift_to_weight is mean lift over the
-    derived weight; peak_bending_ratio the largest of the hinges' peak bending ratios
-    (its sensitivity is that of the hinge attaining it)."""
-    outputs: dict[str, tuple[str, str | None, float]] = {}
-    for name in model.coordinates:
-        if name in ("phi", "psi"):
-            outputs[f"{name}_pp_deg"] = ("deg", f"pp:{name}", DEG)
-    if "psi" in model.coordinates and "phi" in model.coordinates:
-        outputs["phase_deg"] = ("deg", "phase", DEG)
-    if "lift" in model.output_names:
-        outputs["mean_lift_uN"] = ("uN", "mean:lift", 1e6)
-        outputs["peak_lift_uN"] = ("uN", "peak:lift", 1e6)
-        if "weight" in model.derived_names:
-            outputs["lift_to_weight"] = ("1", "lift_to_weight", 1.0)
-    outputs["mean_input_power_uW"] = ("uW", "mean:input_power", 1e6)
-    hinges = [name for name in model.output_names if name.endswith(".bending_ratio")]
-    if hinges:
-        outputs["peak_bending_ratio"] = ("1", "largest_bending", 1.0)
-    for name in hinges:
-        hinge = name.removesuffix(".bending_ratio")
-        outputs[f"peak_bending_ratio.{hinge}"] = ("1", f"peak_abs:{name}", 1.0)
-    for name in model.output_names:
-        if limit_ratio(name):
-            outputs[f"peak_ratio.{name}"] = ("1", f"peak_abs:{name}", 1.0)
-    # the peaks of the actuator's root strain and of |psi| have no sensitivity: where the
-    # dense sample that attains them switches within a step (as for the root strain of
-    # LF1203 in frequency, 0.3 % off a central difference) the sampled peak's derivative is
-    # not the peak's
-    if "actuator.root_strain" in model.output_names:
-        outputs["peak_actuator_root_strain"] = ("1", None, 1.0)
-    if "psi" in model.coordinates:
-        outputs["peak_abs_psi_deg"] = ("deg", None, DEG)
-    for name in model.drive_output_names:
-        unit, factor = drive_output_unit(name)
-        outputs[f"{name}_{unit}" if unit else name] = (unit or "1", f"drive:{name}", factor)
-    outputs["floquet_max_abs"] = ("1", None, 1.0)
-    outputs["closure_error"] = ("1", None, 1.0)
-    return outputs
+def orbit_outputs(model: Model) -> dict[str, Quantity]:
+    """The quantities of the output catalogue a sweep point of an orbit reports
+    (`flapopt.outputs.point_quantities`), by key."""
+    return {q.key: q for q in point_quantities(model)}
 
 
 #: what a frequency-range point reports (the periodic kind's headline of one branch): the
@@ -111,7 +72,7 @@ class OrbitPoint:
     def outputs(self) -> dict[str, str]:
         if self.range:
             return dict(RANGE_OUTPUTS)
-        return {name: unit for name, (unit, _, _) in self._outputs.items()}
+        return {name: q.unit.label or "1" for name, q in self._outputs.items()}
 
     def sensitivity_paths(self, device: Device) -> list[str]:
         if self.range:      # the frequency is the branch's own: it is maximised over
@@ -152,11 +113,7 @@ class OrbitPoint:
                                               "verified", "stable")}
         if not (point["converged"] and point["verified"]):
             return PointOutcome(False, str(point["solver_status"]), {}, details=details)
-        outputs = {name: self._reported(point, name) for name in self._outputs}
-        if "peak_bending_ratio" in outputs:
-            outputs["peak_bending_ratio"] = max(point["peak_bending_ratio"].values())
-        if "lift_to_weight" in outputs:
-            outputs["lift_to_weight"] = point["mean_lift_uN"] * 1e-6 / device.derived()["weight"]
+        outputs = {name: self._reported(point, q, device) for name, q in self._outputs.items()}
         multipliers = np.array([complex(*m) for m in point["floquet_multipliers"]])
         flags = []
         if np.min(np.abs(multipliers - 1.0)) < FOLD_MARGIN:
@@ -183,41 +140,43 @@ class OrbitPoint:
         converged = [pt for pt in points if pt["converged"]]
         if not converged:
             return PointOutcome(False, "no orbit of the branch converged", {})
-        peaks = [("phi_pp_deg", "pp:phi", DEG, "flap_resonance_hz", "flap_pp_at_resonance_deg")]
-        if "mean_lift_uN" in self._outputs:
-            peaks.append(("mean_lift_uN", "mean:lift", 1e6, "peak_frequency_hz",
-                          "peak_mean_lift_uN"))
+        flap = next(q for q in self._outputs.values() if q.name == "phi_pp")
+        lift = self._outputs.get(key("mean_lift"))
+        peaks = [(flap, "flap_resonance_hz", "flap_pp_at_resonance_deg")]
+        if lift is not None:
+            peaks.append((lift, "peak_frequency_hz", "peak_mean_lift_uN"))
         outputs: dict[str, float | None] = {name: None for name in RANGE_OUTPUTS}
         sensitivities: dict[str, dict[str, float | None]] = {}
         names = [*DRIVE_UNITS, *device.parameter_space.names]
         weight = device.derived().get("weight")
-        for key, observable, factor, where, value_name in peaks:
+        for quantity, where, value_name in peaks:
             try:
-                orbit, observed = self._stationary(solver, observables, branch, observable,
-                                                   self._peak_bracket(points, key))
+                orbit, observed = self._stationary(solver, observables, branch,
+                                                   quantity.observable,
+                                                   self._peak_bracket(points, quantity.key))
             except ValueError as err:
-                return PointOutcome(False, f"the orbit at the {key} peak did not converge: "
-                                    f"{err}", {})
+                return PointOutcome(False, f"the orbit at the {quantity.key} peak did not "
+                                    f"converge: {err}", {})
             outputs[where] = orbit.drive.frequency
+            factor = quantity.unit.factor
             value = observed.value * factor
             outputs[value_name] = value
             gradient = observed.gradient * factor
             if wanted:   # envelope theorem: d max_f y / dp = dy/dp at the maximising f
                 sensitivities[value_name] = gradient_table(gradient, names, wanted)
-            if key == "phi_pp_deg":
+            if quantity is flap:
                 outputs["flap_amplitude_at_resonance_deg"] = value / 2
                 if wanted:   # halved exactly, as the amplitude
                     sensitivities["flap_amplitude_at_resonance_deg"] = gradient_table(
                         gradient, names, wanted, 0.5)
             elif weight:
-                lift = observables.observe_many(orbit, ["mean:lift", "derived:weight"])
-                outputs["lift_to_weight"] = lift["mean:lift"].value / lift[
-                    "derived:weight"].value
+                at_peak = observables.observe_many(orbit, ["mean:lift", "derived:weight"])
+                ratio = lift_to_weight_observation(at_peak["mean:lift"],
+                                                   at_peak["derived:weight"])
+                outputs["lift_to_weight"] = ratio.value
                 if wanted:
-                    ratio = (lift["mean:lift"].gradient * lift["derived:weight"].value
-                             - lift["mean:lift"].value * lift["derived:weight"].gradient) \
-                        / lift["derived:weight"].value ** 2
-                    sensitivities["lift_to_weight"] = gradient_table(ratio, names, wanted)
+                    sensitivities["lift_to_weight"] = gradient_table(ratio.gradient, names,
+                                                                     wanted)
         failed = len(points) - len(converged)
         return PointOutcome(True, f"branch of {len(points)} orbits"
                             + (f", {failed} failed" if failed else ""), outputs,
@@ -264,36 +223,24 @@ class OrbitPoint:
                 slope(best)
         return seen[best]
 
-    def _reported(self, point: dict, name: str) -> float | None:
-        if name.startswith("peak_bending_ratio"):
-            hinge = name.partition(".")[2]
-            return finite_or_none(point["peak_bending_ratio"][hinge]) if hinge else None
-        if name.startswith("peak_ratio."):
-            return finite_or_none(point.get("peak_ratio", {}).get(name.partition(".")[2]))
-        return finite_or_none(point.get(name))
+    @staticmethod
+    def _reported(point: dict, quantity: Quantity, device: Device) -> float | None:
+        """A quantity of a converged point (its report, Floquet multipliers and closure
+        error), in its display unit."""
+        if quantity.observable == "largest_bending":
+            return max(point["peak_bending_ratio"].values())
+        if quantity.observable == "lift_to_weight":
+            return lift_to_weight(MICRONEWTON.si_of(point[key("mean_lift")]),
+                                  device.derived()["weight"])
+        if quantity.declared.nested:
+            return finite_or_none(point.get(quantity.declared.nested, {}).get(
+                quantity.member))
+        return finite_or_none(point.get(quantity.key))
 
     def _sensitivities(self, observables: OrbitObservables, orbit, device: Device,
                        wanted: Sequence[str]) -> dict[str, dict[str, float | None]]:
         names = [*DRIVE_UNITS, *device.parameter_space.names]   # theta = [f, dc, ac, p]
-        special = ("lift_to_weight", "largest_bending")
-        observed_names = sorted({obs for _, obs, _ in self._outputs.values()
-                                 if obs is not None and obs not in special}
-                                | ({"mean:lift", "derived:weight"}
-                                   if "lift_to_weight" in self._outputs else set()))
-        observed = observables.observe_many(orbit, observed_names)
-        table: dict[str, dict[str, float | None]] = {}
-        for name, (_, obs, factor) in self._outputs.items():
-            if obs is None:
-                continue
-            if obs == "largest_bending":
-                hinges = [o for o in observed if o.startswith("peak_abs:")
-                          and o.endswith(".bending_ratio")]
-                gradient = observed[max(hinges, key=lambda o: observed[o].value)].gradient
-            elif obs == "lift_to_weight":
-                lift, weight = observed["mean:lift"], observed["derived:weight"]
-                gradient = (lift.gradient * weight.value - lift.value * weight.gradient) \
-                    / weight.value**2
-            else:
-                gradient = observed[obs].gradient
-            table[name] = gradient_table(gradient, names, wanted, factor)
-        return table
+        observed = observables.observe_quantities(orbit, list(self._outputs.values()))
+        return {name: gradient_table(observed[name].gradient, names, wanted,
+                                     self._outputs[name].unit.factor)
+                for name in self._outputs if name in observed}

@@ -16,6 +16,7 @@ import casadi as ca
 from flapopt.devices.registry import DeviceKind, kinds, register
 from flapopt.models.common import symbolic_parameters
 from flapopt.models.lagrangian import lagrangian_model
+from flapopt.outputs import ANGLE, MICRONEWTON, MICROWATT
 from flapopt.schema import DeviceBase, Inertia, Mass, quantity
 
 Stiffness = Annotated[float, quantity("N*m/rad", "a rotational stiffness", "50 uN*m/rad",
@@ -41,6 +42,10 @@ def derive(cfg: DuffingConfig, p) -> dict:
     return {"mass.total": p["mass"], "weight": p["mass"] * p["environment.gravity"]}
 
 
+#: its outputs' units ('lift', the dissipated power, is reported as the lift is)
+UNITS = {"phi": ANGLE, "lift": MICRONEWTON, "input_power": MICROWATT}
+
+
 def build(device, environment, kinematics, d31_model, air_model):
     params = symbolic_parameters(device)
     P = params.P
@@ -54,7 +59,7 @@ def build(device, environment, kinematics, d31_model, air_model):
         "duffing", ("phi",), (0.1,), q, qd, V, params, kinetic=kinetic, potential=potential,
         generalized_force=force,
         outputs={"phi": phi, "lift": dissipated, "input_power": P["gain"] * V * rate},
-        reference=ca.SX.zeros(1))
+        reference=ca.SX.zeros(1), output_units=UNITS)
 
 
 DUFFING = kinds().get("duffing") or register(DeviceKind(

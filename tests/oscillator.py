@@ -6,6 +6,7 @@ import numpy as np
 
 from flapopt.models.common import SymbolicParameters
 from flapopt.models.lagrangian import lagrangian_model
+from flapopt.outputs import ANGLE, MICRONEWTON, MICROWATT
 
 MASS, STIFFNESS, DAMPING, GAIN = 2e-9, 5e-5, 4e-9, 3e-6  # a flap-like oscillator, SI
 
@@ -23,5 +24,6 @@ def oscillator():
         kinetic=0.5 * p[0] * qd[0] ** 2, potential=0.5 * p[1] * q[0] ** 2,
         generalized_force=p[3] * V - p[2] * qd,
         outputs={"phi": q[0], "lift": p[2] * qd[0] ** 2, "input_power": p[3] * V * qd[0]},
-        reference=ca.SX.zeros(1))
+        reference=ca.SX.zeros(1),
+        output_units={"phi": ANGLE, "lift": MICRONEWTON, "input_power": MICROWATT})
     return model, np.array([MASS, STIFFNESS, DAMPING, GAIN])

@@ -122,9 +122,8 @@ def test_every_design_limit_is_reported_with_a_value(tmp_path):
         force * device.derived()["actuator.root_strain_per_force"], rel=1e-9)
     assert 0 < point["peak_abs_psi_deg"] < 90
     point["floquet_max_abs"] = point["closure_error"] = 0.0      # from the orbit's checks
-    for name in orbit_outputs(model):
-        if name not in ("lift_to_weight", "peak_bending_ratio"):    # set by the point itself
-            assert OrbitPoint._reported(None, point, name) is not None, name
+    for name, quantity in orbit_outputs(model).items():
+        assert OrbitPoint._reported(point, quantity, device) is not None, name
 
 
 def test_frame_load_and_root_strain_rows_have_exact_derivatives(tmp_path):

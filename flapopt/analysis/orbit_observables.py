@@ -15,7 +15,13 @@ The observables are those of `orbit_report`, on the same samples:
   layer's field at the peak of the drive), a function of the drive and p.
 
 With the orbit's unknowns w solving r(w, theta) = 0 (theta = [f, V_DC, V_AC, p]), all
-requested observables of an orbit share one factorisation of the converged Jacobian."""
+requested observables of an orbit share one factorisation of the converged Jacobian.
+
+The output catalogue (`flapopt.outputs`) names, for each reported quantity, the
+observable it is (`Output.computed`); `observe_quantities` evaluates the catalogue's
+quantities of a model with their gradients, with its two combinations: `lift_to_weight`
+(mean lift over the derived weight, by the quotient rule) and `largest_bending` (the
+peak bending ratio of the hinge attaining the largest)."""
 
 from __future__ import annotations
 
@@ -27,6 +33,7 @@ import numpy as np
 from flapopt.analysis.implicit import implicit_gradients
 from flapopt.analysis.observables import Observation
 from flapopt.analysis.periodic import PeriodicOrbit, PeriodicOrbitSolver, states_on_mesh
+from flapopt.outputs import Quantity, lift_to_weight
 
 #: dense samples per collocation piece, as `orbit_report.orbit_samples`
 DENSE_PER_INTERVAL = 8
@@ -158,8 +165,39 @@ class OrbitObservables:
             weights[row, k] = math.copysign(1.0, values[k])
         return weights
 
+    def observe_quantities(self, orbit: PeriodicOrbit, quantities: list[Quantity]
+                           ) -> dict[str, Observation]:
+        """The catalogue's quantities that have exact sensitivities (`Quantity.exact`), SI,
+        by key, each with its gradient with respect to theta (one factorisation for all)."""
+        exact = [q for q in quantities if q.exact]
+        hinges = sorted(name for name in self.names if name.startswith("peak_abs:")
+                        and name.endswith(".bending_ratio"))
+        combined = {"lift_to_weight": ["mean:lift", "derived:weight"],
+                    "largest_bending": hinges}
+        names = sorted({name for q in exact for name in combined.get(q.observable,
+                                                                     [q.observable])})
+        observed = self.observe_many(orbit, names)
+        found = {}
+        for q in exact:
+            if q.observable == "lift_to_weight":
+                found[q.key] = lift_to_weight_observation(observed["mean:lift"],
+                                                          observed["derived:weight"])
+            elif q.observable == "largest_bending":
+                found[q.key] = observed[max(hinges, key=lambda o: observed[o].value)]
+            else:
+                found[q.key] = observed[q.observable]
+        return found
+
     def observe(self, orbit: PeriodicOrbit, name: str) -> Observation:
         """An observable by name ('amplitude:phi', 'phase', 'mean:lift') at a converged
         orbit, with its gradient with respect to p."""
         observed = self.observe_many(orbit, [name])[name]
         return Observation(observed.value, observed.gradient[3:])
+
+
+def lift_to_weight_observation(lift: Observation, weight: Observation) -> Observation:
+    """L-bar / (m g) and its gradient (the quotient rule) from the mean lift's and the
+    weight's observations."""
+    return Observation(lift_to_weight(lift.value, weight.value),
+                       (lift.gradient * weight.value - lift.value * weight.gradient)
+                       / weight.value**2)

@@ -17,7 +17,6 @@ flap-pitch model (Sec. 4.3.1 calls that model's first mode, psi in anti-phase wi
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,59 +24,7 @@ import numpy as np
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, unscale
 from flapopt.analysis.simulation import SimulatedCycle
 from flapopt.models import Model
-
-# output name -> (unit, factor from SI)
-OUTPUT_UNITS: dict[str, tuple[str, float]] = {
-    "phi": ("deg", math.degrees(1.0)),
-    "psi": ("deg", math.degrees(1.0)),
-    "psi_A": ("deg", math.degrees(1.0)),
-    "psi_B": ("deg", math.degrees(1.0)),
-    "thrust": ("mN", 1e3),
-    "tbeam_tip": ("um", 1e6),
-    "x": ("um", 1e6),
-    "coupler_stretch": ("um", 1e6),
-    "normal_force": ("uN", 1e6),
-    "lift": ("uN", 1e6),
-    "input_power": ("uW", 1e6),
-    "actuator_force": ("mN", 1e3),
-    "electrical.reactive_power": ("mvar", 1e3),
-    "electrical.dielectric_loss": ("mW", 1e3),
-}
-
-
-def limit_ratio(name: str) -> bool:
-    """An output that is a quantity over its limit (<= 1 in magnitude within it), other
-    than a hinge's bending ratio (reported as `peak_bending_ratio`): a frame's load, the
-    wing's root stress or tip deflection over its span."""
-    return name.endswith("_ratio") and not name.endswith(".bending_ratio")
-
-
-def drive_output_unit(name: str) -> tuple[str, float]:
-    """Display unit of a drive output: ratios dimensionless (''), layer fields in V/um,
-    powers as outputs are."""
-    if name.endswith("_ratio"):
-        return "", 1.0
-    if ".field_" in name:
-        return "V_per_um", 1e-6
-    return OUTPUT_UNITS.get(name, ("", 1.0))
-
-
-def drive_report(model: Model, drive: Drive, p: np.ndarray) -> dict[str, float]:
-    """The model's drive outputs (`Model.drive_outputs`) at a drive, units in the keys."""
-    if model.drive_outputs is None:
-        return {}
-    values = np.asarray(model.drive_outputs([drive.frequency, drive.dc, drive.ac], p)).ravel()
-    out = {}
-    for name, value in zip(model.drive_output_names, values, strict=True):
-        unit, factor = drive_output_unit(name)
-        out[f"{name}_{unit}" if unit else name] = float(value * factor)
-    return out
-
-
-def output_unit(name: str) -> tuple[str, float]:
-    if name.endswith(".angle"):
-        return "deg", math.degrees(1.0)
-    return OUTPUT_UNITS.get(name, ("1", 1.0))
+from flapopt.outputs import Nested, Output, Quantity, column, key, report_layout
 
 
 @dataclass(frozen=True)
@@ -130,51 +77,76 @@ def wrap_degrees(angle: float) -> float:
     return 180.0 if wrapped == -180.0 else wrapped
 
 
+def drive_values(model: Model, drive: Drive, p: np.ndarray) -> dict[str, float]:
+    """The model's drive outputs (`Model.drive_outputs`) at a drive, SI."""
+    if model.drive_outputs is None:
+        return {}
+    values = np.asarray(model.drive_outputs([drive.frequency, drive.dc, drive.ac], p)).ravel()
+    return dict(zip(model.drive_output_names, values, strict=True))
+
+
+class _OrbitValues:
+    """The values of the catalogue's observables (`flapopt.outputs.Output.computed`) on
+    the samples of one steady state."""
+
+    def __init__(self, model: Model, drive: Drive, p: np.ndarray, quadrature: Samples,
+                 dense: Samples):
+        self.drive = drive
+        self.on_quadrature = evaluate_outputs(model, quadrature, drive, p)
+        self.mean = {k: float(np.sum(quadrature.weights * v))
+                     for k, v in self.on_quadrature.items()}
+        self.on_dense = evaluate_outputs(model, dense, drive, p)
+        self.harmonics = {name: first_harmonic(self.on_quadrature[name], quadrature)
+                          for name in model.coordinates}
+        self.on_drive = drive_values(model, drive, p)
+        self.drive_units = model.drive_output_units
+
+    def si(self, observable: str) -> float:
+        """An observable's value, SI."""
+        kind, _, name = observable.partition(":")
+        if kind == "drive_setting":
+            return getattr(self.drive, name)
+        if kind == "mean":
+            return self.mean[name]
+        if kind == "amplitude":
+            return abs(self.harmonics[name])
+        if kind == "phase":
+            return np.angle(self.harmonics["phi"]) - np.angle(-self.harmonics["psi"])
+        if kind == "drive":
+            return self.on_drive[name]
+        values = self.on_dense[name]
+        if kind == "pp":
+            return np.ptp(values)
+        if kind == "peak":
+            return np.max(values)
+        if kind == "peak_abs":
+            return np.max(np.abs(values))
+        raise KeyError(f"an orbit's report computes no {observable!r}")
+
+    def shown(self, quantity: Quantity, out: dict) -> float:
+        """A quantity in its display unit."""
+        if quantity.observable == "phase":
+            return wrap_degrees(quantity.unit.shown(self.si("phase")))
+        if quantity.observable == "electrical_power":
+            # summed in the display units, as the committed results were
+            loss = self.drive_units["electrical.dielectric_loss"]
+            return out[key("mean_input_power")] + (quantity.unit.factor / loss.factor) * out[
+                column("electrical.dielectric_loss", loss)]
+        return float(quantity.unit.shown(self.si(quantity.observable)))
+
+
 def report(model: Model, drive: Drive, p: np.ndarray, quadrature: Samples,
-           dense: Samples) -> dict:
-    """The scalar results of one steady state (units in the key names)."""
-    on_quadrature = evaluate_outputs(model, quadrature, drive, p)
-    mean = {k: float(np.sum(quadrature.weights * v)) for k, v in on_quadrature.items()}
-    on_dense = evaluate_outputs(model, dense, drive, p)
-    deg = math.degrees(1.0)
-    out: dict = {"voltage_dc_V": drive.dc, "voltage_ac_V": drive.ac,
-                 "frequency_hz": drive.frequency}
-    harmonics = {}
-    for name in model.coordinates:
-        unit, factor = output_unit(name)
-        values = on_dense[name]
-        out[f"{name}_pp_{unit}"] = float(np.ptp(values) * factor)
-        harmonics[name] = first_harmonic(on_quadrature[name], quadrature)
-        out[f"{name}_amplitude_{unit}"] = abs(harmonics[name]) * factor
-        out[f"{name}_mean_{unit}"] = mean[name] * factor
-    if "phi" in harmonics and "psi" in harmonics:
-        out["phase_deg"] = wrap_degrees(
-            deg * (np.angle(harmonics["phi"]) - np.angle(-harmonics["psi"])))
-    if "lift" in on_dense:
-        out["mean_lift_uN"] = mean["lift"] * 1e6
-        out["peak_lift_uN"] = float(np.max(on_dense["lift"]) * 1e6)
-    if "thrust" in on_dense:
-        out["mean_thrust_mN"] = mean["thrust"] * 1e3
-        out["peak_thrust_mN"] = float(np.max(on_dense["thrust"]) * 1e3)
-    out["mean_input_power_uW"] = mean["input_power"] * 1e6
-    drive_quantities = drive_report(model, drive, p)
-    out.update(drive_quantities)
-    if "electrical.dielectric_loss_mW" in drive_quantities:
-        # an ideal drive returns the reactive energy: the source supplies the mechanical
-        # input power and the dielectric loss
-        loss_uW = 1e3 * drive_quantities["electrical.dielectric_loss_mW"]
-        out["mean_electrical_power_uW"] = out["mean_input_power_uW"] + loss_uW
-    out["peak_bending_ratio"] = {
-        name.removesuffix(".bending_ratio"): float(np.max(np.abs(values)))
-        for name, values in on_dense.items() if name.endswith(".bending_ratio")}
-    if "actuator.root_strain" in on_dense:
-        out["peak_actuator_root_strain"] = float(np.max(np.abs(on_dense["actuator.root_strain"])))
-    if "psi" in on_dense:
-        out["peak_abs_psi_deg"] = float(np.max(np.abs(on_dense["psi"]))) * deg
-    limits = {name: float(np.max(np.abs(values))) for name, values in on_dense.items()
-              if limit_ratio(name)}
-    if limits:
-        out["peak_ratio"] = limits
+           dense: Samples, catalogue: list[Output] | None = None) -> dict:
+    """The scalar results of one steady state: the quantities of the output catalogue
+    (`flapopt.outputs`, by default its CATALOGUE) in their display units, keyed by
+    `flapopt.outputs.column`; a nested family as one mapping."""
+    values = _OrbitValues(model, drive, p, quadrature, dense)
+    out: dict = {}
+    for item in report_layout(model, catalogue):
+        if isinstance(item, Nested):
+            out[item.key] = {q.member: values.shown(q, out) for q in item.members}
+        else:
+            out[item.key] = values.shown(item, out)
     return out
 
 
@@ -186,7 +158,7 @@ def time_series(model: Model, samples: Samples, drive: Drive, p: np.ndarray
     columns = [samples.tau, samples.tau / drive.frequency * 1e3,
                drive.dc + drive.ac * np.sin(2 * np.pi * samples.tau)]
     for name, values in outputs.items():
-        unit, factor = output_unit(name)
-        header.append(f"{name}_{unit}")
-        columns.append(values * factor)
+        unit = model.output_units[name]
+        header.append(column(name, unit))
+        columns.append(values * unit.factor)
     return header, np.column_stack(columns)

@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Protocol, cast
 import casadi as ca
 
 from flapopt.components import wing_structure
+from flapopt.devices import piezo_outputs
 from flapopt.devices.blade_element import BladeElementAerodynamics
 from flapopt.models.common import (
     AirModel,
@@ -42,6 +43,15 @@ from flapopt.models.common import (
     symbolic_parameters,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
+from flapopt.outputs import (
+    ANGLE,
+    DIMENSIONLESS,
+    MICROMETRE,
+    MICRONEWTON,
+    MICROWATT,
+    MILLINEWTON,
+    shown_in_si,
+)
 
 if TYPE_CHECKING:
     from flapopt.device import Device
@@ -148,18 +158,19 @@ def build_flap_pitch(
     drive_torque = blocking_force * dx_dphi
     Q_phi = drive_torque - viscous_damping(P, "flap", air_model) * phid
     Q_psi = -viscous_damping(P, "pitch", air_model) * psid
-    air_outputs = {"normal_force": ca.SX(0), "lift": ca.SX(0)}
+    air_outputs = {"normal_force": ca.SX(0), "lift": ca.SX(0)}   # of BladeElementAerodynamics
     if air_model == "quasi_steady":
         air = BladeElementAerodynamics(cfg.aerodynamics).loads(P, D, q, qd)
         Q_phi, Q_psi = Q_phi + air.generalized_forces[0], Q_psi + air.generalized_forces[1]
         air_outputs.update(air.outputs)
+    ratios = bending_ratios(D, {**deflections, "wing.pitch_hinge.angle": psi})
     outputs = {
         "phi": phi,
         "psi": psi,
         "x": x_of_phi,
         **deflections,
         "wing.pitch_hinge.angle": psi,
-        **bending_ratios(D, {**deflections, "wing.pitch_hinge.angle": psi}),
+        **ratios,
         **air_outputs,
         "input_power": drive_torque * phid,
         # force of the actuator tip on the transmission, positive along x (negative: the
@@ -184,9 +195,27 @@ def build_flap_pitch(
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=ca.vertcat(Q_phi, Q_psi),
         outputs=outputs, reference=ca.vertcat(phi0, 0.0),
-        drive=(drive := DriveSymbols.make()), drive_outputs=train.drive_outputs(P, D, drive),
-        acceleration=acceleration,
+        output_units={**OUTPUT_UNITS, **dict.fromkeys(deflections, ANGLE),
+                      **dict.fromkeys(ratios, DIMENSIONLESS)},
+        drive=(drive := DriveSymbols.make()),
+        drive_outputs=(drive_outputs := train.drive_outputs(P, D, drive)),
+        drive_output_units=piezo_outputs.units(drive_outputs), acceleration=acceleration,
     )
+
+
+#: the units of the flap-pitch model's outputs (besides the hinges' deflections, angles,
+#: and their bending ratios): the wing structure's root moment and tip deflection are
+#: shown in SI
+OUTPUT_UNITS = {
+    "phi": ANGLE, "psi": ANGLE, "x": MICROMETRE, "wing.pitch_hinge.angle": ANGLE,
+    "normal_force": MICRONEWTON, "lift": MICRONEWTON, "input_power": MICROWATT,
+    "actuator_force": MILLINEWTON, "actuator.root_strain": DIMENSIONLESS,
+    "transmission.frame.load_ratio": DIMENSIONLESS,
+    "wing.structure.root_moment": shown_in_si("N*m"),
+    "wing.structure.tip_deflection": shown_in_si("m"),
+    "wing.structure.deflection_ratio": DIMENSIONLESS,
+    "wing.structure.stress_ratio": DIMENSIONLESS,
+}
 
 
 def structure_outputs(D: dict, normal_force: ca.SX, acceleration: ca.SX,

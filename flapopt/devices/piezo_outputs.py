@@ -15,12 +15,13 @@ Only what the actuator's data allow is declared."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 import casadi as ca
 
 from flapopt.components import piezo_drive
 from flapopt.models.common import DriveSymbols
+from flapopt.outputs import FIELD, MILLIVAR, MILLIWATT, RATIO, Unit
 
 EXTREMES = ("high", "low")
 
@@ -42,6 +43,15 @@ def field_outputs(D: dict, drive: DriveSymbols,
     out["actuator.field_along_ratio"] = along / D["actuator.max_field_along_poling"]
     out["actuator.field_against_ratio"] = against / D["actuator.max_field_against_poling"]
     return out
+
+
+def units(names: Iterable[str]) -> dict[str, Unit]:
+    """The units of the drive outputs of this module (`Model.drive_output_units`): layer
+    fields in V/um, their ratios to the limits dimensionless, the reactive power in mvar
+    and the dielectric loss in mW."""
+    electrical = {"electrical.reactive_power": MILLIVAR, "electrical.dielectric_loss": MILLIWATT}
+    return {name: electrical.get(name) or (FIELD if ".field_" in name and not name.endswith(
+        "_ratio") else RATIO) for name in names}
 
 
 def electrical_outputs(D: dict, drive: DriveSymbols,

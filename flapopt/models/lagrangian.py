@@ -13,12 +13,14 @@ linearisation, time simulation and collocation without being rebuilt per paramet
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from flapopt.models.common import DriveSymbols, SymbolicParameters
+from flapopt.outputs import Unit
 
 
 @dataclass(frozen=True)
@@ -46,6 +48,9 @@ class Model:
         drive_output_names, drive_outputs: named scalars of the harmonic drive rather
             than of the state, ([f, V_DC, V_AC], p) -> y_d (e.g. the peak field in each
             piezo layer, the dielectric loss); none for a model that declares none.
+        output_units, drive_output_units: the unit of each output and drive output
+            (`flapopt.outputs.Unit`: SI, and the unit it is shown in), declared by the
+            model with its outputs; the output catalogue reads them.
     """
 
     name: str
@@ -69,6 +74,8 @@ class Model:
     symbols: dict = field(repr=False, default_factory=dict)
     drive_output_names: tuple[str, ...] = ()
     drive_outputs: ca.Function | None = field(repr=False, default=None)
+    output_units: Mapping[str, Unit] = field(repr=False, default_factory=dict)
+    drive_output_units: Mapping[str, Unit] = field(repr=False, default_factory=dict)
 
     @property
     def n(self) -> int:
@@ -92,15 +99,23 @@ def lagrangian_model(
     generalized_force: ca.SX,
     outputs: dict[str, ca.SX],
     reference: ca.SX,
+    output_units: Mapping[str, Unit],
     drive: DriveSymbols | None = None,
     drive_outputs: dict[str, ca.SX] | None = None,
+    drive_output_units: Mapping[str, Unit] | None = None,
     acceleration: ca.SX | None = None,
 ) -> Model:
     """Derive the equations of motion of a model from its energies and virtual work,
     written in terms of the parameters p and the derived-parameter symbols c; `reference`
     is the reference configuration q_ref (an expression of p and c); `drive_outputs`
     are expressions of the `drive` symbols, p and c; outputs may use the symbol
-    `acceleration` for q'', which is replaced by the q'' of the equations of motion."""
+    `acceleration` for q'', which is replaced by the q'' of the equations of motion.
+    `output_units` (`drive_output_units`) give the unit of every output (drive output)."""
+    for what, named, units in (("output", outputs, output_units),
+                               ("drive output", drive_outputs or {}, drive_output_units or {})):
+        missing = sorted(set(named) - set(units))
+        if missing:
+            raise ValueError(f"{name}: no unit declared for the {what}s {missing}")
     mass = ca.hessian(kinetic, qd)[0]
     momentum = ca.gradient(kinetic, qd)
     grad_U = ca.gradient(potential, q)
@@ -151,4 +166,6 @@ def lagrangian_model(
         symbols={"q": q, "qd": qd, "V": voltage, "p": p},
         drive_output_names=tuple(drive_outputs or ()),
         drive_outputs=drive_function,
+        output_units={k: output_units[k] for k in outputs},
+        drive_output_units={k: (drive_output_units or {})[k] for k in drive_outputs or ()},
     )

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, cast
 import casadi as ca
 
 from flapopt.components import slider_rocker as sr
+from flapopt.devices import piezo_outputs
 from flapopt.devices.flap_pitch import bending_ratios, viscous_damping
 from flapopt.devices.lionfly.model_parts import actuator_force, drive_outputs
 from flapopt.models.common import (
@@ -31,6 +32,7 @@ from flapopt.models.common import (
     symbolic_parameters,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
+from flapopt.outputs import ANGLE, DIMENSIONLESS, MICROMETRE, MICROWATT
 
 if TYPE_CHECKING:
     from flapopt.device import Device
@@ -91,14 +93,18 @@ def build(device: Device, environment: Environment, kinematics: Kinematics,
         "flexures.A.angle": theta_A - theta_A_ref,
         "flexures.B.angle": theta_B - theta_B_ref,
     }
+    ratios = bending_ratios(D, deflections)
     outputs = {
         "phi": phi,
         "x": x,
         **deflections,
-        **bending_ratios(D, deflections),
+        **ratios,
         "coupler_stretch": coupler - r3,
         "input_power": drive * qd[1],
     }
+    units = {"phi": ANGLE, "x": MICROMETRE, **dict.fromkeys(deflections, ANGLE),
+             **dict.fromkeys(ratios, DIMENSIONLESS), "coupler_stretch": MICROMETRE,
+             "input_power": MICROWATT}
     return lagrangian_model(
         name=f"{cfg.name} slider-rocker ({environment}"
              f"{', tuned air damping' if air_model else ''}, {kinematics} kinematics)",
@@ -107,8 +113,9 @@ def build(device: Device, environment: Environment, kinematics: Kinematics,
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=force, outputs=outputs,
         reference=initial,   # the flat state (x from the toggle) or the operating point
-        drive=(drive_symbols := DriveSymbols.make()),
-        drive_outputs=drive_outputs(cfg, P, D, drive_symbols),
+        output_units=units, drive=(drive_symbols := DriveSymbols.make()),
+        drive_outputs=(on_drive := drive_outputs(cfg, P, D, drive_symbols)),
+        drive_output_units=piezo_outputs.units(on_drive),
     )
 
 

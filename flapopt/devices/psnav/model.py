@@ -49,6 +49,7 @@ from flapopt.models.common import (
     symbolic_parameters,
 )
 from flapopt.models.lagrangian import Model, lagrangian_model
+from flapopt.outputs import ANGLE, MICROMETRE, MICROWATT, MILLINEWTON
 
 if TYPE_CHECKING:
     from flapopt.device import Device
@@ -104,6 +105,11 @@ def build(device: Device, environment: Environment, kinematics: Kinematics,
         coordinate_scales=(math.radians(10.0), math.radians(5.0), math.radians(10.0)),
         q=q, qd=qd, voltage=V, parameters=params,
         kinetic=kinetic, potential=potential, generalized_force=Q, outputs=outputs,
-        reference=ca.SX.zeros(3), drive=(drive := DriveSymbols.make()),
-        drive_outputs=piezo_outputs.field_outputs(
-            D, drive, lambda voltage: {"web": voltage / P["actuator.height"]}))
+        reference=ca.SX.zeros(3),
+        output_units={"phi": ANGLE, "psi_A": ANGLE, "psi_B": ANGLE, "thrust": MILLINEWTON,
+                      "actuator_force": MILLINEWTON, "tbeam_tip": MICROMETRE,
+                      "input_power": MICROWATT},
+        drive=(drive := DriveSymbols.make()),
+        drive_outputs=(on_drive := piezo_outputs.field_outputs(
+            D, drive, lambda voltage: {"web": voltage / P["actuator.height"]})),
+        drive_output_units=piezo_outputs.units(on_drive))
