@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
 
 @dataclass(frozen=True)
@@ -78,12 +78,23 @@ def column(name: str, unit: Unit) -> str:
 class OutputsOf(Protocol):
     """What the catalogue needs of a model (`flapopt.models.Model`)."""
 
-    coordinates: tuple[str, ...]
-    output_names: tuple[str, ...]
-    derived_names: tuple[str, ...]
-    drive_output_names: tuple[str, ...]
-    output_units: Mapping[str, Unit]
-    drive_output_units: Mapping[str, Unit]
+    @property
+    def coordinates(self) -> tuple[str, ...]: ...
+
+    @property
+    def output_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def derived_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def drive_output_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def output_units(self) -> Mapping[str, Unit]: ...
+
+    @property
+    def drive_output_units(self) -> Mapping[str, Unit]: ...
 
 
 Family = Literal["coordinate", "hinge", "limit", "drive"]
@@ -327,6 +338,11 @@ def key(name: str) -> str:
     return column(entry.name, entry.unit)
 
 
-def lift_to_weight(mean_lift: float, weight: float) -> float:
-    """L-bar / (m g): the mean lift over the device's weight, both in newtons."""
+#: the key of an orbit's mean lift, 'mean_lift_uN'
+MEAN_LIFT = key("mean_lift")
+
+
+def lift_to_weight(mean_lift: Any, weight: Any) -> Any:
+    """L-bar / (m g): the mean lift over the device's weight, both in newtons (floats,
+    arrays or CasADi expressions)."""
     return mean_lift / weight

@@ -28,6 +28,7 @@ from flapopt.console import say
 from flapopt.device import Device
 from flapopt.models import ModelError, bind, build_model
 from flapopt.models.common import AirModel, Environment, Kinematics, air_model_record
+from flapopt.outputs import MEAN_LIFT
 from flapopt.results import Result, SolverError
 from flapopt.schema import ConfigError, Names, StrictModel, distinct
 
@@ -205,7 +206,7 @@ def _force_key(points: list[dict]) -> tuple[str, str]:
     """The mean aerodynamic force a sweep reports: thrust (mN) or lift (uN)."""
     return (("mean_thrust_mN", "mean thrust (mN)")
             if any(pt.get("mean_thrust_mN") is not None for pt in points)
-            else ("mean_lift_uN", "mean lift (uN)"))
+            else (MEAN_LIFT, "mean lift (uN)"))
 
 
 def _steady_states(study, summary: dict) -> periodic_kind.Sweep:

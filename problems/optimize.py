@@ -42,6 +42,7 @@ from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS, DesignOptimizer
 from flapopt.optimize.processes import PROCESSES, thickness_limit
 from flapopt.optimize.solve_limits import SolveLimits
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 from flapopt.results import Result, SolverError, config_hash
 from flapopt.schema import ConfigError, Duration, LengthOrZero, Seed, StrictModel
 from flapopt.units import UnitError, to_si
@@ -434,7 +435,7 @@ def run(study) -> Result:
     start_frequency = start.values.get("drive.frequency", s.frequency)
     violated = ", ".join(v["constraint"] for v in initial["violations"])
     say(f"initial design: lift/weight {initial['lift_to_weight']:.4g} "
-        f"({initial['mean_lift_uN']:.4g} uN) at {start_frequency:.2f} Hz"
+        f"({initial[MEAN_LIFT]:.4g} uN) at {start_frequency:.2f} Hz"
         + (f"; violates {violated}" if violated else ""))
 
     solution = optimizer.solve(start)
@@ -477,7 +478,7 @@ def run(study) -> Result:
         "reaches_hover": solution.mean_lift >= solution.weight,
         "hover": extras.pop("hover"),
         "improvement_over_initial": solution.objective / initial["objective"],
-        "mean_lift_uN": solution.mean_lift * 1e6, "weight_uN": solution.weight * 1e6,
+        MEAN_LIFT: MICRONEWTON.shown(solution.mean_lift), "weight_uN": solution.weight * 1e6,
         "frequency_hz": solution.drive.frequency,
         "design": solution.values,
         "design_display": optimum["design_display"],
@@ -549,15 +550,15 @@ def run(study) -> Result:
                                            "elasticity"], extras["_sensitivity_table"])
     if extras.get("pareto"):
         result.table("pareto.csv", ["power_fraction", "mean_input_power_uW",
-                                    "lift_to_weight", "mean_lift_uN", "weight_uN",
+                                    "lift_to_weight", MEAN_LIFT, "weight_uN",
                                     "frequency_hz", "status"],
                      [[p["power_fraction"], p["mean_input_power_uW"], p["lift_to_weight"],
-                       p["mean_lift_uN"], p["weight_uN"], p["frequency_hz"], p["status"]]
+                       p[MEAN_LIFT], p["weight_uN"], p["frequency_hz"], p["status"]]
                       for p in extras["pareto"]])
         result.figure("pareto.png", _pareto_figure(study, extras["pareto"]))
     if comparison:
         result.table("lift_vs_frequency.csv",
-                      ["design", "frequency_hz", "phi_pp_deg", "mean_lift_uN"],
+                      ["design", "frequency_hz", "phi_pp_deg", MEAN_LIFT],
                       [[name, *row] for name, rows in comparison.items() for row in rows])
         result.figure("lift_vs_frequency.png", _comparison_figure(study, comparison, solution))
     if not (solution.success and verification["verified"]):
@@ -635,7 +636,7 @@ def _design_point(problem: DesignProblem, optimizer: DesignOptimizer, x: np.ndar
         float(np.asarray(v).ravel()[0]) for v in problem.evaluate(
             x, problem.parameters(optimizer.p_base, optimizer.drive)))
     values = problem.values_of(x)
-    return {"lift_to_weight": lift / weight, "mean_lift_uN": lift * 1e6,
+    return {"lift_to_weight": lift_to_weight(lift, weight), MEAN_LIFT: MICRONEWTON.shown(lift),
             "weight_uN": weight * 1e6, "mean_input_power_uW": power * 1e6,
             "objective": objective, "design": values,
             "design_display": {name: dict(zip(("value", "unit"), _display(device, name, v),
@@ -685,7 +686,7 @@ def _compare(window: FrequencyRange, optimizer: DesignOptimizer, initial_values:
         p, drive = optimizer.parameters_of(values), optimizer.drive_of(values)
         grid = FrequencyGrid(window.start, window.stop, window.points)
         branch = sweep_drive(optimizer.solver, optimizer.bound_of(p), drive.dc, drive.ac, grid)
-        curves[name] = [[o.drive.frequency, r["phi_pp_deg"], r["mean_lift_uN"]]
+        curves[name] = [[o.drive.frequency, r["phi_pp_deg"], r[MEAN_LIFT]]
                         for o in branch.orbits if o.converged
                         for r in (_orbit_report(o),)]
     return curves
@@ -774,7 +775,7 @@ def headline(summary: dict) -> list[str]:
     return [
         f"optimum ({summary['solver_status']}, verified: {summary['verified']}): "
         f"lift/weight {summary['lift_to_weight']:.4g}, mean lift "
-        f"{summary['mean_lift_uN']:.4g} uN, weight {summary['weight_uN']:.4g} uN at "
+        f"{summary[MEAN_LIFT]:.4g} uN, weight {summary['weight_uN']:.4g} uN at "
         f"{summary['frequency_hz']:.2f} Hz",
         f"initial: lift/weight {summary['initial']['lift_to_weight']:.4g} (objective x"
         f"{summary['improvement_over_initial']:.2f}); hover "

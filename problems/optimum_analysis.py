@@ -24,6 +24,7 @@ from flapopt.device import Device
 from flapopt.optimize.design import parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 
 
 def exact_kinematics_check(settings, device: Device, problem: DesignProblem,
@@ -43,11 +44,11 @@ def exact_kinematics_check(settings, device: Device, problem: DesignProblem,
     if not orbit.converged:
         return {"kinematics": "exact", "converged": False, "status": orbit.status}
     result = report(model, orbit.drive, orbit.p, *orbit_samples(orbit))
-    lift = result["mean_lift_uN"] * 1e-6
-    ratio = lift / solution.weight
-    linearised = solution.mean_lift / solution.weight
+    lift = MICRONEWTON.si_of(result[MEAN_LIFT])
+    ratio = lift_to_weight(lift, solution.weight)
+    linearised = lift_to_weight(solution.mean_lift, solution.weight)
     return {"kinematics": "exact", "converged": True, "status": orbit.status,
-            "lift_to_weight": ratio, "mean_lift_uN": lift * 1e6,
+            "lift_to_weight": ratio, MEAN_LIFT: MICRONEWTON.shown(lift),
             "phi_pp_deg": result.get("phi_pp_deg"), "psi_pp_deg": result.get("psi_pp_deg"),
             "relative_difference": (ratio - linearised) / linearised,
             "reaches_hover": ratio >= 1.0}
@@ -105,7 +106,7 @@ def _pareto_point(solution: DesignSolution, fraction: float, bound: float) -> di
             "mean_input_power_uW": solution.mean_input_power * 1e6,
             "objective": solution.objective,
             "lift_to_weight": solution.mean_lift / solution.weight,
-            "mean_lift_uN": solution.mean_lift * 1e6, "weight_uN": solution.weight * 1e6,
+            MEAN_LIFT: MICRONEWTON.shown(solution.mean_lift), "weight_uN": solution.weight * 1e6,
             "frequency_hz": solution.drive.frequency, "status": solution.status,
             "success": solution.success, "design": solution.values}
 
@@ -136,7 +137,7 @@ def hover_statement(optimizer: DesignOptimizer, solution: DesignSolution) -> dic
             trial = optimizer.problem.solve(solution.x, optimizer.p_base, optimizer.drive,
                                             upper={group.name: relaxed})
             entry["resolved_upper_bound"] = relaxed
-            entry["resolved_lift_to_weight"] = trial.mean_lift / trial.weight
+            entry["resolved_lift_to_weight"] = lift_to_weight(trial.mean_lift, trial.weight)
             entry["resolved_status"] = trial.status
         relaxations.append(entry)
     statement["relaxations"] = relaxations

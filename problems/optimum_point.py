@@ -28,6 +28,7 @@ from flapopt.optimize.design import DRIVE_VARIABLES
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.optimizer import DesignOptimizer, Start
 from flapopt.optimize.sweep import PointOutcome, gradient_table
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 from flapopt.parameters import DRIVE_UNITS
 
 
@@ -54,7 +55,7 @@ class OptimumPoint:
         self._built: dict[int, tuple] = {}
 
     def outputs(self) -> dict[str, str]:
-        out = {"lift_to_weight": "1", "mean_lift_uN": "uN", "weight_uN": "uN",
+        out = {"lift_to_weight": "1", MEAN_LIFT: MICRONEWTON.label, "weight_uN": "uN",
                "frequency_hz": "Hz", "mean_input_power_uW": "uW"}
         for v in self.variables:
             out[f"design.{v.name}"] = self._unit(v.name)
@@ -86,7 +87,8 @@ class OptimumPoint:
             x = ca.MX.sym("x", problem.n_design + problem.n_orbit + 2)
             parameters = ca.MX.sym("P", len(model.parameter_names) + 4)
             _, lift, weight, power, _, drive, _ = problem.evaluate(x, parameters)
-            h = ca.vertcat(lift / weight, lift * 1e6, weight * 1e6, drive[0], power * 1e6,
+            h = ca.vertcat(lift_to_weight(lift, weight), MICRONEWTON.shown(lift), weight * 1e6,
+                           drive[0], power * 1e6,
                            *(v.from_nlp(x[k]) for k, v in enumerate(self.variables)))
             outputs = ca.Function("optimum_outputs", [x, parameters], [
                 h, ca.jacobian(h, x), ca.jacobian(h, parameters)])

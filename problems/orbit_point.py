@@ -21,7 +21,7 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.device import Device
 from flapopt.models import Model
 from flapopt.optimize.sweep import PointOutcome, finite_or_none, gradient_table
-from flapopt.outputs import MICRONEWTON, Quantity, key, lift_to_weight, point_quantities
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, Quantity, lift_to_weight, point_quantities
 from flapopt.parameters import DRIVE_UNITS
 
 #: a Floquet multiplier closer than this to +1 marks a point near a fold
@@ -141,7 +141,7 @@ class OrbitPoint:
         if not converged:
             return PointOutcome(False, "no orbit of the branch converged", {})
         flap = next(q for q in self._outputs.values() if q.name == "phi_pp")
-        lift = self._outputs.get(key("mean_lift"))
+        lift = self._outputs.get(MEAN_LIFT)
         peaks = [(flap, "flap_resonance_hz", "flap_pp_at_resonance_deg")]
         if lift is not None:
             peaks.append((lift, "peak_frequency_hz", "peak_mean_lift_uN"))
@@ -230,7 +230,7 @@ class OrbitPoint:
         if quantity.observable == "largest_bending":
             return max(point["peak_bending_ratio"].values())
         if quantity.observable == "lift_to_weight":
-            return lift_to_weight(MICRONEWTON.si_of(point[key("mean_lift")]),
+            return lift_to_weight(MICRONEWTON.si_of(point[MEAN_LIFT]),
                                   device.derived()["weight"])
         if quantity.declared.nested:
             return finite_or_none(point.get(quantity.declared.nested, {}).get(

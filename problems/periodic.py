@@ -36,6 +36,8 @@ from flapopt.device import Device
 from flapopt.limits import LimitError, check_memory
 from flapopt.models import BoundModel
 from flapopt.models.common import Kinematics, air_model_record
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
+from flapopt.outputs import key as catalogue_key
 from flapopt.results import Result
 from flapopt.schema import ConfigError, FieldError, StrictModel
 
@@ -172,7 +174,7 @@ class OrbitEvaluator:
                   "verified": False, "iterations": orbit.iterations,
                   "residual": orbit.residual_norm}
         failed = {**base, "phi_pp_deg": None, "psi_pp_deg": None, "phase_deg": None,
-                  "mean_lift_uN": None, "peak_lift_uN": None, "floquet_max_abs": None,
+                  MEAN_LIFT: None, catalogue_key("peak_lift"): None, "floquet_max_abs": None,
                   "stable": None, "closure_error": None}
         if not orbit.converged:
             return {**failed, **status}
@@ -347,19 +349,19 @@ def lift_peak(points: list[dict], weight: float) -> dict:
     """Headline numbers of a sweep with lift: the highest mean lift over all drives, its
     frequency and drive, the flap resonance of that drive (frequency of its largest flap
     peak-to-peak) and the lift-to-weight ratio there. Empty without lift."""
-    good = [pt for pt in points if pt["converged"] and pt.get("mean_lift_uN") is not None]
+    good = [pt for pt in points if pt["converged"] and pt.get(MEAN_LIFT) is not None]
     if not good:
         return {}
-    best = max(good, key=lambda pt: pt["mean_lift_uN"])
+    best = max(good, key=lambda pt: pt[MEAN_LIFT])
     same_drive = [pt for pt in good if (pt["voltage_dc_V"], pt["voltage_ac_V"])
                   == (best["voltage_dc_V"], best["voltage_ac_V"])]
     resonance = max(same_drive, key=lambda pt: pt["phi_pp_deg"])
-    return {"peak_mean_lift_uN": best["mean_lift_uN"],
+    return {"peak_mean_lift_uN": best[MEAN_LIFT],
             "peak_frequency_hz": best["frequency_hz"],
             "flap_resonance_hz": resonance["frequency_hz"],
             "flap_pp_at_resonance_deg": resonance["phi_pp_deg"],
             "weight_uN": weight * 1e6,
-            "lift_to_weight": best["mean_lift_uN"] * 1e-6 / weight,
+            "lift_to_weight": lift_to_weight(MICRONEWTON.si_of(best[MEAN_LIFT]), weight),
             "peak_drive": {"voltage_dc_V": best["voltage_dc_V"],
                            "voltage_ac_V": best["voltage_ac_V"]},
             "at_peak": {k: best[k] for k in ("phi_pp_deg", "psi_pp_deg", "phase_deg",
@@ -387,8 +389,8 @@ def single_frequency(study) -> Result:
         orbit = solver.solve_from_rest(Drive(s.frequency, drive.dc, drive.ac), bound.p,
                                        bound.reference)
         point = evaluator.point(orbit)
-        if point["converged"] and weight and point.get("mean_lift_uN") is not None:
-            point["lift_to_weight"] = point["mean_lift_uN"] * 1e-6 / weight
+        if point["converged"] and weight and point.get(MEAN_LIFT) is not None:
+            point["lift_to_weight"] = lift_to_weight(MICRONEWTON.si_of(point[MEAN_LIFT]), weight)
         points.append(point)
         say(f"{drive.dc:g} VDC / {drive.ac:g} VAC at {s.frequency:g} Hz: "
             + (f"flap {point['phi_pp_deg']:.2f} deg p-p" if point["converged"]
@@ -488,12 +490,12 @@ def run(study) -> Result:
         _add_traces(result, study, traces)
     if variants:
         rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
-                 pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]
+                 pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get(MEAN_LIFT)]
                 for name, entry in (("device", {"points": points}), *variants.items())
                 for pt in entry["points"]]
         result.table("variants.csv", ["variant", "voltage_dc_V", "voltage_ac_V",
                                        "frequency_hz", "phi_pp_deg", "psi_pp_deg",
-                                       "mean_lift_uN"], rows)
+                                       MEAN_LIFT], rows)
         result.figure("variants.png", _variants_figure(study, summary, points, variants))
     return result
 
@@ -516,9 +518,9 @@ def headline(summary: dict) -> list[str]:
         if not good:
             lines.append(f"{dc:g} VDC / {ac:g} VAC: no converged orbit")
             continue
-        best = max(good, key=lambda pt: pt.get("mean_lift_uN") or -math.inf)
+        best = max(good, key=lambda pt: pt.get(MEAN_LIFT) or -math.inf)
         widest = max(good, key=lambda pt: pt["phi_pp_deg"])
-        lift = best.get("mean_lift_uN")
+        lift = best.get(MEAN_LIFT)
         lift_text = f", peak mean lift {lift:.3g} uN at {best['frequency_hz']:.2f} Hz" \
             if lift is not None else ""
         lines.append(f"{dc:g} VDC / {ac:g} VAC: largest flap {widest['phi_pp_deg']:.1f} deg "
@@ -547,7 +549,7 @@ def drive_groups(points: list[dict]) -> dict[tuple, list[dict]]:
 def sweep_figure(study, points: list[dict], folds: list[dict],
                  title: str = "nonlinear steady state by collocation"):
     """Amplitudes (half peak-to-peak), relative phase and mean lift against frequency."""
-    has_lift = any(pt.get("mean_lift_uN") is not None for pt in points)
+    has_lift = any(pt.get(MEAN_LIFT) is not None for pt in points)
     fig, axes = plots.figure(3 if has_lift else 2, height=2.4)
     colors = plots.cycle()
     for (dc, ac), pts in drive_groups(points).items():
@@ -566,7 +568,7 @@ def sweep_figure(study, points: list[dict], folds: list[dict],
                          [pt["phi_pp_deg"] / 2 for pt in unstable], "x", color=color,
                          label=f"unstable, {label}")
         if has_lift:
-            axes[2].plot(f, [pt["mean_lift_uN"] for pt in pts], color=color, label=label)
+            axes[2].plot(f, [pt[MEAN_LIFT] for pt in pts], color=color, label=label)
     for fold in folds:
         for ax in axes:
             ax.axvline(fold["frequency_hz"], color="0.6", lw=0.8, ls=":")
@@ -614,6 +616,6 @@ def _variants_figure(study, summary: dict, points: list[dict], variants: dict):
         group = drive_groups(pts).get(key, [])
         if group:
             curves[name] = tuple([pt[k] for pt in group]
-                                 for k in ("frequency_hz", "phi_pp_deg", "mean_lift_uN"))
+                                 for k in ("frequency_hz", "phi_pp_deg", MEAN_LIFT))
     return plots.flap_and_lift(curves, f"{study.device.config.name}: variants at "
                                        f"{key[0]:g} VDC / {key[1]:g} VAC")

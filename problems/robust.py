@@ -66,6 +66,7 @@ from flapopt.optimize.scenario_design import (
 )
 from flapopt.optimize.sweep import PointOutcome, sample_plan
 from flapopt.optimize.sweep_output import tidy_table
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 from flapopt.results import SolverError
 from flapopt.schema import ConfigError
 
@@ -250,13 +251,13 @@ def backoff_design(study, built, nominal: DesignSolution
         "binding": [e["limit"] for e in limits if e["binding"]],
         "nominal": {"objective": nominal.objective,
                     "lift_to_weight": nominal.mean_lift / nominal.weight,
-                    "mean_lift_uN": nominal.mean_lift * 1e6, "design": nominal.values,
+                    MEAN_LIFT: MICRONEWTON.shown(nominal.mean_lift), "design": nominal.values,
                     "status": nominal.status,
                     "active_constraints": [a["constraint"] for a in
                                            nominal.active_constraints]},
         "robust": {"objective": solution.objective,
                    "lift_to_weight": solution.mean_lift / solution.weight,
-                   "mean_lift_uN": solution.mean_lift * 1e6, "design": solution.values,
+                   MEAN_LIFT: MICRONEWTON.shown(solution.mean_lift), "design": solution.values,
                    "status": solution.status},
         "objective": "nominal (the objective of the design's nominal device)",
     }
@@ -287,7 +288,7 @@ def robust_design(study, built, nominal: DesignSolution) -> tuple[DesignSolution
 def _design_entry(solution: DesignSolution) -> dict:
     return {"objective": solution.objective,
             "lift_to_weight": solution.mean_lift / solution.weight,
-            "mean_lift_uN": solution.mean_lift * 1e6, "design": solution.values,
+            MEAN_LIFT: MICRONEWTON.shown(solution.mean_lift), "design": solution.values,
             "status": solution.status,
             "active_constraints": [a["constraint"] for a in solution.active_constraints]}
 
@@ -387,7 +388,8 @@ class LimitsPoint:
         tuned = {} if self.tuned is None else {
             name: unit for name, unit in self.tuned.outputs().items()
             if name.startswith("tuned")}
-        return {"meets_all": "1", "stable": "1", "lift_to_weight": "1", "mean_lift_uN": "uN",
+        return {"meets_all": "1", "stable": "1", "lift_to_weight": "1",
+                MEAN_LIFT: MICRONEWTON.label,
                 **{f"meets.{g}": "1" for g in self.groups},
                 **{f"excess.{g}": "1" for g in self.groups}, **tuned}
 
@@ -445,8 +447,9 @@ class LimitsPoint:
         P = problem.parameters(bound.p, at)
         _, lift, weight, *_, g = (np.asarray(v).ravel()
                                   for v in problem.evaluate(x, P))
-        outputs: dict[str, float | None] = {"lift_to_weight": float(lift[0] / weight[0]),
-                                            "mean_lift_uN": float(lift[0]) * 1e6}
+        outputs: dict[str, float | None] = {
+            "lift_to_weight": float(lift_to_weight(lift[0], weight[0])),
+            MEAN_LIFT: MICRONEWTON.shown(float(lift[0]))}
         met = True
         for grp in problem.groups:
             if grp.name == "orbit":
@@ -599,7 +602,7 @@ def devices_table(tolerances, tables) -> tuple[list[str], list[list]]:
     names: dict[str, str] = {}
     for _, records in tables:
         for r in records:
-            names.update({k: ("uN" if k == "mean_lift_uN" else "Hz" if k.endswith("_hz")
+            names.update({k: (MICRONEWTON.label if k == MEAN_LIFT else "Hz" if k.endswith("_hz")
                               else "V" if k.endswith("_V") else "1")
                           for k in r.outcome.outputs})
     header: list[str] = []

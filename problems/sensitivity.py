@@ -24,6 +24,7 @@ from pydantic import Field
 from flapopt import plots, sweep_figures
 from flapopt.console import say
 from flapopt.optimize.sweep import evaluate_point
+from flapopt.outputs import MEAN_LIFT
 from flapopt.results import Result
 from flapopt.schema import ConfigError, Names, StrictModel
 from flapopt.units import excerpt
@@ -31,7 +32,7 @@ from flapopt.units import excerpt
 NEEDS_DEVICE = True
 
 #: the headline outputs, where the inner analyses report them
-HEADLINE = ("mean_lift_uN", "lift_to_weight", "air.flap_resonance_hz", "phi_pp_deg",
+HEADLINE = (MEAN_LIFT, "lift_to_weight", "air.flap_resonance_hz", "phi_pp_deg",
             "peak_bending_ratio")
 
 

@@ -39,6 +39,7 @@ import numpy as np
 from flapopt.models import Model
 from flapopt.optimize.constraints import Limits, Rows, Symbolic
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
+from flapopt.outputs import lift_to_weight
 
 Objective = Literal["lift_per_weight", "lift", "lift_per_power"]
 #: flap bounds e = [phi_hi, phi_lo] per scenario
@@ -242,7 +243,7 @@ def objective_value(name: Objective, mean_lift: Symbolic, weight: Symbolic,
                     mean_power: Symbolic) -> Symbolic:
     """What the design maximises: mean lift over weight, mean lift, or mean lift per mean
     input power."""
-    return {"lift_per_weight": mean_lift / weight, "lift": mean_lift,
+    return {"lift_per_weight": lift_to_weight(mean_lift, weight), "lift": mean_lift,
             "lift_per_power": mean_lift / mean_power}[name]
 
 
@@ -272,7 +273,8 @@ def drive_and_performance_rows(limits: Limits, drive: Symbolic,
         rows.append(Rows("min_lift", "design", mean_lift / limits.min_mean_lift, 1.0, np.inf))
     if limits.min_lift_to_weight is not None:
         rows.append(Rows("min_lift_to_weight", "design",
-                         mean_lift / weight / limits.min_lift_to_weight, 1.0, np.inf))
+                         lift_to_weight(mean_lift, weight) / limits.min_lift_to_weight, 1.0,
+                         np.inf))
     if limits.power_scale is not None:
         rows.append(Rows("max_mean_power", "design", mean_power / limits.power_scale,
                          -np.inf, np.inf))

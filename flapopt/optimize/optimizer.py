@@ -16,6 +16,7 @@ from flapopt.models import BoundModel
 from flapopt.optimize.design import parameter_values
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
 from flapopt.optimize.solve_limits import SolveLimits
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON
 
 #: limits of the verification: relative change of the mean lift when the orbit is
 #: re-solved alone, closure error of the re-integrated orbit (scaled state), and the
@@ -188,7 +189,7 @@ class DesignOptimizer:
         if not orbit.converged:
             return {**checks, "verified": False}, orbit
         result = report(self.model, orbit.drive, orbit.p, *orbit_samples(orbit))
-        lift = result.get("mean_lift_uN", 0.0) * 1e-6
+        lift = MICRONEWTON.si_of(result.get(MEAN_LIFT, 0.0))
         change = abs(lift - solution.mean_lift) / max(abs(solution.mean_lift), 1e-300)
         try:
             closure = self.integrator.closure_error(orbit)
