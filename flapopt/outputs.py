@@ -182,7 +182,7 @@ CATALOGUE: list[Output] = [
     Output("phase", "the relative phase angle(phi_1) - angle(-psi_1) of the first "
            "harmonics (the dissertation's sign of psi), in (-180, 180] deg", "phase", ANGLE,
            requires=("coordinate:phi", "coordinate:psi")),
-    Output("mean_lift", "the mean lift over the period, L-bar (4.40)", "mean:lift",
+    Output("mean_lift", "the mean over the period of the lift (4.32), L-bar", "mean:lift",
            MICRONEWTON, requires=("lift",)),
     Output("peak_lift", "the largest lift over the period", "peak:lift", MICRONEWTON,
            requires=("lift",)),
