@@ -30,11 +30,15 @@ class ConfigError(ValueError):
 
 
 class UnitTag:
-    """Annotation marker: the SI unit of a field and the unit it is usually written in."""
+    """Annotation marker: the SI unit of a field, the unit it is usually written in, and
+    (for the settings reference) what it is and an example of it with its unit."""
 
-    def __init__(self, si_unit: str, display_unit: str) -> None:
+    def __init__(self, si_unit: str, display_unit: str, kind: str = "",
+                 example: str = "") -> None:
         self.si_unit = si_unit
         self.display_unit = display_unit
+        self.kind = kind
+        self.example = example or f"1 {display_unit}"
 
 
 class Quantity(UnitTag, GroupedMetadata):
@@ -44,8 +48,7 @@ class Quantity(UnitTag, GroupedMetadata):
 
     def __init__(self, si_unit: str, kind: str, example: str, positive: bool,
                  nonnegative: bool) -> None:
-        super().__init__(si_unit, example.split(" ", 1)[1])
-        self.kind, self.example = kind, example
+        super().__init__(si_unit, example.split(" ", 1)[1], kind, example)
         self.positive, self.nonnegative = positive, nonnegative
 
     def parse(self, value: object) -> float:
@@ -65,7 +68,7 @@ class Quantity(UnitTag, GroupedMetadata):
     def __iter__(self) -> Iterator[object]:
         yield BeforeValidator(self.parse)
         yield AfterValidator(self.check_sign)
-        yield UnitTag(self.si_unit, self.display_unit)
+        yield UnitTag(self.si_unit, self.display_unit, self.kind, self.example)
         # what a file holds, for `flapopt schema`: a string with a unit (a bare number is
         # refused for a quantity with a dimension, `flapopt.units.to_si`)
         yield WithJsonSchema({"type": "string",

@@ -11,14 +11,13 @@ import re
 import types
 import typing
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any, Literal, Union
 
 import annotated_types
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from flapopt.schema import Quantity, UnitTag
+from flapopt.schema import UnitTag
 
 #: the command that writes the reference
 REGENERATE = "flapopt schema --markdown > docs/settings.md"
@@ -28,15 +27,6 @@ _BOUNDS = ((annotated_types.Gt, "gt", "> {}"), (annotated_types.Ge, "ge", ">= {}
            (annotated_types.Lt, "lt", "< {}"), (annotated_types.Le, "le", "<= {}"),
            (annotated_types.MinLen, "min_length", "length >= {}"),
            (annotated_types.MaxLen, "max_length", "length <= {}"))
-
-
-@dataclass(frozen=True)
-class _Unit:
-    """What a quantity field holds: what it is, its SI unit and an example with its unit."""
-
-    kind: str
-    si_unit: str
-    example: str
 
 
 def _metadata(annotation: Any) -> tuple[Any, list[Any]]:
@@ -52,25 +42,14 @@ def _is_union(annotation: Any) -> bool:
     return typing.get_origin(annotation) in (Union, types.UnionType)
 
 
-def _unit(annotation: Any, metadata: list[Any]) -> _Unit | None:
-    """The unit of a field (or of the quantity inside its `X | None`)."""
+def _unit(annotation: Any, metadata: list[Any]) -> UnitTag | None:
+    """The unit of a field (or of the quantity inside its `X | None`): a `quantity(...)`,
+    or the tag pydantic keeps of it on the field."""
     inner, more = _metadata(annotation)
     candidates = metadata + more
     if _is_union(inner):
         candidates += [m for arg in typing.get_args(inner) for m in _metadata(arg)[1]]
-    for item in candidates:
-        if isinstance(item, Quantity):
-            return _Unit(item.kind, item.si_unit, item.example)
-    # a quantity's metadata as pydantic expands it on the field: its tag and JSON Schema
-    tag = next((m for m in candidates if isinstance(m, UnitTag)), None)
-    if tag is None:
-        return None
-    described = next((getattr(m, "json_schema", {}).get("description", "")
-                      for m in candidates if hasattr(m, "json_schema")), "")
-    parts = re.fullmatch(r"(.*) with its unit, e\.g\. '([^']*)'", described or "")
-    if parts is None:
-        return _Unit("", tag.si_unit, f"1 {tag.display_unit}")
-    return _Unit(parts.group(1), tag.si_unit, parts.group(2))
+    return next((m for m in candidates if isinstance(m, UnitTag)), None)
 
 
 def _bounds(metadata: list[Any]) -> list[str]:
@@ -125,7 +104,7 @@ def _key_name(annotation: Any) -> str:
     return "key" if typing.get_origin(annotation) is Literal else "name"
 
 
-def _default(info: FieldInfo, unit: _Unit | None) -> str:
+def _default(info: FieldInfo, unit: UnitTag | None) -> str:
     if info.is_required():
         return "required"
     value = info.get_default(call_default_factory=True)
@@ -153,7 +132,7 @@ def _mentions(sentence: str, name: str) -> bool:
 
 
 def _description(model: type[BaseModel], name: str, info: FieldInfo,
-                 unit: _Unit | None) -> str:
+                 unit: UnitTag | None) -> str:
     """The field's description, else the sentence of the docstring of the model that
     declares it naming it (unless that is all of the docstring shown above the table),
     else what the quantity is."""
