@@ -5,12 +5,13 @@ in, and the label of today's column keys), a description, how it is computed fro
 orbit — the orbit observable `flapopt.analysis.orbit_observables` evaluates, e.g.
 `mean:lift` = the mean of the model output `lift` over the period — and whether it has
 exact sensitivities (the adjoint of the collocation equations). A family is one
-declaration over every coordinate, output, hinge or drive output of a model
-(`{coordinate}_pp`, `peak_ratio.{output}`, `peak_bending_ratio.{hinge}`, `{drive}`),
-its unit that of the member (`Model.output_units`, `Model.drive_output_units`: a model
-declares the units of its outputs). `orbit_quantities(model)` expands the catalogue for
-one model; `analysis.orbit_report` (the summaries and CSVs), `analysis.orbit_observables`
-and `problems.orbit_point` (the sweep point's outputs and sensitivities) read it.
+declaration over every coordinate, hinge, limit ratio or drive output of a model
+(`{coordinate}_pp`, `peak_bending_ratio.{hinge}`, `peak_ratio.{limit}`, `{drive}`), its
+unit that of the member (`Model.output_units`, `Model.drive_output_units`: a model
+declares the units of its outputs). `report_layout(model)` and `point_quantities(model)`
+expand the catalogue for one model; `analysis.orbit_report` (the summaries and CSVs),
+`analysis.orbit_observables` and `problems.orbit_point` (the sweep point's outputs and
+sensitivities) read it.
 
 Column keys are made by one function, `column(name, unit)`: today's convention
 `f"{name}_{label}"` (`mean_lift_uN`, `frequency_hz`), or the bare name for a
@@ -284,8 +285,7 @@ def expand(declared: Output, model: OutputsOf) -> list[Quantity]:
     return found
 
 
-def report_layout(model: OutputsOf, catalogue: list[Output] | None = None
-                  ) -> list[Quantity | Nested]:
+def report_layout(model: OutputsOf) -> list[Quantity | Nested]:
     """What an orbit's report holds for a model, in order: its quantities, and its nested
     families each as one mapping."""
     layout: list[Quantity | Nested] = []
@@ -295,7 +295,7 @@ def report_layout(model: OutputsOf, catalogue: list[Output] | None = None
         layout.extend(q for group in zip(*run, strict=True) for q in group)
         run.clear()
 
-    for declared in CATALOGUE if catalogue is None else catalogue:
+    for declared in CATALOGUE:
         if not declared.report:
             continue
         found = expand(declared, model)
@@ -313,11 +313,9 @@ def report_layout(model: OutputsOf, catalogue: list[Output] | None = None
     return layout
 
 
-def point_quantities(model: OutputsOf, catalogue: list[Output] | None = None
-                     ) -> list[Quantity]:
+def point_quantities(model: OutputsOf) -> list[Quantity]:
     """The quantities a sweep point of an orbit reports, in POINT_ORDER."""
-    entries = CATALOGUE if catalogue is None else catalogue
-    ranked = sorted(entries, key=lambda d: (POINT_ORDER.index(d.name) if d.name in POINT_ORDER
+    ranked = sorted(CATALOGUE, key=lambda d: (POINT_ORDER.index(d.name) if d.name in POINT_ORDER
                                             else len(POINT_ORDER)))
     return [q for declared in ranked if declared.point for q in expand(declared, model)
             if declared.point is True or q.member in declared.point]

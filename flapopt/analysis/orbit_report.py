@@ -24,7 +24,7 @@ import numpy as np
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, unscale
 from flapopt.analysis.simulation import SimulatedCycle
 from flapopt.models import Model
-from flapopt.outputs import Nested, Output, Quantity, column, key, report_layout
+from flapopt.outputs import Nested, Quantity, column, key, report_layout
 
 
 @dataclass(frozen=True)
@@ -136,13 +136,13 @@ class _OrbitValues:
 
 
 def report(model: Model, drive: Drive, p: np.ndarray, quadrature: Samples,
-           dense: Samples, catalogue: list[Output] | None = None) -> dict:
+           dense: Samples) -> dict:
     """The scalar results of one steady state: the quantities of the output catalogue
-    (`flapopt.outputs`, by default its CATALOGUE) in their display units, keyed by
+    (`flapopt.outputs.CATALOGUE`) in their display units, keyed by
     `flapopt.outputs.column`; a nested family as one mapping."""
     values = _OrbitValues(model, drive, p, quadrature, dense)
     out: dict = {}
-    for item in report_layout(model, catalogue):
+    for item in report_layout(model):
         if isinstance(item, Nested):
             out[item.key] = {q.member: values.shown(q, out) for q in item.members}
         else:
