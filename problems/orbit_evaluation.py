@@ -17,6 +17,8 @@ from flapopt.analysis.periodic import (
 from flapopt.analysis.simulation import IntegrationError, PeriodIntegrator
 from flapopt.console import progress
 from flapopt.models import BoundModel
+from flapopt.outputs import MEAN_LIFT
+from flapopt.outputs import key as catalogue_key
 
 
 class OrbitEvaluator:
@@ -45,7 +47,7 @@ class OrbitEvaluator:
                   "verified": False, "iterations": orbit.iterations,
                   "residual": orbit.residual_norm}
         failed = {**base, "phi_pp_deg": None, "psi_pp_deg": None, "phase_deg": None,
-                  "mean_lift_uN": None, "peak_lift_uN": None, "floquet_max_abs": None,
+                  MEAN_LIFT: None, catalogue_key("peak_lift"): None, "floquet_max_abs": None,
                   "stable": None, "closure_error": None}
         if not orbit.converged:
             return {**failed, **status}

@@ -18,6 +18,7 @@ from flapopt.analysis.periodic import PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.console import say
 from flapopt.device import Device
 from flapopt.models import BoundModel
+from flapopt.outputs import MEAN_LIFT
 
 
 def variant_devices(study) -> dict[str, Device]:
@@ -175,9 +176,9 @@ def sweep_headline(summary: dict) -> list[str]:
         if not good:
             lines.append(f"{dc:g} VDC / {ac:g} VAC: no converged orbit")
             continue
-        best = max(good, key=lambda pt: pt.get("mean_lift_uN") or -math.inf)
+        best = max(good, key=lambda pt: pt.get(MEAN_LIFT) or -math.inf)
         widest = max(good, key=lambda pt: pt["phi_pp_deg"])
-        lift = best.get("mean_lift_uN")
+        lift = best.get(MEAN_LIFT)
         lift_text = f", peak mean lift {lift:.3g} uN at {best['frequency_hz']:.2f} Hz" \
             if lift is not None else ""
         lines.append(f"{dc:g} VDC / {ac:g} VAC: largest flap {widest['phi_pp_deg']:.1f} deg "
@@ -206,7 +207,7 @@ def drive_groups(points: list[dict]) -> dict[tuple, list[dict]]:
 def sweep_figure(study, points: list[dict], folds: list[dict],
                  title: str = "nonlinear steady state by collocation"):
     """Amplitudes (half peak-to-peak), relative phase and mean lift against frequency."""
-    has_lift = any(pt.get("mean_lift_uN") is not None for pt in points)
+    has_lift = any(pt.get(MEAN_LIFT) is not None for pt in points)
     fig, axes = plots.figure(3 if has_lift else 2, height=2.4)
     colors = plots.cycle()
     for (dc, ac), pts in drive_groups(points).items():
@@ -225,7 +226,7 @@ def sweep_figure(study, points: list[dict], folds: list[dict],
                          [pt["phi_pp_deg"] / 2 for pt in unstable], "x", color=color,
                          label=f"unstable, {label}")
         if has_lift:
-            axes[2].plot(f, [pt["mean_lift_uN"] for pt in pts], color=color, label=label)
+            axes[2].plot(f, [pt[MEAN_LIFT] for pt in pts], color=color, label=label)
     for fold in folds:
         for ax in axes:
             ax.axvline(fold["frequency_hz"], color="0.6", lw=0.8, ls=":")

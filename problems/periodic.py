@@ -29,6 +29,7 @@ from flapopt.analysis.periodic import (
 )
 from flapopt.console import say
 from flapopt.models.common import air_model_record
+from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 from flapopt.results import Result
 
 NEEDS_DEVICE = True
@@ -50,19 +51,19 @@ def lift_peak(points: list[dict], weight: float) -> dict:
     """Headline numbers of a sweep with lift: the highest mean lift over all drives, its
     frequency and drive, the flap resonance of that drive (frequency of its largest flap
     peak-to-peak) and the lift-to-weight ratio there. Empty without lift."""
-    good = [pt for pt in points if pt["converged"] and pt.get("mean_lift_uN") is not None]
+    good = [pt for pt in points if pt["converged"] and pt.get(MEAN_LIFT) is not None]
     if not good:
         return {}
-    best = max(good, key=lambda pt: pt["mean_lift_uN"])
+    best = max(good, key=lambda pt: pt[MEAN_LIFT])
     same_drive = [pt for pt in good if (pt["voltage_dc_V"], pt["voltage_ac_V"])
                   == (best["voltage_dc_V"], best["voltage_ac_V"])]
     resonance = max(same_drive, key=lambda pt: pt["phi_pp_deg"])
-    return {"peak_mean_lift_uN": best["mean_lift_uN"],
+    return {"peak_mean_lift_uN": best[MEAN_LIFT],
             "peak_frequency_hz": best["frequency_hz"],
             "flap_resonance_hz": resonance["frequency_hz"],
             "flap_pp_at_resonance_deg": resonance["phi_pp_deg"],
             "weight_uN": weight * 1e6,
-            "lift_to_weight": best["mean_lift_uN"] * 1e-6 / weight,
+            "lift_to_weight": lift_to_weight(MICRONEWTON.si_of(best[MEAN_LIFT]), weight),
             "peak_drive": {"voltage_dc_V": best["voltage_dc_V"],
                            "voltage_ac_V": best["voltage_ac_V"]},
             "at_peak": {k: best[k] for k in ("phi_pp_deg", "psi_pp_deg", "phase_deg",
@@ -82,8 +83,8 @@ def single_frequency(study) -> Result:
         orbit = solver.solve_from_rest(Drive(s.frequency, drive.dc, drive.ac), bound.p,
                                        bound.reference)
         point = evaluator.point(orbit)
-        if point["converged"] and weight and point.get("mean_lift_uN") is not None:
-            point["lift_to_weight"] = point["mean_lift_uN"] * 1e-6 / weight
+        if point["converged"] and weight and point.get(MEAN_LIFT) is not None:
+            point["lift_to_weight"] = lift_to_weight(MICRONEWTON.si_of(point[MEAN_LIFT]), weight)
         points.append(point)
         say(f"{drive.dc:g} VDC / {drive.ac:g} VAC at {s.frequency:g} Hz: "
             + (f"flap {point['phi_pp_deg']:.2f} deg p-p" if point["converged"]
@@ -181,12 +182,12 @@ def run(study) -> Result:
         _add_traces(result, study, traces)
     if variants:
         rows = [[name, pt["voltage_dc_V"], pt["voltage_ac_V"], pt["frequency_hz"],
-                 pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get("mean_lift_uN")]
+                 pt.get("phi_pp_deg"), pt.get("psi_pp_deg"), pt.get(MEAN_LIFT)]
                 for name, entry in (("device", {"points": points}), *variants.items())
                 for pt in entry["points"]]
         result.table("variants.csv", ["variant", "voltage_dc_V", "voltage_ac_V",
                                        "frequency_hz", "phi_pp_deg", "psi_pp_deg",
-                                       "mean_lift_uN"], rows)
+                                       MEAN_LIFT], rows)
         result.figure("variants.png", _variants_figure(study, summary, points, variants))
     return result
 
@@ -224,6 +225,6 @@ def _variants_figure(study, summary: dict, points: list[dict], variants: dict):
         group = drive_groups(pts).get(key, [])
         if group:
             curves[name] = tuple([pt[k] for pt in group]
-                                 for k in ("frequency_hz", "phi_pp_deg", "mean_lift_uN"))
+                                 for k in ("frequency_hz", "phi_pp_deg", MEAN_LIFT))
     return plots.flap_and_lift(curves, f"{study.device.config.name}: variants at "
                                        f"{key[0]:g} VDC / {key[1]:g} VAC")
