@@ -1,6 +1,6 @@
 # LF1203-redesign: the optimum of flapopt study max_lift_per_weight (problem optimize)
 # objective lift_per_weight = 0.9568058924185109, lift-to-weight 0.9568058924185109; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 472ade878750e9b969617872f7ba760df0c9e6e297b7addcb8940a270efa2079
+# study config sha256 b966e45f195bed914a50d78125ba708a4fc8cec1169b3d546634455051ffc2da
 # input max_lift_per_weight.yaml sha256 dc5326e89a3d6acb3e5016414ba7fe55a1d64b6f6f52dc3367f3d8fc5c18ee61
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
 # the optimal drive (a study's, not a device value): frequency 147.92568701957913 Hz, dc 0.0 V, ac 300.0 V

@@ -1,6 +1,6 @@
 # LF1203: the optimum of flapopt study max_lift_per_weight_suex (problem optimize)
 # objective lift_per_weight = 0.02676985937238785, lift-to-weight 0.02676985937238785; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 dd4502e1f36b090fa4f55e0d6d1edbccc84b3afde43ae3cea7f3ab0b3ecae293
+# study config sha256 dbf6d1a89ec666eabd610b17c5d9612efdcff73d947226b07835aa093070d46f
 # input max_lift_per_weight_suex.yaml sha256 4fa9cca80509adf5230f6224dbe6154efd3e3c0ecf6ed08e5961063f9058a962
 # input ../devices/lf1203.yaml sha256 4a82ed2daf026763b06667a8cea02f5849f200197f742d687570b13a43e80225
 # the optimal drive (a study's, not a device value): frequency 90.59912246085803 Hz, dc 75.0 V, ac 75.0 V

@@ -1,6 +1,6 @@
 # RoboBee-like: the optimum of flapopt study robobee_optimize (problem optimize)
 # objective lift_per_weight = 1.069068229467121, lift-to-weight 1.069068229467121; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 1cd2097a96f7163e7eb00568eb55b7e5548216ee7f04e9a28966b98b77ff5790
+# study config sha256 f4078c1c19c6312c7a1b5621037b8d3ab11ae9819dcdf1f29b3065969b9809ad
 # input robobee_optimize.yaml sha256 32026718871f3d800223ac0fa859063504f83031952e21666065be8f9e1e35ff
 # input ../devices/robobee_like.yaml sha256 5c102c3aae83f492c4a55acdd06692aa6feef64aeb20727c0155def9b832914d
 # the optimal drive (a study's, not a device value): frequency 150.87458749693056 Hz, dc 0.0 V, ac 250.0 V
