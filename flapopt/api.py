@@ -125,9 +125,9 @@ def load_study(source: str | Path | Mapping[str, Any],
 
 
 def build_study(problem: str, settings: Mapping[str, Any] | None = None, *,
-          device: str | Path | Mapping[str, Any] | Device | None = None,
-          name: str | None = None, description: str = "",
-          device_overrides: Mapping[str, Any] | None = None) -> Study:
+                device: str | Path | Mapping[str, Any] | Device | None = None,
+                name: str | None = None, description: str = "",
+                device_overrides: Mapping[str, Any] | None = None) -> Study:
     """A study built in Python: the document a study file would hold, validated the same
     way (`settings` as in the YAML, unit strings or pint Quantities). `device` is a
     device file, a device document or a loaded device (its file and overrides are kept,
@@ -186,15 +186,16 @@ def run(target: Study | str | Path, *, out: str | Path | None = None,
     kind = KINDS[the_study.problem]
     resolved = the_study.resolved()
     with checkpoints.claims(), interrupts.handling():
-        result = kind.run(the_study)
-        interrupts.check()
-        if folder is not None:
-            try:
+        try:
+            result = kind.run(the_study)
+            interrupts.check()
+            if folder is not None:
                 write_result(folder, resolved, result)
-            except SolverError as err:
+                checkpoints.remove_checkpoint(folder.checkpoint)
+        except SolverError as err:
+            if folder is not None:     # the diagnostics, as `flapopt run` publishes them
                 write_failure(folder, resolved, err)
-                raise
-            checkpoints.remove_checkpoint(folder.checkpoint)
+            raise
     if result.failure is not None:
         raise SolverError(result.failure)
     return typed_result(the_study.problem, result, resolved,

@@ -403,3 +403,21 @@ def test_a_sweep_run_with_out_resumes_its_checkpoint(tmp_path):
     assert [p for p in tmp_path.glob(".*checkpoint*") if p.suffix != ".lock"] == []
     np.testing.assert_allclose(fo.load_result(tmp_path / "sweep").get("mean_lift"),
                                result.get("mean_lift"), rtol=1e-9)   # the CSV's 10 digits
+
+
+def test_a_run_that_cannot_produce_its_result_raises_with_its_status(tmp_path):
+    """One interval of degree 2 cannot represent the orbit (the re-integrated orbit does
+    not close): SolverError naming why; with `out`, the diagnostics are published into
+    `<out>.failed/` and `out` is not written, as `flapopt run` does."""
+    study = fo.build_study("periodic", {
+        "kinematics": "linearised", "drives": [{"dc": "75 V", "ac": "75 V"}],
+        "frequency": {"start": "30 Hz", "stop": "31 Hz", "points": 3},
+        "continuation": "natural", "mesh": {"intervals": 1, "degree": 2}},
+        device=DEVICES / "lf1203.yaml", name="coarse")
+    with pytest.raises(fo.SolverError, match="no orbit converged|converged"):
+        fo.run(study)
+    with pytest.raises(fo.SolverError, match="coarse.failed"):
+        fo.run(study, out=tmp_path / "coarse")
+    assert not (tmp_path / "coarse").exists()
+    manifest = json.loads((tmp_path / "coarse.failed" / "manifest.json").read_text())
+    assert manifest["status"] == "failed"
