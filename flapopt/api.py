@@ -189,6 +189,9 @@ def run(target: Study | str | Path, *, out: str | Path | None = None,
         try:
             result = kind.run(the_study)
             interrupts.check()
+            # rows taken once: the folder and the typed result both read them
+            result.tables = {name: (header, [list(row) for row in rows])
+                             for name, (header, rows) in result.tables.items()}
             if folder is not None:
                 write_result(folder, resolved, result)
                 checkpoints.remove_checkpoint(folder.checkpoint)

@@ -197,6 +197,8 @@ def test_a_run_with_out_writes_the_folder_that_load_result_reads(tmp_path):
         {k: v for k, v in result.summary.items() if k != "provenance"}
     assert config_hash(again.config) == config_hash(result.config)
     assert set(again.tables) == set(result.tables)
+    for name in result.tables:      # the folder and the typed result hold the same rows
+        assert len(result.table(name)) == len(again.table(name)) > 0
 
 
 def test_units_out_and_a_missing_name():
