@@ -1,6 +1,6 @@
 # LF1203: the optimum of flapopt study lf1203_robust (problem optimize)
 # objective lift_per_weight = 0.013604097262088385, lift-to-weight 0.013604097262088385; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 c7cb799b2f87512d030c8da933b7486cbd7985e86289225adc0d51dcbfa16554
+# study config sha256 9b1f76a47ea0a33247a0f76868253f1631d59d36bc57de5ea5750001c32904c2
 # input lf1203_robust.yaml sha256 c69b2ffef7a98efaa8533d738c83f179d90129ae3ca08371478900393dac15df
 # input ../devices/lf1203.yaml sha256 4a82ed2daf026763b06667a8cea02f5849f200197f742d687570b13a43e80225
 # the optimal drive (a study's, not a device value): frequency 37.0 Hz, dc 75.0 V, ac 75.0 V
