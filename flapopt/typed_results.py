@@ -208,6 +208,9 @@ class StudyResult:
             if found is not None:
                 value, unit = found
                 if isinstance(value, list):
+                    if not all(isinstance(v, int | float) and not isinstance(v, bool)
+                               for v in value):
+                        return value           # a list of records (e.g. `points`) as is
                     import numpy as np
 
                     value = np.asarray(value, dtype=float)

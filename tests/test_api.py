@@ -210,6 +210,7 @@ def test_units_out_and_a_missing_name():
                                np.radians(result.points["phi_pp_deg"].to_numpy()), rtol=1e-15)
     with pytest.raises(KeyError, match="no_such"):
         result.get("no_such")
+    assert result.get("points") == result.summary["points"]     # records, as they are
     with pytest.raises(fo.ConfigError, match="has no unit"):
         result.get("converged_points", units="Hz")
 
