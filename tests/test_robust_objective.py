@@ -11,13 +11,12 @@ import pytest
 
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive
-from flapopt.models import build_model
 from flapopt.optimize.backoff import LimitSpread
 from flapopt.optimize.constraints import Limits
 from flapopt.optimize.design import DesignVariable
-from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.objective_spread import iterate_robust_objective
-from flapopt.optimize.optimizer import DesignOptimizer
+
+from .design_solves import solve_design
 
 DRIVE = Drive(37.0, 75.0, 75.0)
 LIMITS = Limits(yield_safety_factor=1.5, max_pitch=math.radians(60), min_mean_lift=5e-6)
@@ -32,17 +31,13 @@ def robust_objective(lf1203):
     """LF1203 (linearised, 16 x 4 mesh) with its pitch-hinge thickness and frequency
     free, three independent normal tolerances and no back-off (k = 0 for every limit):
     the nominal optimum (interior) and the f - 2 sigma_f iteration from it."""
-    model = build_model(lf1203, "air", "linearised")
-    p = model.parameter_vector(lf1203.parameters)
-    names = model.parameter_names
     variables = [DesignVariable("wing.pitch_hinge.thickness", 15e-6, 75e-6, 25.74e-6,
                                 25e-6, log=True),
                  DesignVariable("drive.frequency", 25.0, 50.0, 37.0, 37.0)]
-    problem = DesignProblem(model, variables, "lift_per_weight", LIMITS,
-                            mesh=CollocationMesh(16, 4), providers=lf1203.kind.constraints,
-                            linear_objective=True)
-    optimizer = DesignOptimizer(problem, p, DRIVE)
-    nominal = optimizer.solve(optimizer.start({v.name: v.initial for v in variables}, None))
+    optimizer, nominal, _ = solve_design(lf1203, variables, LIMITS, DRIVE, None,
+                                         mesh=CollocationMesh(16, 4), linear_objective=True)
+    problem, p = optimizer.problem, optimizer.p_base
+    model, names = problem.model, problem.model.parameter_names
     assert nominal.success and not nominal.active_constraints, nominal.active_constraints
     D = np.zeros((len(names), len(TOLERANCES)))
     for j, (path, sigma) in enumerate(TOLERANCES):

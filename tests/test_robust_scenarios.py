@@ -11,12 +11,12 @@ import pytest
 
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.periodic import Drive
-from flapopt.models import build_model
 from flapopt.optimize.constraints import Limits
 from flapopt.optimize.design import DesignVariable, parameter_values
 from flapopt.optimize.nlp import DesignProblem
-from flapopt.optimize.optimizer import DesignOptimizer
 from flapopt.optimize.scenario_design import solve_scenarios, tuned_device_solution
+
+from .design_solves import solve_design
 
 DRIVE = Drive(37.0, 75.0, 75.0)
 LIMITS = Limits(yield_safety_factor=1.5, max_pitch=math.radians(60), min_mean_lift=5e-6)
@@ -28,16 +28,13 @@ def recourse_design(lf1203):
     (30-45 Hz) each scenario's own; three devices (flexure O width -40 um, nominal, the
     bonding angle +3 deg and pitch-hinge width +30 um); the nominal optimum and the
     scenario design."""
-    model = build_model(lf1203, "air", "linearised")
-    p = model.parameter_vector(lf1203.parameters)
-    names = model.parameter_names
     variables = [DesignVariable("wing.pitch_hinge.thickness", 20e-6, 75e-6, 25.74e-6,
                                 25e-6, log=True),
                  DesignVariable("drive.frequency", 30.0, 45.0, 37.0, 37.0)]
-    problem = DesignProblem(model, variables, "lift_per_weight", LIMITS,
-                            mesh=CollocationMesh(16, 4), providers=lf1203.kind.constraints)
-    optimizer = DesignOptimizer(problem, p, DRIVE)
-    nominal = optimizer.solve(optimizer.start({v.name: v.initial for v in variables}, None))
+    optimizer, nominal, _ = solve_design(lf1203, variables, LIMITS, DRIVE, None,
+                                         mesh=CollocationMesh(16, 4))
+    problem, p = optimizer.problem, optimizer.p_base
+    model, names = problem.model, problem.model.parameter_names
     assert nominal.success, nominal.status
     offsets = np.zeros((3, len(names)))
     offsets[0, names.index("flexures.O.width")] = -40e-6
