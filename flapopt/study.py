@@ -242,9 +242,9 @@ def load_resolved(path: str | Path, problem_kinds: Mapping[str, Any],
     if device_file is not None:
         recorded = config.get("inputs", {}).get(os.path.normpath(device_file))
         device_path = (folder / device_file).resolve()
-        if recorded is not None and device_path.is_file() and \
-                inputs.mapping(device_path) is not None and \
-                inputs.digest(device_path) == recorded:
+        if recorded is not None and device_path.is_file():
+            inputs.mapping(device_path)      # read once, into this run's inputs
+        if recorded is not None and inputs.digest(device_path) == recorded:
             document.update(device=device_file,
                             device_overrides=config.get("device_overrides", {}))
         else:
@@ -252,7 +252,7 @@ def load_resolved(path: str | Path, problem_kinds: Mapping[str, Any],
             recorded_device = validate_device(given_values(schema_for(dump), dump),
                                               f"{source}: device", si_values=True)
             stand_in = folder / f"<{name} device>"
-            inputs = Inputs()
+            inputs = Inputs()                # not the changed file it may have read
             inputs.provide(stand_in, document_of(recorded_device))
             document["device"] = str(stand_in.resolve())
     return study_of(document, study_path, problem_kinds, inputs, si_values=True)
