@@ -29,7 +29,7 @@ phase = orbit.get("phase", units="deg")[0]
 print(f"mean lift {lift:.3f} uN, pitch lags flap by {phase:.1f} deg, "
       f"stable: {bool(orbit.points['stable'][0])}")
 trace = orbit.trace()                     # one period: time, flap, pitch, lift, ...
-print(trace[["time_ms", "phi_deg", "psi_deg", "lift_uN"]].describe().loc[["min", "max"]])
+print(trace[["time [ms]", "phi [deg]", "psi [deg]", "lift [uN]"]].describe().loc[["min", "max"]])
 orbit.plot().savefig(out / "orbit_trace.png")
 
 # the linear frequency response about the 75 V equilibrium, in air
@@ -37,8 +37,8 @@ bode = fo.freqresp(device, environments=["air"], dc_voltage="75 V", amplitude="1
                    frequency={"start": "10 Hz", "stop": "100 Hz", "points": 361},
                    kinematics="linearised")
 flap = bode.bode("phi", "air")
-peak = flap.loc[flap["air_phi_magnitude_deg_per_V"].idxmax()]
-print(f"flap resonance near {peak['frequency_hz']:.1f} Hz, "
-      f"{peak['air_phi_magnitude_deg_per_V']:.2f} deg/V")
+peak = flap.loc[flap["air_phi_magnitude [deg/V]"].idxmax()]
+print(f"flap resonance near {peak['frequency [Hz]']:.1f} Hz, "
+      f"{peak['air_phi_magnitude [deg/V]']:.2f} deg/V")
 bode.plot().savefig(out / "bode.png")
 print(f"figures in {out}")

@@ -34,6 +34,6 @@ best = grid["mean_lift_uN"].idxmax().item()
 print(f"most lift at a {best * 1e3:.2f} mm hinge: "
       f"{grid['mean_lift_uN'].max().item():.3f} {grid['mean_lift_uN'].attrs.get('units', '')}")
 print(grid["mean_lift_uN"].to_series().rename(lambda w: f"{w * 1e3:.2f} mm"))
-print(sweep.to_pandas()[["wing.pitch_hinge.width [m]", "psi_pp_deg [deg]",
-                         "mean_lift_uN [uN]"]])
+print(sweep.to_pandas()[["wing.pitch_hinge.width [m]", "psi_pp [deg]",
+                         "mean_lift [uN]"]])
 sweep.plot().savefig(out / "sweep.png")

@@ -13,15 +13,18 @@ expand the catalogue for one model; `analysis.orbit_report` (the summaries and C
 `analysis.orbit_observables` and `problems.orbit_point` (the sweep point's outputs and
 sensitivities) read it.
 
-Column keys are made by one function, `column(name, unit)`: today's convention
+Keys of summaries (summary.json) are made by one function, `column(name, unit)`:
 `f"{name}_{label}"` (`mean_lift_uN`, `frequency_hz`), or the bare name for a
-dimensionless ratio (`lift_to_weight`).
+dimensionless ratio (`lift_to_weight`). CSV headings are `name [unit]` (`heading`):
+`heading_of(key)` turns a key into its heading (`mean_lift [uN]`) by the unit labels
+declared here (`UNITS`), the inverse of `column` for every one of them.
 
 This module is below the analysis layer and imports nothing of flapopt."""
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal, Protocol
@@ -58,22 +61,56 @@ MILLIVAR = Unit("var", "mvar", 1e3, "mvar")
 VOLT = Unit("V", "V", 1.0, "V")
 HERTZ = Unit("Hz", "Hz", 1.0, "hz")
 FIELD = Unit("V/m", "V/um", 1e-6, "V_per_um")
+MILLISECOND = Unit("s", "ms", 1e3, "ms")
+MILLIMETRE = Unit("m", "mm", 1e3, "mm")
+MICROJOULE = Unit("J", "uJ", 1e6, "uJ")
+MICRONEWTON_METRE = Unit("N*m", "uN m", 1e6, "uNm")
+DEGREE_PER_VOLT = Unit("rad/V", "deg/V", DEG, "deg_per_V")
+MICROMETRE_PER_VOLT = Unit("m/V", "um/V", 1e6, "um_per_V")
+#: SI units shown as they are (the wing structure's tip deflection and root moment)
+METRE = Unit("m", "m", 1.0, "m")
+NEWTON_METRE = Unit("N*m", "N m", 1.0, "N_m")
 #: a dimensionless ratio, keyed by its bare name (`lift_to_weight`, `peak_ratio.<output>`)
 RATIO = Unit("1", "1", 1.0, "")
 #: a dimensionless model output; its time series column is labelled `_1`
 DIMENSIONLESS = Unit("1", "1", 1.0, "1")
 
 
-def shown_in_si(si: str) -> Unit:
-    """A model output shown in its SI unit; its time series column keeps today's label
-    `_1` (the wing structure's root moment and tip deflection)."""
-    return Unit(si, si, 1.0, "1")
+#: every unit a column key may carry, by its label (the suffix of `column`'s keys)
+UNITS: dict[str, Unit] = {u.label: u for u in (
+    ANGLE, MICROMETRE, MICRONEWTON, MILLINEWTON, MICROWATT, MILLIWATT, MILLIVAR, VOLT, HERTZ,
+    FIELD, MILLISECOND, MILLIMETRE, MICROJOULE, MICRONEWTON_METRE, DEGREE_PER_VOLT,
+    MICROMETRE_PER_VOLT, METRE, NEWTON_METRE, DIMENSIONLESS)}
 
 
 def column(name: str, unit: Unit) -> str:
-    """The key of a quantity in summaries and CSV headers: today's `<name>_<label>`, the
-    bare name for a unit without a label. (The one place to switch to `name [unit]`.)"""
+    """The key of a quantity in summaries: `<name>_<label>`, the bare name for a unit
+    without a label (a dimensionless ratio)."""
     return f"{name}_{unit.label}" if unit.label else name
+
+
+def heading(name: str, unit: Unit) -> str:
+    """The CSV heading of a quantity: `name [unit]` in its display unit, the bare name for
+    a dimensionless ratio (`lift_to_weight`)."""
+    return f"{name} [{unit.display}]" if unit.label else name
+
+
+def split_key(key: str) -> tuple[str, Unit | None]:
+    """(name, unit) of a column key by its label (`UNITS`, the longest label that ends
+    it): 'mean_lift_uN' -> ('mean_lift', MICRONEWTON); (key, None) for a bare key."""
+    for label in sorted(UNITS, key=len, reverse=True):
+        if key.endswith(f"_{label}") and len(key) > len(label) + 1:
+            return key[:-len(label) - 1], UNITS[label]
+    return key, None
+
+
+def heading_of(key: str) -> str:
+    """The CSV heading of a column key (`mean_lift_uN` -> `mean_lift [uN]`); a bare key
+    (a ratio, a count, a flag, a label) or a heading already `name [unit]` as it is."""
+    if key.endswith("]"):
+        return key
+    name, unit = split_key(key)
+    return key if unit is None else heading(name, unit)
 
 
 class OutputsOf(Protocol):
@@ -327,6 +364,22 @@ def declared(name: str) -> Output:
         if entry.name == name:
             return entry
     raise KeyError(f"no output {name!r} in the catalogue")
+
+
+def description(key: str) -> str | None:
+    """What a quantity of the catalogue is, by its key or name (a family member's with
+    the member first: `phi_pp_deg` -> 'phi: the coordinate's peak-to-peak ...'); None
+    for one it does not declare (a drive output's is its model's). The `long_name` of
+    NetCDF variables."""
+    name, _ = split_key(key)
+    for entry in CATALOGUE:
+        if entry.family == "drive":
+            continue
+        pattern = re.escape(entry.name).replace(re.escape(f"{{{entry.family}}}"), "(.+)")
+        found = re.fullmatch(pattern, name) or re.fullmatch(pattern, key)
+        if found:
+            return f"{found[1]}: {entry.description}" if entry.family else entry.description
+    return None
 
 
 def key(name: str) -> str:

@@ -20,6 +20,7 @@ import numpy as np
 
 import flapopt
 from flapopt import interrupts, publish
+from flapopt.outputs import heading_of
 
 
 class SolverError(RuntimeError):
@@ -88,7 +89,9 @@ class Result:
     failure: str | None = None
 
     def table(self, name: str, header: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
-        self.tables[name] = (header, rows)
+        """A CSV table; its header's column keys become headings `name [unit]`
+        (`flapopt.outputs.heading_of`: `mean_lift_uN` -> `mean_lift [uN]`)."""
+        self.tables[name] = ([heading_of(key) for key in header], rows)
 
     def figure(self, name: str, figure: Any) -> None:
         self.figures[name] = figure

@@ -13,7 +13,7 @@ column of the main table in SI, or in the units asked for, in the manner of Open
     orbit.get("at_peak.phase", units="deg")
 
 Names are found with or without the unit that ends a key in the summary and in the
-tables written so far (`mean_lift_uN`, `frequency_hz`, `d(...)/d(...) [deg/m]`):
+tables (`mean_lift [uN]`; the keys of summaries and of earlier tables, `mean_lift_uN`):
 `unit_of` reads both conventions, `name [unit]` and the unit suffixes in `SUFFIX_UNITS`.
 The kinds' own classes add what their results hold (`OrbitResult.points`,
 `DesignResult.optimum`, `SweepResult.to_xarray`, ...)."""
@@ -26,16 +26,19 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, ClassVar
 
+from flapopt.outputs import UNITS
 from flapopt.results import Result
 from flapopt.schema import ConfigError
 
-#: unit suffixes of summary keys and table columns (`mean_lift_uN`) -> the unit (pint)
+#: unit suffixes of summary keys (`mean_lift_uN`) -> the unit (pint): the labels of the
+#: output catalogue's units (`flapopt.outputs.UNITS`, but `m`, which too many names end
+#: in) and the suffixes of summary keys outside it (`wall_time_s`, `mass_budget_mg`)
 SUFFIX_UNITS = {
-    "deg": "deg", "rad": "rad", "uN": "uN", "mN": "mN", "hz": "Hz", "Hz": "Hz", "V": "V",
-    "uW": "uW", "mW": "mW", "um": "um", "mm": "mm", "ms": "ms", "s": "s", "seconds": "s",
-    "mg": "mg", "uJ": "uJ", "uNm": "uN*m", "mvar": "mV*A", "1": "1",
-    "V_per_um": "V/um", "deg_per_V": "deg/V", "um_per_V": "um/V",
+    **{label: unit.display for label, unit in UNITS.items() if label != "m"},
+    "rad": "rad", "Hz": "Hz", "s": "s", "seconds": "s", "mg": "mg",
 }
+#: units a heading shows that pint knows by another name
+PINT_NAMES = {"mvar": "mV*A"}
 _BRACKETS = re.compile(r"^(?P<name>.*\S)\s*\[(?P<unit>[^\]]*)\]$")
 
 
@@ -64,7 +67,7 @@ def convert(value: Any, unit: str | None, units: str | None) -> Any:
         if units not in (None, "1", ""):
             raise ConfigError(f"units: {units!r} asked for a value that has no unit")
         return value
-    quantity = ureg.Quantity(np.asarray(value, dtype=float), unit)
+    quantity = ureg.Quantity(np.asarray(value, dtype=float), PINT_NAMES.get(unit, unit))
     converted = quantity.to_base_units() if units is None else quantity.to(units)
     magnitude = converted.magnitude
     return float(magnitude) if np.ndim(magnitude) == 0 else magnitude
@@ -306,12 +309,14 @@ class LinearResult(StudyResult):
         """frequency (Hz), magnitude (per volt) and phase (deg) of one coordinate."""
         frame = self.table("freqresp.csv")
         stem = f"{environment}_{coordinate}_"
-        columns = [c for c in frame.columns if c.startswith(stem)
-                   and c[len(stem):].split("_")[0] in ("magnitude", "phase")]
+        names = {column: unit_of(column)[0] for column in frame.columns}
+        columns = [c for c, name in names.items() if name.startswith(stem)
+                   and name[len(stem):] in ("magnitude", "phase")]
         if not columns:
             raise KeyError(f"no Bode data of {coordinate!r} in {environment!r}; columns "
                            f"{list(frame.columns)}")
-        return frame[["frequency_hz", *columns]]
+        frequency = next(c for c, name in names.items() if name == "frequency")
+        return frame[[frequency, *columns]]
 
 
 class DesignResult(StudyResult):

@@ -45,7 +45,7 @@ from pydantic import Field, model_validator
 from flapopt import plots, publish
 from flapopt.console import say
 from flapopt.optimize.sweep import MAX_POINTS, finite_or_none, sample_plan
-from flapopt.optimize.sweep_output import point_entry, tidy_table
+from flapopt.optimize.sweep_output import point_entry, tidy_table, variable_attributes
 from flapopt.results import Result
 from flapopt.schema import ConfigError, FieldError, Names, Seed, StrictModel
 from flapopt.units import excerpt
@@ -301,7 +301,7 @@ def _samples_dataset(study, rows, records, outputs: dict[str, str], units: dict[
     for name, unit in outputs.items():
         data[name] = ("sample", np.array([np.nan if r.outcome.outputs.get(name) is None
                                           else r.outcome.outputs[name] for r in records]),
-                      {"units": unit})
+                      variable_attributes(name, unit))
     data["ok"] = ("sample", np.array([r.outcome.ok for r in records]))
     data["status"] = ("sample", np.array([r.outcome.status for r in records], dtype=str))
     data["design"] = ("sample", np.array([name for name, _ in rows], dtype=str))

@@ -207,7 +207,7 @@ def test_units_out_and_a_missing_name():
     assert lift_un.shape == (1,)
     np.testing.assert_allclose(result.get("mean_lift"), lift_un * 1e-6, rtol=1e-15)
     np.testing.assert_allclose(result.get("phi_pp", units="rad"),
-                               np.radians(result.points["phi_pp_deg"].to_numpy()), rtol=1e-15)
+                               np.radians(result.points["phi_pp [deg]"].to_numpy()), rtol=1e-15)
     with pytest.raises(KeyError, match="no_such"):
         result.get("no_such")
     assert result.get("points") == result.summary["points"]     # records, as they are
@@ -381,8 +381,10 @@ def test_importing_the_problem_kinds_leaves_matplotlib_alone():
     ("mean_lift_uN [uN]", ("mean_lift", "uN")), ("wing.span [m]", ("wing.span", "m")),
     ("d(psi_pp_deg)/d(wing.pitch_hinge.width) [deg/m]",
      ("d(psi_pp_deg)/d(wing.pitch_hinge.width)", "deg/m")),
+    ("d(psi_pp)/d(wing.pitch_hinge.width) [deg/m]",
+     ("d(psi_pp)/d(wing.pitch_hinge.width)", "deg/m")),
     ("actuator.layer_a.field_high_V_per_um", ("actuator.layer_a.field_high", "V/um")),
-    ("pitch_hinge_stiffness_uNm", ("pitch_hinge_stiffness", "uN*m")),
+    ("pitch_hinge_stiffness_uNm", ("pitch_hinge_stiffness", "uN m")),
     ("closure_error", ("closure_error", None)), ("stable", ("stable", None)),
     ("lift_to_weight", ("lift_to_weight", None))])
 def test_unit_of_reads_both_header_conventions(key, expected):

@@ -98,7 +98,7 @@ def test_freqresp_compares_other_devices_side_by_side(tmp_path):
     for env in ("air", "vacuum"):
         assert summary["compare"]["same"][env] == summary[env]
     header = (tmp_path / "fr" / "freqresp.csv").read_text().splitlines()[0]
-    assert "same_air_phi_magnitude_deg_per_V" in header
+    assert "same_air_phi_magnitude [deg/V]" in header
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({
         "name": "fr", "device": str(DEVICES / "lf07.yaml"), "problem": "freqresp",

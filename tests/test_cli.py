@@ -42,7 +42,7 @@ def test_static_writes_summary_csv_and_figure(tmp_path):
     assert summary["failed_points_linear_d31"] == 0
     assert abs(summary["rest_flap_angle_deg"] - 2.5) < 1e-9
     lines = (out / "static.csv").read_text().splitlines()
-    assert lines[0].startswith("voltage_V,phi_linear_deg,x_linear_um")
+    assert lines[0].startswith("voltage [V],phi_linear [deg],x_linear [um]")
     assert len(lines) == 1 + 13
 
 

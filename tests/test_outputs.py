@@ -76,3 +76,61 @@ def test_a_model_declares_the_unit_of_every_output():
                              **arguments)
     assert [q.key for q in outputs.point_quantities(model)] == [
         "phi_pp_deg", "mean_lift_uN", "peak_lift_uN", "floquet_max_abs", "closure_error"]
+
+
+def test_every_unit_label_makes_a_heading_that_reads_back_as_its_key():
+    for label, unit in outputs.UNITS.items():
+        key = column("wing.pitch_hinge.some_quantity", unit)
+        assert outputs.split_key(key) == ("wing.pitch_hinge.some_quantity", unit), label
+        assert outputs.heading_of(key) == f"wing.pitch_hinge.some_quantity [{unit.display}]"
+    assert outputs.heading_of("mean_lift_uN") == "mean_lift [uN]"
+    assert outputs.heading_of("vacuum_phi_magnitude_deg_per_V") == "vacuum_phi_magnitude [deg/V]"
+    # a bare key (a ratio, a count, a flag, a label) and a heading stay as they are
+    for bare in ("lift_to_weight", "status", "tau", "d(phi_pp)/d(actuator.width) [deg/m]"):
+        assert outputs.heading_of(bare) == bare
+
+
+def test_every_units_display_factor_is_pints():
+    """Each declared unit's factor from SI to its display unit, against pint's (an
+    independent table of units)."""
+    from flapopt.typed_results import PINT_NAMES
+    from flapopt.units import ureg
+
+    for label, unit in outputs.UNITS.items():
+        si = {"var": "V*A"}.get(unit.si, unit.si)
+        factor = ureg.Quantity(1.0, si).to(PINT_NAMES.get(unit.display, unit.display))
+        assert factor.magnitude == pytest.approx(unit.factor, rel=1e-12), label
+
+
+def test_committed_csv_headings_are_name_and_unit():
+    """No committed table keeps a unit in a column's name: a heading is `name [unit]`
+    (a unit pint reads) or a bare name that carries no unit label."""
+    import csv
+    import re
+    from pathlib import Path
+
+    from flapopt.typed_results import PINT_NAMES
+    from flapopt.units import ureg
+
+    results = Path(__file__).resolve().parents[1] / "results"
+    tables = sorted(results.glob("*/*.csv"))
+    assert len(tables) > 50
+    for table in tables:
+        with table.open(newline="") as handle:
+            header = next(csv.reader(handle))
+        for cell in header:
+            found = re.fullmatch(r"(.*\S) \[([^\]]+)\]", cell)
+            if found:
+                name, unit = found.groups()
+                ureg.parse_units(PINT_NAMES.get(unit, unit).replace(" ", "*"))
+                assert outputs.split_key(name)[1] is None, f"{table}: {cell}"
+            else:
+                assert outputs.split_key(cell)[1] is None, f"{table}: {cell}"
+
+
+def test_a_quantitys_description_names_its_member():
+    assert outputs.description("mean_lift_uN") == outputs.declared("mean_lift").description
+    assert outputs.description("phi_pp_deg") == (
+        "phi: " + outputs.declared("{coordinate}_pp").description)
+    assert outputs.description("peak_bending_ratio.flexures.A").startswith("flexures.A: ")
+    assert outputs.description("harmonic_distortion") is None     # not an orbit's

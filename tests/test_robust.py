@@ -391,7 +391,7 @@ def test_tuned_verification_checks_each_device_at_its_own_drive(tmp_path, lf1203
             if r["design"] == "robust"]
     assert len(rows) == 12 and mc["robust"]["tuned"] == sum(
         float(r["tuned [1]"]) == 1.0 for r in rows) >= 10
-    frequencies = np.array([float(r["tuned_frequency_hz [Hz]"]) for r in rows])
+    frequencies = np.array([float(r["tuned_frequency [Hz]"]) for r in rows])
     assert np.all((frequencies >= 30) & (frequencies <= 45)) and np.ptp(frequencies) > 0.1
     model = build_model(lf1203, "air", "linearised")
     names = model.parameter_names
@@ -409,7 +409,7 @@ def test_tuned_verification_checks_each_device_at_its_own_drive(tmp_path, lf1203
         for t in tolerances:
             for q, unit in zip(t.paths, t.units, strict=True):
                 p[names.index(q)] = float(row[f"{q} [{unit or '1'}]"])
-        drive = Drive(float(row["tuned_frequency_hz [Hz]"]), 75.0, 75.0)
+        drive = Drive(float(row["tuned_frequency [Hz]"]), 75.0, 75.0)
         orbit = solver.solve_from_rest(drive, p, np.asarray(
             model.reference_coordinates(p)).ravel())
         assert orbit.converged
@@ -418,4 +418,4 @@ def test_tuned_verification_checks_each_device_at_its_own_drive(tmp_path, lf1203
                              * orbit.z.reshape(-1, 2 * model.n)[:, psi]))
         assert float(row["meets.min_lift [1]"]) == float(lift >= 10.0 * (1 - 1e-6))
         assert float(row["meets.pitch [1]"]) == float(peak <= math.radians(60) * (1 + 1e-6))
-        assert float(row["mean_lift_uN [uN]"]) == pytest.approx(lift, rel=1e-6)
+        assert float(row["mean_lift [uN]"]) == pytest.approx(lift, rel=1e-6)

@@ -248,8 +248,8 @@ def test_sweep_study_writes_grid_with_failed_point(tmp_path):
         float(data["mean_lift_uN"].values[1, 2]))
     assert data["d_mean_lift_uN_d_wing.pitch_hinge.thickness"].attrs["units"] == "uN/m"
     header = (out / "sweep.csv").read_text().splitlines()[0]
-    assert "drive.ac [V]" in header and "mean_lift_uN [uN]" in header
-    assert "d(mean_lift_uN)/d(wing.pitch_hinge.thickness) [uN/m]" in header
+    assert "drive.ac [V]" in header and "mean_lift [uN]" in header
+    assert "d(mean_lift)/d(wing.pitch_hinge.thickness) [uN/m]" in header
     assert (out / "sweep.png").stat().st_size > 10_000
 
 
@@ -349,7 +349,7 @@ def test_tolerance_study_statistics_yield_and_sobol(tmp_path):
     with (out / "samples.csv").open() as handle:
         rows = [row for row in csv.DictReader(handle) if row["design"] == "monte_carlo"]
     assert len(rows) == 40
-    swing = np.array([float(r["phi_pp_deg [deg]"]) for r in rows])
+    swing = np.array([float(r["phi_pp [deg]"]) for r in rows])
     stats = summary["monte_carlo"]["statistics"]["phi_pp_deg"]
     assert stats["mean"] == pytest.approx(swing.mean(), rel=1e-8)
     assert stats["std"] == pytest.approx(swing.std(ddof=1), rel=1e-6)

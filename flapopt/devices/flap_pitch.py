@@ -46,11 +46,12 @@ from flapopt.models.lagrangian import Model, lagrangian_model
 from flapopt.outputs import (
     ANGLE,
     DIMENSIONLESS,
+    METRE,
     MICROMETRE,
     MICRONEWTON,
     MICROWATT,
     MILLINEWTON,
-    shown_in_si,
+    NEWTON_METRE,
 )
 
 if TYPE_CHECKING:
@@ -211,8 +212,8 @@ OUTPUT_UNITS = {
     "normal_force": MICRONEWTON, "lift": MICRONEWTON, "input_power": MICROWATT,
     "actuator_force": MILLINEWTON, "actuator.root_strain": DIMENSIONLESS,
     "transmission.frame.load_ratio": DIMENSIONLESS,
-    "wing.structure.root_moment": shown_in_si("N*m"),
-    "wing.structure.tip_deflection": shown_in_si("m"),
+    "wing.structure.root_moment": NEWTON_METRE,
+    "wing.structure.tip_deflection": METRE,
     "wing.structure.deflection_ratio": DIMENSIONLESS,
     "wing.structure.stress_ratio": DIMENSIONLESS,
 }

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from flapopt.optimize.sweep import Plan, PointRecord
+from flapopt.outputs import description, split_key
 
 
 def point_entry(record: PointRecord, outputs: Sequence[str] | None = None) -> dict[str, Any]:
@@ -30,6 +31,19 @@ def sensitivity_column(output: str, path: str) -> str:
     return f"d({output})/d({path})"
 
 
+def quantity_name(output: str, unit: str) -> str:
+    """An output's name without the unit label its key carries when that is its unit
+    (`phi_pp_deg` in deg -> `phi_pp`), for a heading `name [unit]`."""
+    name, labelled = split_key(output)
+    return name if labelled is not None and labelled.display == unit else output
+
+
+def variable_attributes(name: str, unit: str) -> dict[str, str]:
+    """A NetCDF variable's attributes: its unit and `long_name` (the catalogue's
+    description of the quantity, or its name)."""
+    return {"units": unit, "long_name": description(name) or quantity_name(name, unit)}
+
+
 def tidy_table(records: Sequence[PointRecord], paths: Sequence[str], outputs: dict[str, str],
                wanted: Sequence[str], units: dict[str, str]
                ) -> tuple[list[str], list[list[Any]]]:
@@ -39,9 +53,9 @@ def tidy_table(records: Sequence[PointRecord], paths: Sequence[str], outputs: di
         return units.get(path) or "1"
 
     header = [f"{p} [{unit(p)}]" for p in paths]
-    header += [f"{name} [{u}]" for name, u in outputs.items()]
-    header += [f"{sensitivity_column(o, p)} [{u}/{unit(p)}]" for o, u in outputs.items()
-               for p in wanted if _has_sensitivity(records, o)]
+    header += [f"{quantity_name(name, u)} [{u}]" for name, u in outputs.items()]
+    header += [f"{sensitivity_column(quantity_name(o, u), p)} [{u}/{unit(p)}]"
+               for o, u in outputs.items() for p in wanted if _has_sensitivity(records, o)]
     header += ["ok", "status", "flags"]
     rows = []
     for r in records:
@@ -84,7 +98,7 @@ def grid_dataset(plan: Plan, records: Sequence[PointRecord], outputs: dict[str, 
             value = r.outcome.outputs.get(name)
             if value is not None:
                 array[plan.grid_index[r.index]] = value
-        data[name] = (dims, array, {"units": unit})
+        data[name] = (dims, array, variable_attributes(name, unit))
         for path in wanted:
             if not _has_sensitivity(records, name):
                 continue
