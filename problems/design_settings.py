@@ -239,6 +239,12 @@ def start_window(settings: Settings, variables: list[DesignVariable]) -> Frequen
 POWER_SCALE = 1e-4
 
 
+#: the limits a study states as the NLP takes them (the field of `LimitSettings` is the
+#: `Limits` field of the same name, in SI); `buckling` and the voltage rating are
+#: resolved against the device by `limits_from`, the power row is the Pareto front's
+PASSED_LIMITS = tuple(name for name in LimitSettings.model_fields if name != "buckling")
+
+
 def limits_of(settings: Settings, device: Device, variables: list[DesignVariable]) -> Limits:
     """The NLP limits of the settings (`limits_from`)."""
     return limits_from(settings.limits, settings.drive, device, variables,
@@ -282,15 +288,9 @@ def limits_from(lim: LimitSettings, drive: DriveSetting, device: Device,
             rated * min(lowest, 1.0) * (1 + 1e-12)):
         rated = None
     return Limits(
-        yield_safety_factor=lim.yield_safety_factor,
+        **{name: getattr(lim, name) for name in PASSED_LIMITS},
         buckling_safety_factor=None if buckling is None else buckling.safety_factor,
         buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
         buckling_hinges=() if buckling is None else tuple(buckling.hinges),
         rated_voltage=rated, rated_voltage_per=per if rated is not None else None,
-        max_flap_pp=lim.max_flap_pp, max_pitch=lim.max_pitch, toggle_margin=lim.toggle_margin,
-        min_assembly_margin=lim.min_assembly_margin, max_actuator_strain=lim.max_actuator_strain,
-        piezo_field_safety_factor=lim.piezo_field_safety_factor,
-        wing_safety_factor=lim.wing_safety_factor,
-        max_wing_tip_deflection=lim.max_wing_tip_deflection,
-        min_mean_lift=lim.min_mean_lift, min_lift_to_weight=lim.min_lift_to_weight,
         power_scale=POWER_SCALE if pareto else None)
