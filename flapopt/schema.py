@@ -140,9 +140,12 @@ PositiveNumber = Annotated[float, Field(gt=0.0)]
 class StrictModel(BaseModel):
     """Base of every schema: unknown keys are errors, values are frozen, a float is
     finite (NaN and infinity are refused), and values are taken as their YAML type
-    (strict): `true` is not the count 1, `2.5` not an integer, `'3'` not a number."""
+    (strict): `true` is not the count 1, `2.5` not an integer, `'3'` not a number. A
+    field's docstring (the string after it) is its description (settings reference,
+    JSON schema)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True,
+                              use_attribute_docstrings=True)
 
 
 class MaterialOverride(StrictModel):

@@ -147,7 +147,8 @@ def _description(model: type[BaseModel], name: str, info: FieldInfo,
 
 
 def _cell(text: str) -> str:
-    return text.replace("|", "\\|").replace("\\\\|", "\\|")
+    """A table cell: one line (a docstring's line breaks as spaces), pipes escaped."""
+    return " ".join(text.split()).replace("|", "\\|").replace("\\\\|", "\\|")
 
 
 def _table(model: type[BaseModel], path: str) -> list[str]:

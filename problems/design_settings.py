@@ -44,9 +44,9 @@ class DesignSetting(StrictModel):
     initial: Value | None = None
     scale: Value | None = None
     transform: Literal["linear", "log"] = "linear"
-    #: further device parameters set to this variable's value (one exposure dose makes
-    #: every hinge of a film one thickness), each with the same unit
     tied: list[str] = []
+    """Further device parameters set to this variable's value (one exposure dose makes
+    every hinge of a film one thickness), each with the same unit."""
 
 
 class BucklingSetting(StrictModel):
@@ -63,19 +63,21 @@ class LimitSettings(StrictModel):
     max_flap_pp: PositiveAngle | None = None
     max_pitch: PositiveAngle | None = None
     toggle_margin: PositiveAngle | None = None
-    #: bending strain at the actuator's root from the transmission's load (a number, e.g. 5.0e-4)
     max_actuator_strain: Annotated[float, Field(gt=0, lt=0.1)] | None = None
-    #: every piezo layer's field within its material's limits along and against poling
-    #: over the whole cycle, with this safety factor (>= 1); the actuator's voltage
-    #: rating then stays the amplifier's fixed rating
+    """Bending strain at the actuator's root from the transmission's load (a number,
+    e.g. 5.0e-4)."""
     piezo_field_safety_factor: Annotated[float, Field(ge=1.0)] | None = None
-    #: the wing's structural veins within their strength with this safety factor, and
-    #: their tip deflection within this fraction of the span, at every mesh point
+    """Every piezo layer's field within its material's limits along and against poling
+    over the whole cycle, with this safety factor (>= 1); the actuator's voltage
+    rating then stays the amplifier's fixed rating."""
     wing_safety_factor: Annotated[float, Field(ge=1.0)] | None = None
+    """The wing's structure (spar or structural veins) within its strength with this
+    safety factor at every mesh point."""
     max_wing_tip_deflection: Annotated[float, Field(gt=0, lt=1)] | None = None
-    #: the least margin of the assembly condition (4.1) the design keeps; 0 allows the
-    #: degenerate slider-rocker whose toggle slider position r1_0 (4.3) is 0
+    """The wing's tip deflection within this fraction of its span at every mesh point."""
     min_assembly_margin: LengthOrZero = 0.0
+    """The least margin of the assembly condition (4.1) the design keeps; 0 allows the
+    degenerate slider-rocker whose toggle slider position r1_0 (4.3) is 0."""
     min_mean_lift: Force | None = None
     min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
 
@@ -120,19 +122,20 @@ class Settings(ModelOptions):
     compare: FrequencyRange | None = None
     multistart: MultistartSetting = MultistartSetting()
     tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
-    #: wall-clock limit of the IPOPT solve of each multi-start start, a safety net far
-    #: above a normal solve (one that reaches it is reported as Maximum_WallTime_Exceeded,
-    #: never as an optimum; what a start may do is its `multistart.max_iterations`); the
-    #: main solve, the Pareto points and the re-solves have none
     solve_time_limit: Duration | None = None
+    """Wall-clock limit of the IPOPT solve of each multi-start start, a safety net far
+    above a normal solve (one that reaches it is reported as
+    Maximum_WallTime_Exceeded, never as an optimum; what a start may do is its
+    `multistart.max_iterations`); the main solve, the Pareto points and the re-solves
+    have none."""
     executor: ExecutorSetting = ExecutorSetting()
-    #: verify the optimum with the exact slider-rocker kinematics as well
     check_exact_kinematics: bool = False
-    #: exact sensitivities of the optimal objective to every device parameter
+    """Verify the optimum with the exact slider-rocker kinematics as well."""
     sensitivities: bool = False
+    """Exact sensitivities of the optimal objective to every device parameter."""
     pareto: ParetoSetting | None = None
-    #: robust design under fabrication tolerances, verified by Monte-Carlo (`robust`)
     robust: RobustSetting | None = None
+    """Robust design under fabrication tolerances, verified by Monte-Carlo (`robust`)."""
 
 
 def _parse(value: Value, unit: str, field: str) -> float:

@@ -74,8 +74,8 @@ class TargetSetting(StrictModel):
 class Settings(StrictModel):
     over: Annotated[list[AxisSetting], Field(min_length=1, max_length=6)]
     analysis: Analyses
-    #: each device's drive tuned by its own drive NLP (`tuned_point`)
     tune: TuneSetting | None = None
+    """Each device's drive tuned by its own drive NLP (`tuned_point`)."""
     outputs: Names | None = None
     sensitivities: Names | Literal["all"] = []
     executor: ExecutorSetting = ExecutorSetting()

@@ -114,8 +114,8 @@ class Settings(StrictModel):
     spread needs two); every design together at most MAX_POINTS devices, as a sweep."""
 
     analysis: Analyses
-    #: each device's drive tuned by its own drive NLP (`tuned_point`)
     tune: TuneSetting | None = None
+    """Each device's drive tuned by its own drive NLP (`tuned_point`)."""
     tolerances: Annotated[list[ToleranceSetting], Field(min_length=1, max_length=40)]
     correlations: list[CorrelationSetting] = []
     samples: Annotated[int, Field(ge=0, le=MAX_POINTS)] = 200

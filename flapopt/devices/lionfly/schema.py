@@ -76,17 +76,18 @@ class Actuator(StrictModel):
     mass: Mass | None = None
     clamped_length: LengthOrZero | None = None
     extra_mass: MassOrZero | None = None
-    #: what the layers do not account for and grows with the part (electrodes, bond),
-    #: per area of the part (w times its free and clamped length)
     extra_mass_per_area: ArealDensity | None = None
+    """What the layers do not account for and grows with the part (electrodes, bond),
+    per area of the part (w times its free and clamped length)."""
     d31: PiezoCoefficient
     d31_field_coefficient: FieldCoefficient = 0.0
     damping: LinearDamping = 0.0
     rated_voltage: Voltage | None = None
-    #: how the bending voltage reaches the layers (`components.piezo_drive`): `series`
-    #: (the reading of (3.5)), `parallel`, or `biased` with the rail `bias_voltage`
-    #: (default: the rail that allows the widest swing within the material's field limits)
     drive_scheme: DriveScheme = "series"
+    """How the bending voltage reaches the layers (`components.piezo_drive`): `series`
+    (the reading of (3.5)), `parallel`, or `biased` with the rail `bias_voltage`
+    (default: the rail that allows the widest swing within the material's field
+    limits)."""
     bias_voltage: Voltage | None = None
 
     @model_validator(mode="after")
@@ -136,10 +137,10 @@ class Transmission(StrictModel):
     mass: MassOrZero | None = None
     link_thickness: Length | None = None
     frame_mass: MassOrZero | None = None
-    #: a frame sized by the peak load it reacts: `frame_mass_per_load` times the
-    #: `frame_rated_load` (a design variable), with the actuator's force held within that
-    #: rating at every point of the orbit (`constraints.FrameLoad`)
     frame_mass_per_load: MassPerLoad | None = None
+    """A frame sized by the peak load it reacts: `frame_mass_per_load` times the
+    `frame_rated_load` (a design variable), with the actuator's force held within
+    that rating at every point of the orbit (`constraints.FrameLoad`)."""
     frame_rated_load: Load | None = None
     link_material: str = "SUEX"
     coupler_stiffness: LinearStiffness | None = None
