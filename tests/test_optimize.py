@@ -6,6 +6,7 @@ import json
 import math
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 import yaml
@@ -25,6 +26,7 @@ from flapopt.optimize.constraints import (
     PitchAmplitude,
 )
 from flapopt.optimize.design import DesignVariable
+from flapopt.optimize.ipopt import OPTIONS
 from flapopt.optimize.nlp import DesignProblem
 from flapopt.optimize.optimizer import DesignOptimizer
 
@@ -275,3 +277,26 @@ def test_latin_hypercube_starts_and_local_optima():
     assert [o["count"] for o in optima] == [1, 1, 2]
     assert [o["objective"] for o in optima] == pytest.approx([0.9, 0.9, 0.5], rel=1e-5)
     assert sorted(optima[2]["starts"]) == [0, 2] and optima[2]["starts"][0] == 2
+
+
+def test_a_step_needing_a_hessian_perturbation_above_the_cap_fails():
+    """The design NLP's IPOPT refuses a step that needs the Hessian perturbed by more than
+    its cap (1e7) instead of refactorising at ever larger perturbations (what made hover's
+    wandering starts take seconds per iteration): f = -1e8 (x0 - 0.3)^2 + x1^2 from
+    x0 = 0.3 + 1e-8 needs about 2e8, which the previous cap of 1e10 still allowed."""
+    x = ca.SX.sym("x", 2)
+    nlp = {"x": x, "f": -1e8 * (x[0] - 0.3) ** 2 + x[1] ** 2, "g": x[0] + x[1]}
+    inputs = {"x0": [0.3 + 1e-8, 0.0], "lbx": [0, -1], "ubx": [1, 1], "lbg": -10,
+              "ubg": 10}
+
+    def solve(options):
+        solver = ca.nlpsol("cap", "ipopt", nlp, options)
+        solver(**inputs)
+        stats = solver.stats()
+        return stats, max(stats["iterations"]["regularization_size"], default=0.0)
+
+    capped, largest = solve(OPTIONS)
+    assert OPTIONS["ipopt.max_hessian_perturbation"] == 1e7
+    assert not capped["success"] and largest <= 1e7
+    roomy, largest = solve({**OPTIONS, "ipopt.max_hessian_perturbation": 1e10})
+    assert roomy["success"] and largest > 1e7

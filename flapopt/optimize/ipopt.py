@@ -23,15 +23,24 @@ MAX_ITERATIONS = 500
 # bound multipliers start at mu / slack rather than at 1 (IPOPT's default): from the same
 # 9 starts, 42 % fewer iterations on the redesign study (6 of them reaching its best
 # optimum instead of 2) and 12 % fewer on the hover study (benchmarks/ipopt_options.py)
-# A step that needs the Hessian perturbed by more than 1e10 (IPOPT's default allows 1e20)
-# ends the solve (Restoration_Failed): hover's start 17 wanders at lg(rg) 9-11, a second
-# or more an iteration (MUMPS refactorising), never converging — with the limit it stops
-# after 194 iterations on any machine instead of at a wall-clock limit, while each of the
-# 19 converging starts of hover.yaml takes exactly the same iterations as without it.
+# A step that needs the Hessian perturbed by more than 1e7 (IPOPT's default allows 1e20)
+# fails: IPOPT tries its restoration phase instead, or ends the solve. Such steps are what
+# made some hover starts take seconds per iteration: at lg(rg) 7-10 each trial
+# factorisation of MUMPS carries ever more delayed pivots (hover's start 21: 0.48 M reals
+# of factor unperturbed, 3.6 M at 1.3e8, after a reallocation), 5-34 s an iteration, so
+# that starts 14, 16, 21, 22 of hover.yaml (and 19 on a loaded machine) ended at the 120 s
+# wall-clock safety net, which of them depending on the load. Measured on all 24 starts
+# (2026-12-21, against the previous cap 1e10): the 11 converging starts whose
+# perturbations stay below 1e7 (at most 8.3e6) take bitwise the same iterations; 19 takes
+# 378 instead of 355 to the same optimum; 14 and 21 converge to it too, 22 to the zero-lift
+# stationary point, 16 stops at its 500-iteration budget (43 s of CPU, the slowest; the
+# safety net reached by none on a machine loaded twice over). A cap of 1e8 leaves 16 at
+# the safety net; 1e6 loses start 12. max_lift_per_weight's 8 starts and robobee_optimize's
+# 4 take bitwise their committed iterations.
 OPTIONS = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
            "ipopt.tol": 1e-8, "ipopt.max_iter": MAX_ITERATIONS,
            "ipopt.mu_strategy": "adaptive", "ipopt.bound_mult_init_method": "mu-based",
-           "ipopt.max_hessian_perturbation": 1e10,
+           "ipopt.max_hessian_perturbation": 1e7,
            "ipopt.linear_solver": "mumps", "show_eval_warnings": False}
 
 
