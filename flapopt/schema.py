@@ -156,10 +156,16 @@ class MaterialOverride(StrictModel):
     density: Density | None = None
     yield_strength: Strength | None = None
     relative_permittivity: PositiveNumber | None = None
+    """Relative permittivity eps_33^T / eps_0 of a piezoceramic: sets the capacitance of its
+    layers, hence the drive's reactive power and dielectric loss."""
     loss_tangent: Annotated[float, Field(ge=0.0, lt=1.0)] | None = None
+    """Dielectric loss tangent tan(delta) of a piezoceramic: the fraction of the reactive
+    power of its drive lost as heat in the dielectric."""
     coercive_field: ElectricField | None = None
     max_field_along_poling: ElectricField | None = None
     against_poling_fraction: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    """The fraction of the coercive field allowed against the poling direction of a
+    piezoceramic: the largest field against poling is this times `coercive_field`."""
 
 
 class FieldError(ValueError):
@@ -180,9 +186,14 @@ class DeviceBase(StrictModel):
     overrides, payload."""
 
     name: str
+    """The device's name, shown in the names of its models and in study summaries."""
     description: str = ""
+    """A line about the device, printed by `flapopt show`."""
     environment: Environment = Environment()
+    """The density of the air of analyses in air, and the gravity of the device's weight."""
     materials: dict[str, MaterialOverride] = {}
+    """Library values replaced, by material name; each name must be a material that a part
+    of this device uses."""
     payload_mass: MassOrZero = 0.0
 
     def check_materials(self, used: dict[str, str]) -> None:

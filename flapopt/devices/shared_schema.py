@@ -27,7 +27,11 @@ class FlexureModel(StrictModel):
     """Pseudo-rigid-body constants (Tables 3.4.2, 4.3.1)."""
 
     characteristic_radius_factor: Fraction = 0.8517
+    """Characteristic radius factor gamma of the pseudo-rigid-body model: scales every hinge's
+    stiffness (4.7) and, in a slider-rocker, places each hinge's pivot along its length (4.4)."""
     stiffness_coefficient: PositiveNumber = 2.6762
+    """Stiffness coefficient K_Theta of the pseudo-rigid-body model: scales every hinge's
+    torsional stiffness (4.7)."""
 
 
 class Flexure(StrictModel):
@@ -37,6 +41,9 @@ class Flexure(StrictModel):
     thickness: Length
     width: Length
     material: str = "SUEX"
+    """Library material (or one overridden under `materials:`) the hinge is made of: its Young's
+    modulus gives the stiffness, its yield strength the allowed angle (3.1), its density the hinge's
+    mass."""
 
 
 class TablePlanform(StrictModel):
@@ -49,9 +56,13 @@ class TablePlanform(StrictModel):
     (`shared_derived.wing_quantities`)."""
 
     kind: Literal["table"]
+    """Selects the tabulated planform."""
     radius: list[Offset]
+    """Stations r from the wing root O', starting at 0 and increasing; the last is the span R."""
     chord: list[Length]
+    """Chord c at each station, as many as `radius`."""
     leading_edge: list[Offset]
+    """Leading-edge offset y_LE at each station, as many as `radius`."""
     span_scale: PositiveNumber = 1.0
     chord_scale: PositiveNumber = 1.0
 
@@ -73,9 +84,11 @@ class RectangularPlanform(StrictModel):
     leading edge lies on the pitch axis."""
 
     kind: Literal["rectangle"]
+    """Selects the rectangular planform."""
     span: Length
     mean_chord: Length | None = None
     aspect_ratio: PositiveNumber | None = None
+    """Aspect ratio AR = R / c_bar, instead of `mean_chord`: the chord then follows the span."""
 
     @model_validator(mode="after")
     def _one_chord(self) -> RectangularPlanform:
@@ -88,6 +101,7 @@ class GivenWingMass(StrictModel):
     """Mass and inertias of the wing as measured or from CAD (Table 4.3.4)."""
 
     kind: Literal["given"]
+    """Selects a wing mass as measured or from CAD."""
     mass: Mass
     inertia_yy: Inertia
     inertia_xy: ProductOfInertia = 0.0
@@ -103,11 +117,17 @@ class LayeredWingMass(StrictModel):
     model reports its root stress and tip deflection (`components.wing_structure`)."""
 
     kind: Literal["layers"]
+    """Selects a wing mass built from a membrane and veins."""
     membrane_thickness: Length
     vein_thickness: Length
     vein_area_fraction: Fraction
+    """The fraction of the planform's area that the veins cover (the membrane covers the rest); with
+    `structural_veins`, the veins' total width as a fraction of the mean chord."""
     membrane_material: str = "SUEX"
+    """Library material of the membrane; its density gives the membrane's mass."""
     vein_material: str = "SUEX"
+    """Library material of the veins; its density gives their mass, and with `structural_veins` its
+    Young's modulus and strength those of the wing's structure."""
     structural_veins: bool = False
 
 
@@ -116,8 +136,10 @@ class UniformWingMass(StrictModel):
     (Sec. 5.1.2): mass rho t_avg A, inertias from the planform."""
 
     kind: Literal["uniform"]
+    """Selects a wing of one average thickness of one material."""
     thickness: Length
     material: str = "SUEX"
+    """Library material of the wing; its density gives the wing's mass."""
 
 
 class GivenAddedInertia(StrictModel):
@@ -144,6 +166,8 @@ class LeadingEdgeSpar(StrictModel):
     width: Length
     thickness: Length
     material: str = "SUEX"
+    """Library material of the spar: its density gives the spar's mass, its Young's modulus and
+    strength those of the wing's structure."""
 
 
 class Wing(StrictModel):
@@ -151,14 +175,25 @@ class Wing(StrictModel):
     leading edge (`leading_edge_spar`), the wing's structure."""
 
     planform: TablePlanform | RectangularPlanform | None = Field(None, discriminator="kind")
+    """The wing's shape, a table of stations or a rectangle; needed by computed added inertias, by
+    a layered or uniform wing mass and by the flap-pitch models."""
     root_offset_x: Offset = 0.0
     root_offset_y: Offset = 0.0
     mass_properties: GivenWingMass | LayeredWingMass | UniformWingMass = Field(
         discriminator="kind")
+    """How the wing's mass and inertias are found: given as measured, or from layers or a uniform
+    thickness over the planform."""
     added_inertia: GivenAddedInertia | Literal["computed"] = "computed"
+    """The wing's added (apparent-mass) inertias: as tabulated, or `computed` from the planform and
+    the air density."""
     pitch_hinge: Flexure | None = None
+    """The flexure hinge the wing pitches about (required by the flap-pitch models); its mass is
+    added unless the wing's mass is given (a measured mass includes its hinge)."""
     spar: Spar | None = None
+    """A spar of given mass and inertia about the flap axis, added to the wing's."""
     leading_edge_spar: LeadingEdgeSpar | None = None
+    """A spar along the leading edge that is the wing's structure; none for a rigid wing (or one
+    whose veins are its structure)."""
 
     @model_validator(mode="after")
     def _planform_needed(self) -> Wing:
@@ -197,8 +232,13 @@ class Aerodynamics(StrictModel):
     """Quasi-steady coefficients (Table 4.3.1)."""
 
     normal_force_model: Literal["sine", "full"] = "sine"
+    """The normal-force coefficient C_N(alpha) of (4.30): `sine`, its approximation C_N,max
+    sin(alpha), or `full`, the exact form from the lift and drag coefficients."""
     normal_force_coefficient: PositiveNumber = 3.4
+    """Amplitude C_N,max of the `sine` normal-force coefficient; unused by `full`."""
     rotational_damping_coefficient: PositiveNumber = 5.0
+    """Rotational damping coefficient C_rd of the pitch moment (4.33), which opposes the pitch
+    rate."""
 
 
 class EnvironmentDamping(StrictModel):
@@ -228,4 +268,6 @@ class EnvironmentDamping(StrictModel):
 
 class Damping(StrictModel):
     flap: EnvironmentDamping
+    """Viscous damping of the flap coordinate phi."""
     pitch: EnvironmentDamping | None = None
+    """Viscous damping of the pitch coordinate psi; required by the flap-pitch models."""
