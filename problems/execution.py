@@ -20,6 +20,8 @@ class ExecutorSetting(StrictModel):
     task, each task continuing along its points (default: a grid line; 16 samples)."""
 
     kind: Literal["serial", "dask"] = "serial"
+    """Where the points run: `serial`, in this process, or `dask`, on a local cluster of `workers`
+    or the cluster at `scheduler`."""
     workers: Annotated[int, Field(ge=1, strict=True), AfterValidator(check_workers)] = 2
     scheduler: Annotated[str, AfterValidator(scheduler_address)] | None = None
     chunk_size: Annotated[int, Field(ge=1, le=100_000)] | None = None

@@ -14,8 +14,13 @@ from flapopt.schema import ConfigError, StrictModel
 
 class MeshSettings(StrictModel):
     intervals: Annotated[int, Field(ge=1, le=2000)] = 40
+    """Collocation intervals over one period (a uniform mesh); more resolve the orbit finer at the
+    cost of memory and time."""
     degree: Annotated[int, Field(ge=1, le=9)] = 4
+    """Collocation points in each interval, the degree of each interval's polynomial."""
     scheme: Literal["legendre", "radau"] = "legendre"
+    """The collocation points: `legendre` (Legendre-Gauss roots, of order 2d at the interval
+    ends, d the degree) or `radau` (Gauss-Radau roots, of order 2d - 1)."""
 
     def mesh(self) -> CollocationMesh:
         return CollocationMesh(self.intervals, self.degree, self.scheme)

@@ -29,8 +29,11 @@ class Variant(StrictModel):
     peak next to the device's own."""
 
     description: str = ""
+    """What the variant is, printed when it is swept and kept in the summary."""
     device: dict[str, Any] = {}
+    """Device values replaced, by dotted path (e.g. `wing.pitch_hinge.width: 2 mm`)."""
     kinematics: Kinematics | None = None
+    """The variant's transmission kinematics, instead of the study's `kinematics`."""
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
 
 
@@ -53,16 +56,23 @@ class Settings(ModelOptions):
     model's."""
 
     drives: Annotated[list[DriveSetting], Field(min_length=1, max_length=100)]
+    """The drives swept, each over the frequency or frequency range."""
     frequency: FrequencyRange | Frequency
     continuation: Literal["arclength", "natural"] = "arclength"
     max_points: Annotated[int, Field(ge=2, le=100_000)] | None = None
     mesh: MeshSettings = MeshSettings()
+    """The collocation mesh of every orbit."""
     floquet: Literal["collocation", "variational"] = "collocation"
+    """How the Floquet multipliers (an orbit's stability) are found: `collocation`, from the
+    monodromy matrix of the collocation equations, or `variational`, by integrating the variational
+    equations over one period."""
     tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
+    """Newton tolerance on an orbit's scaled residual (infinity norm)."""
     closure_tolerance: Annotated[float, Field(gt=0, lt=1.0)] = CLOSURE_TOLERANCE
     trace_frequency: Frequency | None = None
     variants: dict[str, Variant] = {}
     executor: ExecutorSetting = ExecutorSetting()
+    """Where the drives' branches run (one task per drive)."""
     reference: dict[Literal[REFERENCE_KEYS], float] = {}  # type: ignore[valid-type]
 
     @field_validator("trace_frequency")

@@ -23,6 +23,7 @@ class FrequencyRange(StrictModel):
     start: Frequency
     stop: Frequency
     points: Annotated[int, Field(ge=2, le=100000)] = 400
+    """Frequencies analysed, evenly spaced from `start` to `stop` (both included)."""
 
     @model_validator(mode="after")
     def _ordered(self) -> FrequencyRange:
@@ -48,8 +49,15 @@ class ModelOptions(StrictModel):
     by default."""
 
     environment: Literal["air", "vacuum"] = "air"
+    """Analyse the device in `air` (with the added inertias and the air model `air_model`) or in
+    `vacuum` (the vacuum damping alone, no aerodynamic forces)."""
     kinematics: Kinematics = "exact"
+    """The transmission's kinematics: `exact`, or `linearised` about the operating point (the
+    flap-pitch devices' (4.16); the LF07 slider-rocker's second-order expansion about its flat
+    state)."""
     d31_model: Literal["linear", "quadratic"] = "linear"
+    """The actuator's piezoelectric coefficient: `linear`, a constant d31, or `quadratic`, the
+    field-dependent d31 of (3.26) (a device whose model supports it)."""
     air_model: AirModel = "quasi_steady"
 
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
@@ -99,5 +107,9 @@ class TunedDriveSetting(StrictModel):
     """A drive setting tuned per device, within its bounds (with units)."""
 
     path: Literal[DRIVE_VARIABLES]  # type: ignore[valid-type]
+    """The drive setting tuned: `drive.frequency`, `drive.dc` or `drive.ac`."""
     lower: str | float | int
+    """Lower bound of the tuned setting, with its unit (e.g. '80 Hz', '0 V'); the analysis's own
+    drive setting must lie within the bounds."""
     upper: str | float | int
+    """Upper bound of the tuned setting, with its unit, above `lower`."""
