@@ -39,11 +39,19 @@ class DesignSetting(StrictModel):
     device's (or drive's) value, `scale` to the initial value's magnitude."""
 
     path: str
+    """The parameter designed: a device parameter's config path (e.g. `flexures.A.thickness`) or
+    `drive.frequency`, `drive.dc`, `drive.ac`."""
     lower: Value
+    """Lower bound of the variable, with the parameter's unit (e.g. '20 um'); within the process's
+    thickness limits for a thickness."""
     upper: Value
+    """Upper bound of the variable, with the parameter's unit, above `lower`."""
     initial: Value | None = None
     scale: Value | None = None
     transform: Literal["linear", "log"] = "linear"
+    """How the NLP sees the variable: `linear`, value / scale, or `log`, ln(value / scale) (for
+    quantities spanning decades or entering as powers, such as thicknesses; needs a positive
+    `lower`)."""
     tied: list[str] = []
     """Further device parameters set to this variable's value (one exposure dose makes
     every hinge of a film one thickness), each with the same unit."""
@@ -53,13 +61,21 @@ class BucklingSetting(StrictModel):
     """Buckling of the coupler hinges (3.2) under the compressive actuator force."""
 
     safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    """Safety factor on the compressive actuator force against each hinge's critical load."""
     end_condition: Literal["fixed-free", "pinned-pinned", "fixed-fixed"] = "fixed-free"
+    """The hinges' end condition under axial load: the critical load is that of the fixed-free
+    column (3.2) times 1 (`fixed-free`), 4 (`pinned-pinned`) or 16 (`fixed-fixed`)."""
     hinges: list[Literal["O", "A", "B"]] = ["A", "B"]
+    """The coupler hinges held against buckling."""
 
 
 class LimitSettings(StrictModel):
     yield_safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    """Every hinge's bending within its allowed angle (3.1) with this safety factor at every mesh
+    point."""
     buckling: BucklingSetting | None = BucklingSetting()
+    """Buckling of the coupler hinges under the actuator force; on by default for devices that have
+    them, none to leave it out."""
     max_flap_pp: PositiveAngle | None = None
     max_pitch: PositiveAngle | None = None
     toggle_margin: PositiveAngle | None = None
@@ -80,6 +96,7 @@ class LimitSettings(StrictModel):
     degenerate slider-rocker whose toggle slider position r1_0 (4.3) is 0."""
     min_mean_lift: Force | None = None
     min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
+    """The least mean lift over the device's weight the design keeps."""
 
 
 class MultistartSetting(StrictModel):
@@ -92,7 +109,11 @@ class MultistartSetting(StrictModel):
 
     starts: Annotated[int, Field(ge=0, le=1000)] = 0
     seed: Seed = 0
+    """Seed of the start designs' draws: the same seed gives the same starts."""
     sampling: Literal["random", "latin_hypercube"] = "random"
+    """How the start designs are spread over the bounds (uniformly in each NLP variable):
+    independent `random` draws, or a `latin_hypercube` (each variable's range cut into `starts`
+    equal strata, one start in each)."""
     max_iterations: Annotated[int, Field(ge=1, le=MAX_ITERATIONS)] = MAX_ITERATIONS
 
 
@@ -102,7 +123,10 @@ class ParetoSetting(StrictModel):
     optimum's, from 1 down to `lowest`."""
 
     points: Annotated[int, Field(ge=2, le=50)] = 5
+    """Designs on the front, the optimum included."""
     lowest: Annotated[float, Field(gt=0, lt=1)] = 0.2
+    """The smallest fraction of the optimum's mean input power that a design of the front is held
+    to."""
 
 
 class Settings(ModelOptions):
@@ -114,14 +138,24 @@ class Settings(ModelOptions):
     drive: DriveSetting
     frequency: Frequency
     design: Annotated[list[DesignSetting], Field(min_length=1)]
+    """The design variables."""
     objective: Literal["lift_per_weight", "lift", "lift_per_power"] = "lift_per_weight"
+    """What the design maximises: the mean lift over the weight (`lift_per_weight`), the mean lift
+    (`lift`), or the mean lift per mean input power (`lift_per_power`)."""
     process: Literal[tuple(PROCESSES)] = "suex"  # type: ignore[valid-type]
+    """The fabrication process, whose thickness limits bound the designed thicknesses
+    (`flapopt.optimize.processes`)."""
     limits: LimitSettings = LimitSettings()
+    """Strength, validity and performance limits the design keeps; a limit left out is not
+    imposed."""
     mesh: MeshSettings = MeshSettings()
+    """The collocation mesh of the orbit in the design NLP."""
     start: FrequencyRange | None = None
     compare: FrequencyRange | None = None
     multistart: MultistartSetting = MultistartSetting()
+    """Further solves from start designs spread over the bounds."""
     tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
+    """IPOPT's convergence tolerance of the design NLP."""
     solve_time_limit: Duration | None = None
     """Wall-clock limit of the IPOPT solve of each multi-start start, a safety net far
     above a normal solve (one that reaches it is reported as
@@ -129,11 +163,13 @@ class Settings(ModelOptions):
     `multistart.max_iterations`); the main solve, the Pareto points and the re-solves
     have none."""
     executor: ExecutorSetting = ExecutorSetting()
+    """Where the multi-start starts run."""
     check_exact_kinematics: bool = False
     """Verify the optimum with the exact slider-rocker kinematics as well."""
     sensitivities: bool = False
     """Exact sensitivities of the optimal objective to every device parameter."""
     pareto: ParetoSetting | None = None
+    """The objective against the mean input power (a Pareto front); none for the optimum alone."""
     robust: RobustSetting | None = None
     """Robust design under fabrication tolerances, verified by Monte-Carlo (`robust`)."""
 
