@@ -68,7 +68,10 @@ Value = str | float      # a quantity with its unit, or a number for a dimension
 
 class Prior(StrictModel):
     value: Value
+    """The prior's value of the parameter, with the parameter's unit, within the bounds."""
     sigma: Value
+    """The prior's standard deviation, with the parameter's unit: the residual (value - prior value)
+    / sigma joins the fit."""
 
 
 class FitSetting(StrictModel):
@@ -76,11 +79,18 @@ class FitSetting(StrictModel):
     (default: the device's value) and prior."""
 
     path: str
+    """The device parameter fitted, by config path (e.g. `flexures.A.width`)."""
     lower: Value
+    """Lower bound of the parameter, with its unit."""
     upper: Value
+    """Upper bound of the parameter, with its unit, above `lower`."""
     transform: Literal["linear", "log"] = "linear"
+    """The fit variable: `linear`, the parameter over the width of its bounds, or `log`, its
+    logarithm (needs a positive `lower`)."""
     initial: Value | None = None
+    """Where the fit starts, with the parameter's unit, within the bounds."""
     prior: Prior | None = None
+    """A prior value with its standard deviation, a residual of the fit; none for no prior."""
 
 
 class MeasurementSetting(StrictModel):
@@ -88,15 +98,29 @@ class MeasurementSetting(StrictModel):
     units), and what it observes (`output`, `coordinate`, `frequency`)."""
 
     name: str
+    """The measurement's name in the residuals table and the summary; no two alike."""
     kind: Literal[tuple(KIND_UNITS)]  # type: ignore[valid-type]
+    """What was measured: a static gain (of phi, of the actuator or of `output`), the amplification
+    dphi/dx, the natural frequency of the mode `coordinate` dominates, a resonance or antiresonance
+    of `output`, a Bode magnitude or phase at `frequency`, or an orbit's amplitude, relative phase
+    or mean lift at a `drive` and `frequency`."""
     environment: Literal["air", "vacuum"] = "air"
+    """Whether it was measured in `air` or in `vacuum`."""
     value: str
+    """The measured value, with the unit of its kind."""
     sigma: str
+    """The measurement's standard deviation, with the value's unit: its residual is (prediction -
+    value) / sigma."""
     output: str = "phi"
+    """The model output observed by a static gain, a resonance, an antiresonance or a Bode value."""
     coordinate: str = "phi"
+    """The coordinate of a mode frequency or an orbit amplitude."""
     frequency: str | None = None
+    """The frequency of a Bode value or an orbit, with its unit."""
     drive: DriveSetting | None = None
+    """The drive of an orbit measurement."""
     role: Literal["fit", "check"] = "fit"
+    """`fit`: the measurement is fitted; `check`: it is predicted and reported, but not fitted."""
 
     @model_validator(mode="after")
     def _fields_of_the_kind(self) -> MeasurementSetting:
@@ -109,7 +133,10 @@ class MeasurementSetting(StrictModel):
 
 class Multistart(StrictModel):
     starts: int = Field(0, ge=0, le=200)
+    """Further fits, each from parameters drawn uniformly in the fit variables within the bounds;
+    the best is kept."""
     seed: Seed = 0
+    """Seed of the start draws: the same seed gives the same starts."""
 
 
 class Settings(StrictModel):
@@ -120,13 +147,20 @@ class Settings(StrictModel):
     (by default the quasi-steady aerodynamics with the vacuum damping)."""
 
     kinematics: Kinematics = "exact"
+    """The transmission's kinematics in every model: `exact` or `linearised`."""
     air_model: AirModel = "tuned_damping"
+    """How the linear kinds' models in air account for the air."""
     orbit_air_model: AirModel = "quasi_steady"
+    """How the orbit kinds' models in air account for the air."""
     mesh: MeshSettings = MeshSettings()
+    """The collocation mesh of the orbit kinds' periodic steady states."""
     dc_voltage: VoltageAny = 0.0
     parameters: list[FitSetting] = Field(min_length=1, max_length=50)
+    """The device parameters fitted, no path twice."""
     measurements: list[MeasurementSetting] = Field(min_length=1, max_length=500)
+    """The measurements, at least one fitted, no name twice."""
     multistart: Multistart = Multistart()
+    """Further fits from random starts."""
 
     @model_validator(mode="after")
     def _unique(self) -> Settings:
