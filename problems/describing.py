@@ -55,6 +55,8 @@ DEG = math.degrees(1.0)
 
 class Settings(ModelOptions):
     drive: DriveSetting
+    """The drive: its DC voltage sets the equilibrium the flap is linearised at, its AC amplitude
+    the force F_0 (B.11)."""
     target_pitch: PositiveAngle | None = None
 
 

@@ -45,7 +45,10 @@ class Reference(StrictModel):
     frequencies (for the `periodic` sweep)."""
 
     resonances_hz: list[Frequency] = []
+    """Measured resonance frequencies, each set beside the model's nearest mode."""
     thrust: list[ThrustPoint] = []
+    """Measured mean thrusts at given frequencies, each set beside the `periodic` sweep's thrust
+    interpolated there (for every drive)."""
 
 
 class Settings(StrictModel):
@@ -60,16 +63,21 @@ class Settings(StrictModel):
 
     environments: Annotated[list[Literal["air", "vacuum"]], Field(min_length=1),
                             AfterValidator(distinct)] = ["air", "vacuum"]
+    """The environments analysed, each once."""
     frequency: FrequencyRange
+    """The frequencies of the responses."""
     amplitude: VoltageAny = 1.0
     dc_voltage: VoltageAny = 0.0
     kinematics: Kinematics = "exact"
+    """The transmission's kinematics of the linearised models: `exact` or `linearised`."""
     air_model: AirModel = "tuned_damping"
+    """How the models in air account for the air."""
     locked: Names = []
     compare: dict[str, str] = {}
     _renamed = model_validator(mode="before")(refuse_old_transmission_key)
     periodic: PeriodicSettings | None = None
     reference: Reference = Reference()
+    """Measured values set beside the model's."""
 
 
 NEEDS_DEVICE = True

@@ -23,7 +23,11 @@ class InnerAnalysis(StrictModel):
     """`problem:` one of POINT_KINDS and its `settings:` as in a study of that kind."""
 
     problem: str
+    """The problem kind evaluated at every point: `describing`, `freqresp`, `kinematics`,
+    `optimize`, `periodic` or `static`."""
     settings: dict[str, Any] = {}
+    """The settings of that kind, as in a study of it (without those that describe more than one
+    point)."""
 
 
 Analyses = InnerAnalysis | Annotated[list[InnerAnalysis], Field(min_length=1, max_length=8)]

@@ -42,15 +42,21 @@ Angle = Annotated[float, quantity("rad", "an angle", "45 deg")]
 
 class Vary(StrictModel):
     path: str
+    """The device parameter varied, by config path."""
     values: Annotated[list[str | float], Field(min_length=1, max_length=12),
                       AfterValidator(distinct)]
+    """The parameter's values, with its unit, each drawn as its own curve phi(x)."""
 
 
 class Settings(StrictModel):
     stroke: Stroke = 100e-6
     flap_center: Angle | None = None
     samples: Annotated[int, Field(ge=16, le=4096)] = 256
+    """Samples of the stroke over one period, at which the flap angle and its harmonics are
+    evaluated."""
     vary: Vary | None = None
+    """Draw phi(x) for several values of one device parameter (Fig. B.1.2); none for the device
+    alone."""
 
 
 def check(study) -> None:
