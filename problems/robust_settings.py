@@ -29,9 +29,16 @@ class VerifySetting(StrictModel):
     limits are checked."""
 
     devices: Annotated[int, Field(ge=2, le=100_000)] = MIN_DEVICES
+    """Devices of the verification, drawn from the tolerances; the yields and their intervals are
+    over them."""
     seed: Seed = 1
+    """Seed of the verification draws: the same seed gives the same devices."""
     allow_fewer: bool = False
+    """Permit fewer than the least number of devices (for tests and quick looks); the summary says
+    so."""
     tune: Annotated[list[TunedDriveSetting], Field(min_length=1, max_length=3)] | None = None
+    """The drive settings each verification device tunes for itself, within their bounds, before its
+    limits are checked; none to keep the design's drive."""
 
     @model_validator(mode="after")
     def _enough(self) -> VerifySetting:

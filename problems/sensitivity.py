@@ -42,11 +42,15 @@ class Settings(StrictModel):
     `absolute`: outputs (of `outputs`) reported as dy/d ln p."""
 
     analysis: Analyses
+    """The inner analysis evaluated at the design, or a list of them evaluated side by side."""
     outputs: Names | None = None
     parameters: Annotated[Names, Field(min_length=1)] | Literal["all"] = "all"
+    """The parameters the outputs are differentiated by, by config path (device parameters or drive
+    settings); `all`: every numeric device parameter."""
     scales: dict[str, Value] = {}
     absolute: Names = []
     top: Annotated[int, Field(ge=1, le=200)] = 12
+    """How many parameters of largest elasticity the tornado figure shows for each output."""
 
 
 def prepared(study):

@@ -32,11 +32,19 @@ from flapopt.results import Result
 
 class Settings(ModelOptions):
     drives: Annotated[list[DriveSetting], Field(min_length=1)]
+    """The drives simulated, each at every frequency."""
     frequency: FrequencyRange
+    """The frequencies simulated."""
     steady_tolerance: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-8
+    """The state is steady when it changes by less than this over one period, relative to its
+    largest swing."""
     max_periods: Annotated[int, Field(ge=1, le=100000)] = 3000
+    """Periods integrated at most; a state not steady by then is reported as not converged."""
     samples_per_period: Annotated[int, Field(ge=16, le=4096)] = 128
+    """Output points per period (uniform in time) of the reported cycle."""
     integrator_tolerance: Annotated[float, Field(gt=0, lt=1e-3)] = 1e-10
+    """CVODES's relative tolerance (its absolute tolerance is this times 1e-2 on the scaled
+    state)."""
 
 
 NEEDS_DEVICE = True

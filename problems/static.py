@@ -59,6 +59,7 @@ class VoltageRange(StrictModel):
 
 class Settings(StrictModel):
     voltage: VoltageRange
+    """The DC voltages at which the static equilibrium is solved."""
 
 
 NEEDS_DEVICE = True
