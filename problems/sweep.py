@@ -40,11 +40,21 @@ class AxisSetting(StrictModel):
     and `spacing` (linear or log)."""
 
     path: str
+    """What the axis varies: a device path (e.g. `flexures.A.width`) or a drive setting the inner
+    analysis takes (`drive.frequency`, `drive.dc`, `drive.ac`); not one the inner analysis chooses
+    itself."""
     values: Annotated[list[Value], Field(min_length=1, max_length=MAX_POINTS)] | None = None
+    """The axis's values, with the path's unit (or any values the device file takes, for a path that
+    is not a number), each once."""
     start: Value | None = None
+    """First value of a ranged axis, with the path's unit."""
     stop: Value | None = None
+    """Last value of a ranged axis, with the path's unit (equal to `start` only for `num: 1`)."""
     num: Annotated[int, Field(ge=1, le=MAX_POINTS)] | None = None
+    """Values of a ranged axis, from `start` to `stop` inclusive."""
     spacing: Literal["linear", "log"] = "linear"
+    """The spacing of a ranged axis: `linear`, or `log` (geometric; needs positive `start` and
+    `stop`)."""
 
     @model_validator(mode="after")
     def _one_form(self) -> AxisSetting:
@@ -60,7 +70,9 @@ class BestSetting(StrictModel):
     """Which output ranks the points (default: the first output), and in which sense."""
 
     output: str | None = None
+    """The output that ranks the points, one of the sweep's outputs."""
     sense: Literal["max", "min"] = "max"
+    """`max`: the best point has the largest value of the output; `min`: the smallest."""
 
 
 class TargetSetting(StrictModel):
@@ -68,19 +80,30 @@ class TargetSetting(StrictModel):
     40 deg of pitch): where the output crosses it between converged neighbours."""
 
     output: str
+    """The output located, one of the sweep's outputs."""
     value: float
+    """The output's value to locate, in the unit its name carries; every crossing between converged
+    neighbours is reported, by linear interpolation."""
 
 
 class Settings(StrictModel):
     over: Annotated[list[AxisSetting], Field(min_length=1, max_length=6)]
+    """The axes of the grid, each path once; every combination of their values is a point."""
     analysis: Analyses
+    """The inner analysis evaluated at every point, or a list of them evaluated side by side."""
     tune: TuneSetting | None = None
     """Each device's drive tuned by its own drive NLP (`tuned_point`)."""
     outputs: Names | None = None
+    """The outputs of the inner analysis reported; none for all of them."""
     sensitivities: Names | Literal["all"] = []
+    """The parameters the outputs are differentiated by at every point (numeric device parameters or
+    drive settings); `all`: every one the inner analysis can."""
     executor: ExecutorSetting = ExecutorSetting()
+    """Where the points run."""
     best: BestSetting = BestSetting()
+    """The point marked best, by one output."""
     targets: list[TargetSetting] = []
+    """Output values located along a sweep of one axis."""
 
     @model_validator(mode="after")
     def _distinct_axes(self) -> Settings:
