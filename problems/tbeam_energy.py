@@ -32,6 +32,8 @@ class Material(StrictModel):
     youngs_modulus: Modulus = 64e9
     d31: PiezoCoefficient = -265e-12
     relative_permittivity: Annotated[float, Field(gt=0)] = 3400.0
+    """Relative permittivity eps_33 / eps_0, which with the modulus and d31 gives the coupling
+    k31^2."""
 
 
 class Beam(StrictModel):
@@ -48,10 +50,15 @@ class Settings(StrictModel):
     height: Length
     field: ElectricField
     actuation: Literal["web", "dual_flange", "single_flange"] = "web"
+    """The active region the field drives: the `web`, both flanges (`dual_flange`) or one flange
+    (`single_flange`)."""
     electromechanical_coupling: bool = True
     material: Material = Material()
+    """The piezoceramic of the beam."""
     beams: Annotated[dict[str, Beam], Field(min_length=1)]
+    """The beams optimised, by name, each of its own width."""
     curve_points: Annotated[int, Field(ge=3, le=2000)] = 60
+    """Web thicknesses of each beam's energy curve, evenly spaced from 2 % to 98 % of its width."""
 
 
 class EnergyProblem:

@@ -58,8 +58,11 @@ class SpecSetting(StrictModel):
     """An output's acceptable range, in the output's unit: `min`, `max` or both."""
 
     output: str
+    """The output bounded, one of the study's outputs."""
     min: float | None = None
+    """The least acceptable value of the output, in its unit."""
     max: float | None = None
+    """The largest acceptable value of the output, in its unit."""
 
     @model_validator(mode="after")
     def _a_range(self) -> SpecSetting:
@@ -84,6 +87,8 @@ class SobolSetting(StrictModel):
     power of two)."""
 
     samples: Annotated[int, Field(ge=0, le=8192)] = 0
+    """Base samples N of the Saltelli design of the Sobol indices (N x (D + 2) devices, D
+    factors): 0 for none, else a power of two from 8."""
 
     @model_validator(mode="after")
     def _power_of_two(self) -> SobolSetting:
@@ -114,17 +119,30 @@ class Settings(StrictModel):
     spread needs two); every design together at most MAX_POINTS devices, as a sweep."""
 
     analysis: Analyses
+    """The inner analysis evaluated for every device, or a list of them evaluated side by side."""
     tune: TuneSetting | None = None
     """Each device's drive tuned by its own drive NLP (`tuned_point`)."""
     tolerances: Annotated[list[ToleranceSetting], Field(min_length=1, max_length=40)]
+    """The fabrication tolerances, each drawn about the device's value."""
     correlations: list[CorrelationSetting] = []
+    """Groups of normal tolerances whose draws are correlated; tolerances in no group are drawn
+    independently."""
     samples: Annotated[int, Field(ge=0, le=MAX_POINTS)] = 200
+    """Monte-Carlo devices, whose outputs give the spread and the yield."""
     seed: Seed = 0
+    """Seed of every design's draws (Monte-Carlo, Sobol, Morris): the same seed gives the same
+    devices."""
     outputs: Names | None = None
+    """The outputs of the inner analysis reported; none for all of them."""
     spec: list[SpecSetting] = []
+    """Acceptable ranges of outputs: the yield is the fraction of Monte-Carlo devices within every
+    one."""
     sobol: SobolSetting = SobolSetting()
+    """A Saltelli design for first-order and total Sobol indices of each output."""
     morris: MorrisSetting = MorrisSetting()
+    """Morris trajectories for screening the tolerances by their elementary effects."""
     executor: ExecutorSetting = ExecutorSetting()
+    """Where the devices run."""
 
     @model_validator(mode="after")
     def _designs(self) -> Settings:

@@ -22,9 +22,16 @@ class ToleranceSetting(StrictModel):
     paths: Annotated[list[str], Field(min_length=2, max_length=40)] | None = None
     name: str | None = None
     distribution: Literal["normal", "uniform"] = "normal"
+    """The spread of the draw about the device's value: `normal`, with standard deviation `sigma`,
+    or `uniform`, within +- `half_width`."""
     sigma: Value | None = None
+    """Standard deviation of a `normal` tolerance: a quantity with the parameter's unit, or a
+    percentage of the nominal value ('5 %')."""
     half_width: Value | None = None
+    """Half-width of a `uniform` tolerance: a quantity with the parameter's unit, or a percentage of
+    the nominal value ('5 %')."""
     why: str = ""
+    """Where the tolerance comes from (e.g. 'photolithography'), recorded with it in the summary."""
 
     @model_validator(mode="after")
     def _width(self) -> ToleranceSetting:
@@ -55,9 +62,14 @@ class CorrelationSetting(StrictModel):
     joined by ' & ') names the group, one factor of the Sobol and Morris indices."""
 
     tolerances: Annotated[list[str], Field(min_length=2, max_length=40)]
+    """The correlated tolerances, by name, each a `normal` one."""
     matrix: list[list[float]]
+    """Their correlation matrix, in the order of `tolerances`: symmetric, with a unit diagonal,
+    positive semi-definite."""
     name: str | None = None
     why: str = ""
+    """Why the draws are correlated (e.g. 'one mask exposure'), a note for the reader; the analysis
+    does not use it."""
 
     @model_validator(mode="after")
     def _a_correlation_matrix(self) -> CorrelationSetting:
