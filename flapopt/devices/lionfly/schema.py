@@ -44,8 +44,11 @@ class Flexures(StrictModel):
     """The three hinges of the slider-rocker: O (wing), A (rocker-coupler), B (slider)."""
 
     O: Flexure  # noqa: E741 - the hinge is called O in the dissertation
+    """The wing hinge O, about which the rocker OA turns."""
     A: Flexure
+    """The hinge A joining the rocker OA and the coupler AB."""
     B: Flexure
+    """The hinge B joining the coupler AB to the actuator's tip, the slider."""
 
 
 def _one_mass_form(given: float | None, given_label: str, parts: dict[str, object],
@@ -68,7 +71,12 @@ class Actuator(StrictModel):
     size and thicknesses as a design does."""
 
     piezo_material: str = "PZT-5H"
+    """Library material of the two piezo layers: its Young's modulus and, for a layered mass, its
+    density; where it has the electrical data, also the capacitance, dielectric loss and field
+    limits."""
     shim_material: str = "shim"
+    """Library material of the centre shim: its Young's modulus and, for a layered mass, its
+    density."""
     piezo_thickness: Length
     shim_thickness: Length
     width: Length
@@ -145,6 +153,8 @@ class Transmission(StrictModel):
     link_material: str = "SUEX"
     coupler_stiffness: LinearStiffness | None = None
     reference: Literal["operating", "flat"] = "operating"
+    """Where the mechanism is unstrained: `operating`, at the initial flap angle (LF1203), or
+    `flat`, at the flat reference positions of Table 3.4.2 (LF07); see above."""
     initial_flap_angle: Angle | None = None
     linearisation_angle: Angle | None = None
     actuator_reference_position: Offset | None = None
@@ -181,13 +191,23 @@ class LionFlyConfig(DeviceBase):
     """A LionFly-type device: bimorph, slider-rocker, wing on a pitch hinge."""
 
     model: Literal["slider_rocker", "flap_pitch"]
+    """The model: `slider_rocker` (flap and actuator coordinates, compliant coupler: LF07) or
+    `flap_pitch` (flap and pitch, rigid coupler: LF1203 and its redesign)."""
     flexure_model: FlexureModel = FlexureModel()
+    """The pseudo-rigid-body constants of every flexure hinge."""
     actuator: Actuator
+    """The PZT bimorph that drives the slider."""
     transmission: Transmission
+    """The offset slider-rocker that turns the actuator's stroke into the flap angle."""
     flexures: Flexures
+    """The slider-rocker's three flexure hinges."""
     wing: Wing
+    """The wing, on its pitch hinge (the pitch hinge, planform and pitch damping are required by
+    `flap_pitch`)."""
     aerodynamics: Aerodynamics = Aerodynamics()
+    """The quasi-steady aerodynamic coefficients of the wing."""
     damping: Damping
+    """Viscous damping of the flap and pitch coordinates."""
 
     @model_validator(mode="after")
     def _device_checks(self) -> LionFlyConfig:
