@@ -34,6 +34,8 @@ class TBeamActuator(StrictModel):
     `d31_increase` is the high-field increase of |d31| (Sec. A.1.4.2, up to 0.4)."""
 
     material: str = "PZT-5H"
+    """Library material of the T-beam: its Young's modulus, and its field limits where it has
+    them."""
     length: Length
     pin_length: Length = 0.0
     width: Length
@@ -43,7 +45,11 @@ class TBeamActuator(StrictModel):
     second_moment: SecondMoment | None = None
     d31: PiezoCoefficient
     relative_permittivity: PositiveNumber = 3400.0
+    """Relative permittivity eps_33 / eps_0 of the beam, which with its modulus and d31 gives the
+    coupling k31^2."""
     electromechanical_coupling: bool = True
+    """Add the k31^2 stiffening of the web to the section's second moment (Table A.1.1's I_3,eff);
+    unused when `second_moment` is given."""
     d31_increase: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
     d31_saturation_field: ElectricField = 0.25e6
     rated_voltage: Voltage | None = None
@@ -65,6 +71,7 @@ class Hinge(StrictModel):
     thickness: Length
     width: Length
     material: str = "Mylar"
+    """Library material of the hinge; its Young's modulus gives the hinge's stiffness."""
 
 
 class Aerofoil(StrictModel):
@@ -77,10 +84,12 @@ class Aerofoil(StrictModel):
     frame_mass: Mass
     membrane_thickness: Length
     membrane_material: str = "Mylar"
+    """Library material of the membrane; its density gives the membrane's mass."""
     center_of_mass_span: Length
     center_of_mass_chord: Length
     center_of_pressure_span: Length | None = None
     hinge: Hinge
+    """The membrane flexure the aerofoil pitches about."""
 
 
 class QuasiSteadyCoefficients(StrictModel):
@@ -88,10 +97,17 @@ class QuasiSteadyCoefficients(StrictModel):
     C_R; drag C_D(0) = A - B, C_D(pi/2) = A + B with A = 1.4, B = 1.0."""
 
     translational_circulation: PositiveNumber = 1.2
+    """Translational circulation coefficient C_T of (2.11)-(2.13)."""
     rotational_circulation: PositiveNumber = math.pi
+    """Rotational circulation coefficient C_R of (2.11)-(2.13)."""
     drag_at_zero: PositiveNumber = 0.4
+    """Drag coefficient C_D(0) at zero angle of attack."""
     drag_at_normal: PositiveNumber = 2.4
+    """Drag coefficient C_D(pi/2) with the plate normal to the flow; it also sets the rotational
+    damping torque."""
     speed_floor: Annotated[float, Field(gt=0.0)] = 1e-4   # m/s, smooths |v| at v = 0
+    """A speed in m/s added in quadrature to the plate's speed, which keeps the loads smooth where
+    the plate is at rest."""
 
 
 class ClappingDamping(StrictModel):
@@ -108,19 +124,28 @@ class InertiaScale(StrictModel):
     J_phi_psi / sqrt(J_phi J_psi) of the estimate."""
 
     flap: PositiveNumber = 1.0
+    """Factor on the estimated flap inertia J_phi (rod and aerofoils about O)."""
     pitch: PositiveNumber = 1.0
+    """Factor on the estimated pitch inertia J_psi of each aerofoil."""
 
 
 class ClappingDeviceConfig(DeviceBase):
     """A clapping-wing device: T-beam, lever, two aerofoils on membrane hinges."""
 
     model: Literal["clapping"]
+    """The model: `clapping`, the two aerofoils of a wing set (psi_A, phi, psi_B)."""
     actuator: TBeamActuator
+    """The PZT T-beam that drives the lever."""
     lever: Lever
+    """The wing rod, which pivots at the fulcrum O."""
     aerofoil: Aerofoil
+    """Each of the two aerofoils of the wing set (both alike)."""
     aerodynamics: QuasiSteadyCoefficients = QuasiSteadyCoefficients()
+    """The quasi-steady flat-plate coefficients of the aerofoils."""
     damping: ClappingDamping
+    """Viscous damping of the flap and pitch coordinates."""
     inertia_scale: InertiaScale = InertiaScale()
+    """Factors on the estimated inertias, e.g. as fitted to measured resonances."""
 
     @model_validator(mode="after")
     def _known_materials(self) -> ClappingDeviceConfig:
