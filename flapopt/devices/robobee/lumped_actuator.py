@@ -27,6 +27,7 @@ class LumpedActuator(StrictModel):
     """k_a, m_a and G at the actuator tip; the part's mass; its rated voltage."""
 
     kind: Literal["lumped"] = "lumped"
+    """Selects the lumped actuator (the only kind)."""
     stiffness: LinearStiffness
     effective_mass: Mass
     force_gain: ForceGain

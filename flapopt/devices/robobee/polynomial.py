@@ -35,7 +35,11 @@ class PolynomialTransmission(StrictModel):
     """phi(x) = c_1 x + c_2 x^2 + ..., each c_k with its unit rad/m^k (SI after loading)."""
 
     kind: Literal["polynomial"]
+    """Selects the polynomial transmission."""
     coefficients: list[float] = Field(min_length=1, max_length=MAX_DEGREE)
+    """The coefficients c_1, c_2, ... of phi(x), each with its unit rad/m^k (e.g. ['2666 rad/m',
+    '-1e5 rad/m^2']); c_1, the small-motion ratio, positive. Not device parameters: they cannot be
+    designed."""
     flap_stiffness: FlapStiffness
     mass: MassOrZero = 0.0
 

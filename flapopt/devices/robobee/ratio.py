@@ -26,6 +26,7 @@ class RatioTransmission(StrictModel):
     """phi = T x, with the flap stiffness k_t of the transmission's own hinges."""
 
     kind: Literal["ratio"]
+    """Selects the constant-ratio transmission."""
     ratio: TransmissionRatio
     flap_stiffness: FlapStiffness
     mass: MassOrZero = 0.0

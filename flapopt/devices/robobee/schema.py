@@ -25,12 +25,20 @@ class LumpedFlapPitchConfig(DeviceBase):
     """A flap-pitch device with a lumped actuator and a lumped transmission."""
 
     model: Literal["lumped_flap_pitch"]
+    """The model: `lumped_flap_pitch`, flap and pitch coordinates."""
     flexure_model: FlexureModel = FlexureModel()
+    """The pseudo-rigid-body constants of the pitch hinge."""
     actuator: LumpedActuator
+    """The actuator, by its lumped values at the tip."""
     transmission: RatioTransmission | PolynomialTransmission = Field(discriminator="kind")
+    """The transmission from actuator displacement to flap angle: a constant `ratio` or a
+    `polynomial`."""
     wing: Wing
+    """The wing; its pitch hinge and planform are required."""
     aerodynamics: Aerodynamics = Aerodynamics()
+    """The quasi-steady aerodynamic coefficients of the wing."""
     damping: Damping
+    """Viscous damping of the flap and pitch coordinates (both required)."""
 
     @model_validator(mode="after")
     def _parts_needed(self) -> LumpedFlapPitchConfig:
