@@ -70,8 +70,8 @@ class Prior(StrictModel):
     value: Value
     """The prior's value of the parameter, with the parameter's unit, within the bounds."""
     sigma: Value
-    """The prior's standard deviation, with the parameter's unit: the residual (value - prior value)
-    / sigma joins the fit."""
+    """The prior's standard deviation, with the parameter's unit: the residual
+    (parameter - prior value) / sigma joins the fit."""
 
 
 class FitSetting(StrictModel):
