@@ -103,8 +103,8 @@ def time_stepping(model, p, rest, points: list[dict], reltol: float, steady: flo
     statics = StaticSolver(model)
     lifts, periods, z, previous_drive = [], 0, None, None
     for row in points:
-        drive = Drive(float(row["frequency_hz"]), float(row["voltage_dc_V"]),
-                      float(row["voltage_ac_V"]))
+        drive = Drive(float(row["frequency [Hz]"]), float(row["voltage_dc [V]"]),
+                      float(row["voltage_ac [V]"]))
         if previous_drive is None or (drive.dc, drive.ac) != (previous_drive.dc,
                                                               previous_drive.ac):
             z = rest_state(model, statics.solve(drive.dc, p, rest).q, drive.frequency)
@@ -123,8 +123,8 @@ def main() -> None:
         out = Path(folder) / "lf1203_periodic"
         wall_a = run_study(out)
         points = study_points(out)
-    reference = np.array([float(row["mean_lift_uN"]) * 1e-6 for row in points])
-    drives = [(row["voltage_dc_V"], row["voltage_ac_V"]) for row in points]
+    reference = np.array([float(row["mean_lift [uN]"]) * 1e-6 for row in points])
+    drives = [(row["voltage_dc [V]"], row["voltage_ac [V]"]) for row in points]
     floor = np.array([0.01 * max(abs(r) for r, d in zip(reference, drives, strict=True)
                                  if d == drive)
                       for drive in drives])

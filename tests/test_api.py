@@ -288,8 +288,8 @@ def test_typed_results_give_what_their_kind_holds():
     with pytest.raises(TypeError, match="no gridded data"):
         hover.to_xarray()
     bode = fo.load_result(ROOT / "results" / "lf1203_freqresp").bode("phi", "air")
-    assert list(bode.columns) == ["frequency_hz", "air_phi_magnitude_deg_per_V",
-                                  "air_phi_phase_deg"]
+    assert list(bode.columns) == ["frequency [Hz]", "air_phi_magnitude [deg/V]",
+                                  "air_phi_phase [deg]"]
     calibrated = fo.load_result(ROOT / "results" / "lf07_calibration").device()
     assert isinstance(calibrated, fo.Device)
     fig = hover.plot()

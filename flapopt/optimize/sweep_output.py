@@ -33,9 +33,11 @@ def sensitivity_column(output: str, path: str) -> str:
 
 def quantity_name(output: str, unit: str) -> str:
     """An output's name without the unit label its key carries when that is its unit
-    (`phi_pp_deg` in deg -> `phi_pp`), for a heading `name [unit]`."""
+    (`phi_pp_deg` in deg -> `phi_pp`, `pitch_hinge_stiffness_uNm` in uN*m ->
+    `pitch_hinge_stiffness`), for a heading `name [unit]`."""
     name, labelled = split_key(output)
-    return name if labelled is not None and labelled.display == unit else output
+    same = labelled is not None and labelled.display.replace(" ", "*") == unit.replace(" ", "*")
+    return name if same else output
 
 
 def variable_attributes(name: str, unit: str) -> dict[str, str]:
