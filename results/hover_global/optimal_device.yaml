@@ -1,6 +1,6 @@
 # LF1203-redesign: the optimum of flapopt study hover_global (problem optimize)
 # objective lift_per_weight = 0.6876616973559893, lift-to-weight 0.6876616973559893; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 dfe10fddfd7e2ad8e8959f2a0875e8d6f21e37d07825089f2d236a17cb4227c1
+# study config sha256 b8f4d59a06177cf7926b2ee37074450b0b6dbee0db17ad016cdb4b022a37d822
 # input hover_global.yaml sha256 2db39813e817e748dedf62fa91cf666aafbc8346f8d18b40e2fed5d135b3539e
 # input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f

@@ -1,6 +1,6 @@
 # LF1203-redesign: the optimum of flapopt study hover_pmnpt (problem optimize)
 # objective lift_per_weight = 0.3883354665463498, lift-to-weight 0.3883354665463498; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 65f77acd3cc7663c3a1daad672e9057f395f0fbabe25566fd6b427ee94c67c60
+# study config sha256 e121735dfbf897dd9e39eb20465338bcb130f5c1fc5ae59ef5b048e247f58a84
 # input hover_pmnpt.yaml sha256 1098e696ad76168a378ed5930a9774ce6d51ed11eebbe743646838949de9864b
 # input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
