@@ -1,6 +1,6 @@
 # LF1203: the optimum of flapopt study lf1203_robust_scenarios (problem optimize)
 # objective lift_per_weight = 0.024435988387992887, lift-to-weight 0.024435988387992887; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 3c3e8f0273c9915f5d3f4d361858f70a028a65ea373b3374c8d6e6754e51e4af
+# study config sha256 7c7cb8f4d8b2cc2b8c32176512ab8f4189db6d0a87c7907b1270e5443cdde3b1
 # input lf1203_robust_scenarios.yaml sha256 42da0793ccba664086aaa43207e270d796eaf5b32b313f1c1db4baa55dc67188
 # input ../devices/lf1203.yaml sha256 4a82ed2daf026763b06667a8cea02f5849f200197f742d687570b13a43e80225
 # the optimal drive (a study's, not a device value): frequency 43.020991563125726 Hz, dc 75.0 V, ac 75.0 V
