@@ -315,14 +315,19 @@ def _samples_dataset(study, rows, records, outputs: dict[str, str], units: dict[
     import xarray as xr
 
     data: dict[str, tuple] = {path: ("sample", np.array([r.coords[path] for r in records]),
-                                     {"units": unit or "1"}) for path, unit in units.items()}
+                                     {"units": unit or "1", "long_name": f"{path} as drawn"})
+                              for path, unit in units.items()}
     for name, unit in outputs.items():
         data[name] = ("sample", np.array([np.nan if r.outcome.outputs.get(name) is None
                                           else r.outcome.outputs[name] for r in records]),
                       variable_attributes(name, unit))
-    data["ok"] = ("sample", np.array([r.outcome.ok for r in records]))
-    data["status"] = ("sample", np.array([r.outcome.status for r in records], dtype=str))
-    data["design"] = ("sample", np.array([name for name, _ in rows], dtype=str))
+    data["ok"] = ("sample", np.array([r.outcome.ok for r in records]),
+                  {"long_name": "device converged and verified"})
+    data["status"] = ("sample", np.array([r.outcome.status for r in records], dtype=str),
+                      {"long_name": "solver status"})
+    data["design"] = ("sample", np.array([name for name, _ in rows], dtype=str),
+                      {"long_name": "the sampling design that drew the device (monte_carlo, "
+                                    "sobol, morris)"})
     return xr.Dataset(data, attrs={"study": study.name, "device": study.device.config.name})
 
 

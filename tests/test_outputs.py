@@ -134,3 +134,20 @@ def test_a_quantitys_description_names_its_member():
         "phi: " + outputs.declared("{coordinate}_pp").description)
     assert outputs.description("peak_bending_ratio.flexures.A").startswith("flexures.A: ")
     assert outputs.description("harmonic_distortion") is None     # not an orbit's
+
+
+def test_committed_netcdf_variables_carry_units_and_long_names():
+    from pathlib import Path
+
+    import xarray as xr
+
+    results = Path(__file__).resolve().parents[1] / "results"
+    datasets = sorted(results.glob("*/*.nc"))
+    assert datasets
+    for path in datasets:
+        with xr.open_dataset(path) as dataset:
+            for name, variable in dataset.data_vars.items():
+                assert variable.attrs.get("long_name"), f"{path}: {name}"
+            mean_lift = dataset.data_vars.get("mean_lift_uN")
+            if mean_lift is not None:
+                assert mean_lift.attrs["long_name"] == outputs.declared("mean_lift").description

@@ -84,7 +84,8 @@ def grid_dataset(plan: Plan, records: Sequence[PointRecord], outputs: dict[str, 
     coords = {}
     for axis in plan.axes:
         values = list(axis.values) if axis.numeric else [str(v) for v in axis.values]
-        coords[axis.path] = (axis.path, values, {"units": axis.unit or "1"})
+        coords[axis.path] = (axis.path, values, {"units": axis.unit or "1",
+                                                 "long_name": axis.path})
     data: dict[str, tuple] = {}
     ok = np.zeros(shape, dtype=bool)
     status = np.full(shape, "not evaluated", dtype=object)
@@ -92,8 +93,8 @@ def grid_dataset(plan: Plan, records: Sequence[PointRecord], outputs: dict[str, 
         index = plan.grid_index[r.index]
         ok[index] = r.outcome.ok
         status[index] = r.outcome.status
-    data["ok"] = (dims, ok, {"description": "point converged and verified"})
-    data["status"] = (dims, status.astype(str), {"description": "solver status"})
+    data["ok"] = (dims, ok, {"long_name": "point converged and verified"})
+    data["status"] = (dims, status.astype(str), {"long_name": "solver status"})
     for name, unit in outputs.items():
         array = np.full(shape, np.nan)
         for r in records:
@@ -111,5 +112,6 @@ def grid_dataset(plan: Plan, records: Sequence[PointRecord], outputs: dict[str, 
                     grad[plan.grid_index[r.index]] = value
             data[f"d_{name}_d_{path}"] = (dims, grad, {
                 "units": f"{unit}/{units.get(path) or '1'}",
-                "description": f"exact derivative of {name} with respect to {path}"})
+                "long_name": f"exact derivative of {quantity_name(name, unit)} with respect to "
+                             f"{path}"})
     return xr.Dataset(data, coords=coords, attrs=attrs)
