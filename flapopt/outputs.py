@@ -1,7 +1,7 @@
 """The output catalogue: every quantity a periodic orbit reports, declared once.
 
 A declaration (`Output`) gives the quantity's name, its unit (SI, the unit it is shown
-in, and the label of today's column keys), a description, how it is computed from an
+in, and the label of its summary keys), a description, how it is computed from an
 orbit — the orbit observable `flapopt.analysis.orbit_observables` evaluates, e.g.
 `mean:lift` = the mean of the model output `lift` over the period — and whether it has
 exact sensitivities (the adjoint of the collocation equations). A family is one
@@ -33,7 +33,7 @@ from typing import Any, Literal, Protocol
 @dataclass(frozen=True)
 class Unit:
     """A unit of an output: its SI unit, the unit it is shown in, the factor from SI to
-    that (display = factor * SI), and the label of today's column keys (`hz` for Hz,
+    that (display = factor * SI), and the label of summary keys (`hz` for Hz,
     `V_per_um` for V/um; '' for none, as a dimensionless ratio is keyed)."""
 
     si: str
