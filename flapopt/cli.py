@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import os
 
-# One BLAS thread unless the user says otherwise, set before any BLAS library loads:
-# flapopt's parallelism is across processes (Dask workers), and OpenBLAS's waiting
-# threads compete with MUMPS for the cores (a 16-scenario design NLP factorises 1.8x
-# faster on one thread on two cores; the single-device NLP takes the same time either way)
+# One BLAS thread unless the user says otherwise, set before any BLAS library loads
+# (numpy's as well; CasADi's own is pinned wherever flapopt builds IPOPT,
+# `flapopt.blas_threads`): flapopt's parallelism is across processes (Dask workers), and
+# OpenBLAS's waiting threads compete with MUMPS for the cores (a 16-scenario design NLP
+# factorises 1.8x faster on one thread on two cores; the single-device NLP takes the same
+# time either way)
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import re  # noqa: E402

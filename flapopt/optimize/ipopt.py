@@ -12,6 +12,7 @@ import casadi as ca
 import numpy as np
 
 from flapopt import interrupts
+from flapopt.blas_threads import pin_solver_threads
 from flapopt.compiled import Compiler
 from flapopt.optimize.design import DesignVariable
 from flapopt.optimize.expanded import ExpandedForm
@@ -62,6 +63,7 @@ class Ipopt:
     virtual machine, faster."""
 
     def __init__(self, form: KernelForm | ExpandedForm, options: dict | None = None):
+        pin_solver_threads()   # the same path on any machine, from the CLI or from Python
         self.form = form
         self._deadline = SolveDeadline(form.x.shape[0], form.lbg.size, form.P.shape[0])
         self._options = {**OPTIONS, **(options or {}), "iteration_callback": self._deadline}
