@@ -121,6 +121,8 @@ ArealDensity = Annotated[float, quantity("kg/m^2", "a mass per area", "0.34 mg/m
 MassPerLoad = Annotated[float, quantity("kg/N", "a mass per load", "0.17 mg/mN", nonnegative=True)]
 Load = Annotated[float, quantity("N", "a force", "110 mN", positive=True)]
 Duration = Annotated[float, quantity("s", "a duration", "60 s", positive=True)]
+Force = Annotated[float, quantity("N", "a force", "100 uN", positive=True)]
+PositiveAngle = Annotated[float, quantity("rad", "an angle", "60 deg", positive=True)]
 Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 def distinct(items: list) -> list:
     """An after-validator of a list: no item twice."""
@@ -135,6 +137,8 @@ Names = Annotated[list[str], AfterValidator(distinct)]
 #: the seed of a random design: what numpy's and SALib's generators accept (0 to 2^32 - 1)
 Seed = Annotated[int, Field(ge=0, le=2**32 - 1)]
 PositiveNumber = Annotated[float, Field(gt=0.0)]
+#: a safety factor on a strength or a limit (1: none)
+SafetyFactor = Annotated[float, Field(ge=1.0)]
 
 
 class StrictModel(BaseModel):

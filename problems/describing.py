@@ -33,7 +33,7 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
-from flapopt.problems.settings import DriveSetting, ModelOptions, PositiveAngle
+from flapopt.problems.settings import DriveSetting, ModelOptions
 
 from flapopt.analysis.linear import Linearizer
 from flapopt.analysis.statics import StaticSolver
@@ -44,7 +44,7 @@ from flapopt.device import Device
 from flapopt.devices.blade_element import BladeElementAerodynamics
 from flapopt.optimize.sweep import PointOutcome
 from flapopt.results import Result
-from flapopt.schema import ConfigError
+from flapopt.schema import ConfigError, PositiveAngle
 
 if TYPE_CHECKING:
     from flapopt.devices.flap_pitch import FlapPitchConfig

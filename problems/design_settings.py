@@ -7,27 +7,21 @@ sweep over optimums all read them here."""
 from __future__ import annotations
 
 import difflib
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, TypeAlias
 
 from flapopt.problems.execution import ExecutorSetting
 from flapopt.problems.mesh_settings import MeshSettings
 from flapopt.problems.robust_settings import RobustSetting
-from flapopt.problems.settings import (
-    DriveSetting,
-    Force,
-    Frequency,
-    FrequencyRange,
-    ModelOptions,
-    PositiveAngle,
-)
-from pydantic import Field
+from flapopt.problems.settings import DriveSetting, Frequency, FrequencyRange, ModelOptions
+from pydantic import Field, create_model
 
 from flapopt.device import Device
 from flapopt.optimize.constraints import Limits
 from flapopt.optimize.design import DRIVE_VARIABLES, DesignVariable
 from flapopt.optimize.ipopt import MAX_ITERATIONS
+from flapopt.optimize.limit_declarations import declarations, stated_limits
 from flapopt.optimize.processes import PROCESSES, thickness_limit
-from flapopt.schema import ConfigError, Duration, LengthOrZero, Seed, StrictModel
+from flapopt.schema import ConfigError, Duration, SafetyFactor, Seed, StrictModel
 from flapopt.units import UnitError, to_si
 
 Value = str | float
@@ -60,7 +54,7 @@ class DesignSetting(StrictModel):
 class BucklingSetting(StrictModel):
     """Buckling of the coupler hinges (3.2) under the compressive actuator force."""
 
-    safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
+    safety_factor: SafetyFactor = 1.0
     """Safety factor on the compressive actuator force against each hinge's critical load."""
     end_condition: Literal["fixed-free", "pinned-pinned", "fixed-fixed"] = "fixed-free"
     """The hinges' end condition under axial load: the critical load is that of the fixed-free
@@ -69,34 +63,43 @@ class BucklingSetting(StrictModel):
     """The coupler hinges held against buckling."""
 
 
-class LimitSettings(StrictModel):
-    yield_safety_factor: Annotated[float, Field(ge=1.0)] = 1.0
-    """Every hinge's bending within its allowed angle (3.1) with this safety factor at every mesh
-    point."""
-    buckling: BucklingSetting | None = BucklingSetting()
-    """Buckling of the coupler hinges under the actuator force; on by default for devices that have
-    them, none to leave it out."""
-    max_flap_pp: PositiveAngle | None = None
-    max_pitch: PositiveAngle | None = None
-    toggle_margin: PositiveAngle | None = None
-    max_actuator_strain: Annotated[float, Field(gt=0, lt=0.1)] | None = None
-    """Bending strain at the actuator's root from the transmission's load (a number,
-    e.g. 5.0e-4)."""
-    piezo_field_safety_factor: Annotated[float, Field(ge=1.0)] | None = None
-    """Every piezo layer's field within its material's limits along and against poling
-    over the whole cycle, with this safety factor (>= 1); the actuator's voltage
-    rating then stays the amplifier's fixed rating."""
-    wing_safety_factor: Annotated[float, Field(ge=1.0)] | None = None
-    """The wing's structure (spar or structural veins) within its strength with this
-    safety factor at every mesh point."""
-    max_wing_tip_deflection: Annotated[float, Field(gt=0, lt=1)] | None = None
-    """The wing's tip deflection within this fraction of its span at every mesh point."""
-    min_assembly_margin: LengthOrZero = 0.0
-    """The least margin of the assembly condition (4.1) the design keeps; 0 allows the
-    degenerate slider-rocker whose toggle slider position r1_0 (4.3) is 0."""
-    min_mean_lift: Force | None = None
-    min_lift_to_weight: Annotated[float, Field(gt=0)] | None = None
-    """The least mean lift over the device's weight the design keeps."""
+#: the limit a study states as its nested `buckling` (with the end condition and the
+#: hinges, the `Limits` fields after it), in this field's place
+BUCKLING_LIMIT = "buckling_safety_factor"
+
+
+def limit_settings_model(limits: type[Limits] = Limits) -> type[StrictModel]:
+    """The `limits:` settings of a study, generated from the declaration of `limits`: a
+    field of the same name, type (unit, bounds), default and description for each field
+    a study states (`Stated`), in the declaration's order, and the nested `buckling` in
+    place of the buckling fields."""
+    fields: dict[str, Any] = {}
+    for name, declared in declarations(limits).items():
+        if name == BUCKLING_LIMIT:
+            fields["buckling"] = (BucklingSetting | None, Field(
+                BucklingSetting(), description="Buckling of the coupler hinges under the "
+                "actuator force; on by default for devices that have them, none to leave "
+                "it out."))
+        statement = declared.stated
+        if statement is not None:
+            annotation = statement.annotation if statement.default is not None else (
+                statement.annotation | None)
+            fields[name] = (annotation, Field(statement.default,
+                                              description=statement.description))
+    return create_model("LimitSettings", __base__=StrictModel, __module__=__name__,
+                        **fields)
+
+
+if TYPE_CHECKING:
+    #: what mypy sees of the generated model (its fields are read by `stated_values`)
+    LimitSettings: TypeAlias = StrictModel
+else:
+    LimitSettings = limit_settings_model()
+
+
+def stated_values(lim: LimitSettings) -> dict[str, Any]:
+    """A study's `limits:` by field name: the typed accessor of the generated model."""
+    return dict(lim)
 
 
 class MultistartSetting(StrictModel):
@@ -281,7 +284,7 @@ POWER_SCALE = 1e-4
 #: the limits a study states as the NLP takes them (the field of `LimitSettings` is the
 #: `Limits` field of the same name, in SI); `buckling` and the voltage rating are
 #: resolved against the device by `limits_from`, the power row is the Pareto front's
-PASSED_LIMITS = tuple(name for name in LimitSettings.model_fields if name != "buckling")
+PASSED_LIMITS = tuple(stated_limits(Limits))
 
 
 def limits_of(settings: Settings, device: Device, variables: list[DesignVariable]) -> Limits:
@@ -298,7 +301,8 @@ def rated_field_parameter(lim: LimitSettings, designed: list[str]) -> str | None
     """The parameter the voltage rating is proportional to when it is designed (a rated
     field: the rating follows the piezo-layer thickness), unless the layer fields are
     limited themselves and the rating is the amplifier's; None otherwise."""
-    if RATED_FIELD_PARAMETER in designed and lim.piezo_field_safety_factor is None:
+    if (RATED_FIELD_PARAMETER in designed
+            and stated_values(lim)["piezo_field_safety_factor"] is None):
         return RATED_FIELD_PARAMETER
     return None
 
@@ -312,9 +316,10 @@ def limits_from(lim: LimitSettings, drive: DriveSetting, device: Device,
     drive voltages allow |V_DC| + V_AC above it (otherwise the bounds, or the fixed drive
     checked at load, already keep it, and a duplicate constraint would share the
     multiplier of the bound); `pareto` keeps the mean-input-power row."""
-    buckling = lim.buckling
+    stated = stated_values(lim)
+    buckling = stated["buckling"]
     if "buckling" not in lim.model_fields_set and not any(
-            c.limit == "buckling_safety_factor" for c in device.kind.constraints):
+            c.limit == BUCKLING_LIMIT for c in device.kind.constraints):
         buckling = None      # the default applies only to devices with coupler hinges
     bounds = {v.name: (v.lower, v.upper) for v in variables}
     dc_lo, dc_hi = bounds.get("drive.dc", (drive.dc, drive.dc))
@@ -327,7 +332,7 @@ def limits_from(lim: LimitSettings, drive: DriveSetting, device: Device,
             rated * min(lowest, 1.0) * (1 + 1e-12)):
         rated = None
     return Limits(
-        **{name: getattr(lim, name) for name in PASSED_LIMITS},
+        **{name: stated[name] for name in PASSED_LIMITS},
         buckling_safety_factor=None if buckling is None else buckling.safety_factor,
         buckling_end_condition="fixed-free" if buckling is None else buckling.end_condition,
         buckling_hinges=() if buckling is None else tuple(buckling.hinges),

@@ -12,7 +12,6 @@ from flapopt.problems import orbit_sweeps
 from flapopt.problems.mesh_settings import check_mesh
 from flapopt.problems.periodic_settings import Settings as PeriodicSettings
 from flapopt.problems.settings import (
-    Force,
     Frequency,
     FrequencyRange,
     VoltageAny,
@@ -32,7 +31,7 @@ from flapopt.models import ModelError, bind, build_model
 from flapopt.models.common import AirModel, Environment, Kinematics, air_model_record
 from flapopt.outputs import MEAN_LIFT
 from flapopt.results import Result, SolverError
-from flapopt.schema import ConfigError, Names, StrictModel, distinct
+from flapopt.schema import ConfigError, Force, Names, StrictModel, distinct
 
 
 class ThrustPoint(StrictModel):

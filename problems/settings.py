@@ -14,9 +14,6 @@ from flapopt.schema import ConfigError, FieldError, StrictModel, quantity
 
 Frequency = Annotated[float, quantity("Hz", "a frequency", "10 Hz", positive=True)]
 VoltageAny = Annotated[float, quantity("V", "a voltage", "0 V")]
-Force = Annotated[float, quantity("N", "a force", "100 uN", positive=True)]
-PositiveAngle = Annotated[float, quantity("rad", "an angle", "60 deg", positive=True)]
-
 
 
 class FrequencyRange(StrictModel):

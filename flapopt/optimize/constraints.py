@@ -23,13 +23,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, fields
-from typing import Literal, Protocol, TypeAlias
+from typing import Annotated, Literal, Protocol, TypeAlias
 
 import casadi as ca
 import numpy as np
+from annotated_types import Gt, Lt
 
 from flapopt.components.flexure import BUCKLING_END_CONDITIONS
-from flapopt.schema import ConfigError
+from flapopt.optimize.limit_declarations import Stated, limit, served_by, setting
+from flapopt.schema import ConfigError, Force, LengthOrZero, PositiveAngle, SafetyFactor
 
 Symbolic: TypeAlias = ca.SX | ca.MX
 Scope = Literal["point", "design"]
@@ -50,46 +52,62 @@ class Rows:
     upper: float | np.ndarray
 
 
+#: fractions a study states as plain numbers, with their bounds
+_STRAIN = Annotated[float, Gt(0), Lt(0.1)]
+_FRACTION_OF_SPAN = Annotated[float, Gt(0), Lt(1)]
+_POSITIVE_RATIO = Annotated[float, Gt(0)]
+
+
 @dataclass(frozen=True)
 class Limits:
     """Strength, validity and performance limits of a design (SI, radians).
 
     A limit left None is not imposed. The critical load of buckling is (3.2) for a
-    fixed-free flexure times the factor of `buckling_end_condition`."""
+    fixed-free flexure times the factor of `buckling_end_condition`.
 
-    yield_safety_factor: float | None = None
-    buckling_safety_factor: float | None = None
-    buckling_end_condition: str = "fixed-free"
-    buckling_hinges: tuple[str, ...] = ("A", "B")
-    rated_voltage: float | None = None
+    Each field is declared once here (`flapopt.optimize.limit_declarations`): `limit` or
+    `setting`, what serves it, and how a study states it (`Stated`: a study's `limits:`
+    are generated from these, `flapopt.problems.design_settings.LimitSettings`). The
+    buckling fields are stated as the study's nested `buckling`, the voltage rating is the
+    device's, the power row's scale the Pareto front's (`limits_from`)."""
+
+    yield_safety_factor: float | None = limit(Stated(
+        SafetyFactor, "Every hinge's bending within its allowed angle (3.1) with this "
+        "safety factor at every mesh point.", default=1.0))
+    buckling_safety_factor: float | None = limit()
+    buckling_end_condition: str = setting("fixed-free")
+    buckling_hinges: tuple[str, ...] = setting(("A", "B"))
+    rated_voltage: float | None = limit(served_by="nlp")
     #: a parameter the rating is proportional to (the piezo-layer thickness: a rated
     #: field), with the rated voltage holding at its base value; None: a fixed rating
-    rated_voltage_per: str | None = None
-    max_flap_pp: float | None = None
-    max_pitch: float | None = None
-    toggle_margin: float | None = None
-    #: largest bending strain the transmission's load may put on the actuator's root
-    max_actuator_strain: float | None = None
-    #: every piezo layer's field within the material's limits along and against poling,
-    #: with this safety factor (`PiezoFieldLimits`)
-    piezo_field_safety_factor: float | None = None
-    #: the wing's structural veins within their strength, with this safety factor, and
-    #: their tip deflection within this fraction of the span (`WingStructure`)
-    wing_safety_factor: float | None = None
-    max_wing_tip_deflection: float | None = None
-    #: least margin [m] of the assembly condition (4.1), a setting of the always-on row
-    min_assembly_margin: float = 0.0
-    min_mean_lift: float | None = None
-    min_lift_to_weight: float | None = None
+    rated_voltage_per: str | None = setting(None)
+    max_flap_pp: float | None = limit(Stated(PositiveAngle))
+    max_pitch: float | None = limit(Stated(PositiveAngle))
+    toggle_margin: float | None = limit(Stated(PositiveAngle))
+    max_actuator_strain: float | None = limit(Stated(
+        _STRAIN, "Bending strain at the actuator's root from the transmission's load (a "
+        "number, e.g. 5.0e-4)."))
+    piezo_field_safety_factor: float | None = limit(Stated(
+        SafetyFactor, "Every piezo layer's field within its material's limits along and "
+        "against poling over the whole cycle, with this safety factor (>= 1); the "
+        "actuator's voltage rating then stays the amplifier's fixed rating."))
+    wing_safety_factor: float | None = limit(Stated(
+        SafetyFactor, "The wing's structure (spar or structural veins) within its strength "
+        "with this safety factor at every mesh point."))
+    max_wing_tip_deflection: float | None = limit(Stated(
+        _FRACTION_OF_SPAN, "The wing's tip deflection within this fraction of its span at "
+        "every mesh point."))
+    #: a setting of the always-on assembly row (`Assembly`)
+    min_assembly_margin: float = setting(0.0, Stated(
+        LengthOrZero, "The least margin of the assembly condition (4.1) the design keeps; "
+        "0 allows the degenerate slider-rocker whose toggle slider position r1_0 (4.3) is "
+        "0.", default=0.0))
+    min_mean_lift: float | None = limit(Stated(Force), served_by="nlp")
+    min_lift_to_weight: float | None = limit(Stated(
+        _POSITIVE_RATIO, "The least mean lift over the device's weight the design keeps."),
+        served_by="nlp")
     #: scale [W] of the mean-input-power row kept for epsilon-constraint solves (Pareto)
-    power_scale: float | None = None
-
-
-#: the limits the NLP itself serves for every device (drive and performance)
-GENERIC_LIMITS = ("rated_voltage", "min_mean_lift", "min_lift_to_weight", "power_scale")
-#: settings of a limit that are not limits themselves
-LIMIT_SETTINGS = ("buckling_end_condition", "buckling_hinges", "rated_voltage_per",
-                  "min_assembly_margin")
+    power_scale: float | None = limit(served_by="nlp")
 
 
 class ConstraintError(ConfigError):
@@ -335,14 +353,15 @@ class DeadPointMargin:
 
 
 def requested_limits(limits: Limits) -> list[str]:
-    """The limits a Limits object asks for (set, not None)."""
-    return [f.name for f in fields(limits) if f.name not in LIMIT_SETTINGS
+    """The limits a Limits object asks for (set, not None; not a setting)."""
+    settings = served_by(type(limits), "setting")
+    return [f.name for f in fields(limits) if f.name not in settings
             and getattr(limits, f.name) is not None]
 
 
 def missing_providers(limits: Limits, providers: Sequence[ConstraintProvider]) -> list[str]:
     """The requested limits that neither the NLP nor any provider serves."""
-    served = set(GENERIC_LIMITS) | {p.limit for p in providers}
+    served = set(served_by(type(limits), "nlp")) | {p.limit for p in providers}
     return [name for name in requested_limits(limits) if name not in served]
 
 
