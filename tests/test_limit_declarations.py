@@ -34,7 +34,7 @@ from flapopt.optimize.constraints import (
     provided_rows,
     requested_limits,
 )
-from flapopt.optimize.limit_declarations import Stated, declarations, limit, served_by
+from flapopt.optimize.limit_declarations import Stated, declarations, fields_served_by, limit
 from flapopt.schema import PositiveAngle
 from flapopt.settings_reference import model_sections
 
@@ -57,8 +57,8 @@ def test_every_stated_limit_is_an_nlp_limit_of_the_same_name():
 def test_every_nlp_limit_is_served():
     assert set(declarations(Limits)) == {f.name for f in fields(Limits)}
     provided = {c.limit for kind in kinds().values() for c in kind.constraints} - {""}
-    assert provided == set(served_by(Limits, "provider"))
-    assert set(served_by(Limits, "nlp")) == {"rated_voltage", "min_mean_lift",
+    assert provided == set(fields_served_by(Limits, "provider"))
+    assert set(fields_served_by(Limits, "nlp")) == {"rated_voltage", "min_mean_lift",
                                              "min_lift_to_weight", "power_scale"}
     # a setting of rows is never a limit asked for, whatever its value
     settings = Limits(buckling_end_condition="fixed-fixed", buckling_hinges=("O",),

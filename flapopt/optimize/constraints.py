@@ -30,7 +30,7 @@ import numpy as np
 from annotated_types import Gt, Lt
 
 from flapopt.components.flexure import BUCKLING_END_CONDITIONS
-from flapopt.optimize.limit_declarations import Stated, limit, served_by, setting
+from flapopt.optimize.limit_declarations import Stated, fields_served_by, limit, setting
 from flapopt.schema import ConfigError, Force, LengthOrZero, PositiveAngle, SafetyFactor
 
 Symbolic: TypeAlias = ca.SX | ca.MX
@@ -354,14 +354,14 @@ class DeadPointMargin:
 
 def requested_limits(limits: Limits) -> list[str]:
     """The limits a Limits object asks for (set, not None; not a setting)."""
-    settings = served_by(type(limits), "setting")
+    settings = fields_served_by(type(limits), "setting")
     return [f.name for f in fields(limits) if f.name not in settings
             and getattr(limits, f.name) is not None]
 
 
 def missing_providers(limits: Limits, providers: Sequence[ConstraintProvider]) -> list[str]:
     """The requested limits that neither the NLP nor any provider serves."""
-    served = set(served_by(type(limits), "nlp")) | {p.limit for p in providers}
+    served = set(fields_served_by(type(limits), "nlp")) | {p.limit for p in providers}
     return [name for name in requested_limits(limits) if name not in served]
 
 

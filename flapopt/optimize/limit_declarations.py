@@ -60,7 +60,7 @@ def declarations(limits: type) -> dict[str, Declaration]:
     return {f.name: f.metadata[DECLARATION] for f in fields(limits)}
 
 
-def served_by(limits: type, server: Server) -> tuple[str, ...]:
+def fields_served_by(limits: type, server: Server) -> tuple[str, ...]:
     """The fields of a `Limits` dataclass that `server` serves."""
     return tuple(name for name, declared in declarations(limits).items()
                  if declared.served_by == server)
