@@ -52,7 +52,7 @@ class Rows:
     upper: float | np.ndarray
 
 
-#: fractions a study states as plain numbers, with their bounds
+#: the limits a study states as numbers without a unit, with their bounds
 _STRAIN = Annotated[float, Gt(0), Lt(0.1)]
 _FRACTION_OF_SPAN = Annotated[float, Gt(0), Lt(1)]
 _POSITIVE_RATIO = Annotated[float, Gt(0)]
