@@ -81,9 +81,14 @@ class Limits:
     #: a parameter the rating is proportional to (the piezo-layer thickness: a rated
     #: field), with the rated voltage holding at its base value; None: a fixed rating
     rated_voltage_per: str | None = setting(None)
-    max_flap_pp: float | None = limit(Stated(PositiveAngle))
-    max_pitch: float | None = limit(Stated(PositiveAngle))
-    toggle_margin: float | None = limit(Stated(PositiveAngle))
+    max_flap_pp: float | None = limit(Stated(
+        PositiveAngle, "The flap angle's peak-to-peak over the cycle within this angle."))
+    max_pitch: float | None = limit(Stated(
+        PositiveAngle, "The wing's pitch angle within plus or minus this angle at every "
+        "mesh point (the quasi-steady normal-force coefficient's range of validity)."))
+    toggle_margin: float | None = limit(Stated(
+        PositiveAngle, "The flap angle at least this far from the slider-rocker's toggle "
+        "(dead-point) angle at every mesh point."))
     max_actuator_strain: float | None = limit(Stated(
         _STRAIN, "Bending strain at the actuator's root from the transmission's load (a "
         "number, e.g. 5.0e-4)."))
@@ -102,7 +107,8 @@ class Limits:
         LengthOrZero, "The least margin of the assembly condition (4.1) the design keeps; "
         "0 allows the degenerate slider-rocker whose toggle slider position r1_0 (4.3) is "
         "0.", default=0.0))
-    min_mean_lift: float | None = limit(Stated(Force), served_by="nlp")
+    min_mean_lift: float | None = limit(Stated(
+        Force, "The least mean lift over the cycle the design keeps."), served_by="nlp")
     min_lift_to_weight: float | None = limit(Stated(
         _POSITIVE_RATIO, "The least mean lift over the device's weight the design keeps."),
         served_by="nlp")
