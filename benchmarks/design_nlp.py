@@ -16,7 +16,9 @@ iterations, orbit solves, the two optima and the ratio. A single start flatters 
 or the other (from some starts SLSQP stops at a worse optimum), so the redesign study is
 also run from every start of its multi-start (0: the initial design, k: its k-th draw),
 and so is the hover study (27 design variables):
-each method's optimum and time per start, the ratio where both reach the same optimum,
+each method's optimum and time per start (a nested end point counts as an optimum only
+when SLSQP reports success there within the constraints, 1e-6 of the scaled rows; IPOPT's
+only when it reports success), the ratio where both reach the same optimum,
 the total time and the time per start that reaches the best optimum, with and without each
 method's one-off builds (collocation; the NLP, its compiled kernels from the cache). Run
 (several minutes: hover's nested solves are slow):
@@ -90,6 +92,13 @@ class Nested:
 
         return [{"type": "ineq", "fun": below_upper}, {"type": "ineq", "fun": above_lower}]
 
+    def violation(self, u: np.ndarray) -> float:
+        """The largest violation of the constraint rows at u (the rows are O(1) scaled; an
+        orbit that does not converge counts as a violation of 1e3)."""
+        g = self.evaluate(u)[1]
+        lower, upper = self.problem.lbg[self.rows], self.problem.ubg[self.rows]
+        return float(max(np.max(lower - g, initial=0.0), np.max(g - upper, initial=0.0)))
+
 
 def setup(study_path: Path):
     """The study's NLP and optimizer, and the seconds of the one-off builds."""
@@ -114,9 +123,16 @@ def setup(study_path: Path):
         solver_build, nlp_build
 
 
+#: largest constraint violation of a nested optimum that counts as one (the NLP's rows are
+#: O(1) scaled; IPOPT's own tolerance is 1e-8)
+FEASIBLE = 1e-6
+
+
 def both_methods(problem, optimizer, start) -> tuple:
     """The simultaneous solve and the nested SLSQP from one start: (solution, seconds,
-    nested objective, nested seconds, SciPy result, the Nested evaluator)."""
+    nested objective, nested seconds, SciPy result, the Nested evaluator). The nested
+    objective is NaN unless SLSQP reports success at a point within the constraints
+    (`FEASIBLE`): an end point SLSQP does not call an optimum is not counted as one."""
     clock = time.perf_counter()
     simultaneous = optimizer.solve(start)
     t_simultaneous = time.perf_counter() - clock
@@ -128,7 +144,9 @@ def both_methods(problem, optimizer, start) -> tuple:
                       constraints=nested.constraints(),
                       options={"ftol": 1e-12, "maxiter": 500})
     t_nested = time.perf_counter() - clock
-    return (simultaneous, t_simultaneous, -result.fun * start.objective, t_nested, result,
+    counted = result.success and nested.violation(result.x) <= FEASIBLE
+    return (simultaneous, t_simultaneous,
+            -result.fun * start.objective if counted else float("nan"), t_nested, result,
             nested)
 
 
@@ -154,7 +172,9 @@ def compare(study_path: Path, timings: dict, start_index: int | None = None) -> 
     print(f"    active: {', '.join(active)}")
     print(f"(b) nested SLSQP: {result.message}, {result.nit} iterations, "
           f"{nested.orbit_solves} orbit solves ({nested.newton_steps} Newton steps), "
-          f"{t_nested:.2f} s, lift/weight {nested_objective:.8g}")
+          f"{t_nested:.2f} s, lift/weight {-result.fun * start.objective:.8g}, largest "
+          f"constraint violation {nested.violation(result.x):.1e}"
+          + ("" if np.isfinite(nested_objective) else " (not counted as an optimum)"))
     nested_values = problem.values_of(result.x)
     print(f"    {'variable':42s} {'simultaneous':>14s} {'nested':>14s}")
     for v in variables:
@@ -188,7 +208,7 @@ def multistart(study_path: Path) -> dict[str, float]:
                                                                       start)
         rows.append((k, simultaneous.objective if simultaneous.success else np.nan, t_a,
                      nested_objective, t_b))
-    best = np.nanmax([max(r[1], r[3]) for r in rows])
+    best = np.nanmax([objective for r in rows for objective in (r[1], r[3])])
     print(f"\n== {study.name}: every start of its multi-start ({len(rows)} starts), best "
           f"optimum {best:.6g}")
     print(f"   {'start':>5s} {'simultaneous':>13s} {'[s]':>6s} {'nested':>10s} {'[s]':>6s} "
