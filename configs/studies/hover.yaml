@@ -108,6 +108,9 @@ settings:
   # each start may take IPOPT's 500 iterations (the converged ones take 70-320), so which
   # starts finish does not depend on the machine; 120 s of wall time only as a safety net
   multistart: {starts: 24, seed: 1, sampling: latin_hypercube, max_iterations: 500}
+  # the starts on two local Dask workers (`--workers N` for more): each start's outcome is
+  # its own, so the record is the serial one, in about two thirds of the time here
+  executor: {kind: dask, workers: 2}
   solve_time_limit: 120 s
   sensitivities: true
   pareto: {points: 5, lowest: 0.2}
