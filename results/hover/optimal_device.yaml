@@ -1,7 +1,7 @@
 # LF1203-redesign: the optimum of flapopt study hover (problem optimize)
 # objective lift_per_weight = 0.6876616973559893, lift-to-weight 0.6876616973559893; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 c431733deb4a5cb39ee1e6aae7e54568b32c3b61948895f657ec8cfc062fea39
-# input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
+# study config sha256 eedac600296401928eb1a343c09da84832d4ccc792b52f93c311da4f826ca1c6
+# input hover.yaml sha256 3171f4180a4a48bc3fb30efbd262f9129cf926ab753bdbabf4616cabbb632b0b
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
 # the optimal drive (a study's, not a device value): frequency 97.65105555957568 Hz, dc 7.596613419013093e-09 V, ac 165.16643546199583 V
 # designed values (written below in SI, to round-trip exactly):

@@ -1,8 +1,8 @@
 # LF1203-redesign: the optimum of flapopt study hover_pmnpt (problem optimize)
 # objective lift_per_weight = 0.3883354665463498, lift-to-weight 0.3883354665463498; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 e121735dfbf897dd9e39eb20465338bcb130f5c1fc5ae59ef5b048e247f58a84
+# study config sha256 46418ae4b0d607b56e3af7a121e4bc06c10ff1cb1294f4a1cdd1ba429adab22e
 # input hover_pmnpt.yaml sha256 1098e696ad76168a378ed5930a9774ce6d51ed11eebbe743646838949de9864b
-# input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
+# input hover.yaml sha256 3171f4180a4a48bc3fb30efbd262f9129cf926ab753bdbabf4616cabbb632b0b
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
 # the optimal drive (a study's, not a device value): frequency 95.09205963094203 Hz, dc -5.789731906138278e-10 V, ac 127.00097361457212 V
 # designed values (written below in SI, to round-trip exactly):

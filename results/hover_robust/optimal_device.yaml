@@ -1,8 +1,8 @@
 # LF1203-redesign: the optimum of flapopt study hover_robust (problem optimize)
 # objective lift_per_weight = 0.3855398532091822, lift-to-weight 0.3855398532091822; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 07b921d645832b5db992ccb2decfec9e1d8111ae737072e886a97eb485f456ed
+# study config sha256 626efada8e590b2fa1fcfab42b85e06c2ed0ba3c3aada68cc7aa4fb9c87d57de
 # input hover_robust.yaml sha256 1ac77edc5a1ce2c709bf97ba8763b0379c65ac9319b7d4536cdeb47a94d301a7
-# input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
+# input hover.yaml sha256 3171f4180a4a48bc3fb30efbd262f9129cf926ab753bdbabf4616cabbb632b0b
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
 # the optimal drive (a study's, not a device value): frequency 100.66924972220409 Hz, dc 9.439734317186602e-10 V, ac 164.85900056567908 V
 # designed values (written below in SI, to round-trip exactly):
