@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 import yaml
-from flapopt.problems import KINDS
+from flapopt.problems import KINDS, run_kind
 from flapopt.problems import sweep as sweep_kind
 
 from flapopt.study import Execution, load_study
@@ -46,7 +46,7 @@ SCHEDULER_SHARE = 0.1
 
 def timed_run(study) -> tuple[float, dict]:
     start = time.perf_counter()
-    result = sweep_kind.run(study)
+    result = run_kind(sweep_kind, study)
     return time.perf_counter() - start, result.summary
 
 

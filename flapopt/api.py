@@ -169,7 +169,7 @@ def run(target: Study | str | Path, *, out: str | Path | None = None,
     `<out>.failed/`)."""
     from flapopt import checkpoints, compiled, interrupts
     from flapopt.limits import check_workers
-    from flapopt.problems import KINDS
+    from flapopt.problems import KINDS, run_kind
     from flapopt.publish import destination
     from flapopt.results import SolverError, write_failure, write_result
 
@@ -187,7 +187,7 @@ def run(target: Study | str | Path, *, out: str | Path | None = None,
     resolved = the_study.resolved()
     with checkpoints.claims(), interrupts.handling():
         try:
-            result = kind.run(the_study)
+            result = run_kind(kind, the_study)
             interrupts.check()
             # rows taken once: the folder and the typed result both read them
             result.tables = {name: (header, [list(row) for row in rows])

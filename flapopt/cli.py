@@ -115,7 +115,7 @@ def _execute(study: Study, out: Path | None, workers: int | None = None,
     import dataclasses
 
     from flapopt import checkpoints, compiled, interrupts
-    from flapopt.problems import KINDS
+    from flapopt.problems import KINDS, run_kind
     from flapopt.publish import OutputError
     from flapopt.results import SolverError, write_failure, write_result
     from flapopt.schema import ConfigError
@@ -139,7 +139,7 @@ def _execute(study: Study, out: Path | None, workers: int | None = None,
     resolved = study.resolved()
     try:
         with checkpoints.claims(), interrupts.handling():
-            result = kind.run(study)
+            result = run_kind(kind, study)
             interrupts.check()
             write_result(target, resolved, result)
             checkpoints.remove_checkpoint(target.checkpoint)

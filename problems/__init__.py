@@ -2,9 +2,11 @@
 
 Each module handles one kind that a study YAML can name (`problem: freqresp`) and is a
 `ProblemKind`: a `Settings` schema, `check(study)` for the checks that need the device
-(run before anything is computed), `run(study) -> Result` (the summary, tables and
-figures, written by `flapopt.results.write_result` and nothing else) and
-`headline(summary)`, the lines for the terminal. A kind that needs no device file sets
+(run before anything is computed), `solve(study)` (every solver call of the kind, giving
+its frozen `<Kind>Solution`), `report(study, solution) -> Result` (the summary, tables and
+figures from the solution alone, written by `flapopt.results.write_result` and nothing
+else; `registry.run_kind` composes the two) and `headline(summary)`, the lines for the
+terminal. A kind that needs no device file sets
 `NEEDS_DEVICE = False`. The kinds, and the point analyses of those that can be one point
 of a sweep, are registered in `registry`."""
 
@@ -14,6 +16,6 @@ if __name__ != "flapopt.problems":  # pragma: no cover - a guard against a secon
     raise ImportError("the problem kinds are the package flapopt.problems; import them under "
                       "that name, not as 'problems'")
 
-from flapopt.problems.registry import KINDS, ProblemKind  # noqa: E402
+from flapopt.problems.registry import KINDS, ProblemKind, run_kind  # noqa: E402
 
-__all__ = ["KINDS", "ProblemKind"]
+__all__ = ["KINDS", "ProblemKind", "run_kind"]

@@ -24,9 +24,19 @@ class ProblemKind(Protocol):
 
     def check(self, study) -> None: ...
 
-    def run(self, study) -> Result: ...
+    def solve(self, study) -> Any: ...
+
+    def report(self, study, solution: Any) -> Result: ...
 
     def headline(self, summary: dict) -> list[str]: ...
+
+
+def run_kind(kind: ProblemKind, study) -> Result:
+    """A study run by its kind: every solver call (`solve`), then the summary, tables and
+    figures from what they computed (`report`)."""
+    if not hasattr(kind, "solve"):   # transitional: a kind not yet split
+        return kind.run(study)  # type: ignore[attr-defined]
+    return kind.report(study, kind.solve(study))
 
 
 @dataclass(frozen=True)
