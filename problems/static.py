@@ -6,6 +6,7 @@ static`."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from flapopt.problems.settings import VoltageAny, check_rated_voltage
@@ -71,13 +72,44 @@ def check(study) -> None:
                         f"{study.path}: settings.voltage")
 
 
-def run(study) -> Result:
-    """Solve the equilibria; the summary, static.csv and static.png."""
+@dataclass(frozen=True)
+class StaticCurve:
+    """The equilibria of one d31 law at every voltage of the range."""
+
+    flap_angle: np.ndarray
+    """phi at each voltage [rad]."""
+    actuator_position: np.ndarray
+    """The actuator's output (x, or a T-beam's tip) at each voltage [m]."""
+    converged: list[bool]
+    """Whether each equilibrium converged."""
+
+
+@dataclass(frozen=True)
+class StaticSolution:
+    """What a static study computed: the equilibria over the voltage range for each d31
+    law, and the rest state and low-voltage gains of the linear law."""
+
+    voltages: np.ndarray
+    """The DC voltages [V]."""
+    curves: dict[str, StaticCurve]
+    """The equilibria by d31 law ("linear", and "quadratic" for a bimorph)."""
+    rest_flap_angle: float
+    """phi at 0 V [rad]."""
+    rest_actuator_position: float
+    """The actuator's output at 0 V [m]."""
+    flap_gain: float
+    """d phi / d V at 0 V [rad/V]."""
+    actuator_gain: float
+    """d (actuator output) / d V at 0 V [m/V]."""
+
+
+def solve(study) -> StaticSolution:
+    """The equilibria over the range for each d31 law; the linear law's rest state and
+    gains."""
     device = study.device
     voltages = study.settings.voltage.values()
     curves = {}
-    summary: dict = {"study": study.name, "device": device.config.name, "problem": "static",
-                     "voltage_range_V": [float(voltages[0]), float(voltages[-1])]}
+    rest: dict[str, float] = {}
     # bimorph devices compare the linear and quadratic d31 of (3.26); others (the T-beam)
     # carry their own d31 law
     d31_models: tuple[D31Model, ...] = ("linear", "quadratic") if device.kind.can(
@@ -92,23 +124,36 @@ def run(study) -> Result:
                             .ravel() for pt in points])
         names = model.output_names
         actuator = "x" if "x" in names else "tbeam_tip"
-        phi = outputs[:, names.index("phi")]
-        x = outputs[:, names.index(actuator)]
-        curves[d31_model] = (phi, x, [pt.converged for pt in points])
+        curves[d31_model] = StaticCurve(outputs[:, names.index("phi")],
+                                        outputs[:, names.index(actuator)],
+                                        [pt.converged for pt in points])
         if d31_model == "linear":
             gains = low_voltage_gains(solver, p, q_rest)
-            i_phi = model.coordinates.index("phi")
             rest_out = np.asarray(model.outputs(q_rest, np.zeros(model.n), 0.0, p)).ravel()
             output_jacobian = Linearizer(model).at(q_rest, 0.0, p).output_jacobian
-            jac_x = float(output_jacobian[names.index(actuator)] @ gains)
-            summary.update({
-                "rest_flap_angle_deg": math.degrees(rest_out[names.index("phi")]),
-                "rest_actuator_position_um": rest_out[names.index(actuator)] * 1e6,
-                "flap_gain_deg_per_kV": math.degrees(gains[i_phi]) * 1e3,
-                "actuator_gain_um_per_kV": jac_x * 1e9,
-                "static_amplification_deg_per_um": math.degrees(gains[i_phi]) / (jac_x * 1e6),
-            })
-        summary[f"failed_points_{d31_model}_d31"] = int(sum(not c for c in curves[d31_model][2]))
+            rest = {"rest_flap_angle": rest_out[names.index("phi")],
+                    "rest_actuator_position": rest_out[names.index(actuator)],
+                    "flap_gain": gains[model.coordinates.index("phi")],
+                    "actuator_gain": float(output_jacobian[names.index(actuator)] @ gains)}
+    return StaticSolution(voltages, curves, **rest)
+
+
+def report(study, solution: StaticSolution) -> Result:
+    """The summary, static.csv and static.png."""
+    device = study.device
+    voltages = solution.voltages
+    flap_gain, jac_x = solution.flap_gain, solution.actuator_gain
+    summary: dict = {"study": study.name, "device": device.config.name, "problem": "static",
+                     "voltage_range_V": [float(voltages[0]), float(voltages[-1])],
+                     "rest_flap_angle_deg": math.degrees(solution.rest_flap_angle),
+                     "rest_actuator_position_um": solution.rest_actuator_position * 1e6,
+                     "flap_gain_deg_per_kV": math.degrees(flap_gain) * 1e3,
+                     "actuator_gain_um_per_kV": jac_x * 1e9,
+                     "static_amplification_deg_per_um": math.degrees(flap_gain) / (jac_x * 1e6)}
+    curves = {name: (curve.flap_angle, curve.actuator_position, curve.converged)
+              for name, curve in solution.curves.items()}
+    for name, (_, _, converged) in curves.items():
+        summary[f"failed_points_{name}_d31"] = int(sum(not c for c in converged))
 
     result = Result(summary)
     header = ["voltage_V"]
