@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -185,8 +186,23 @@ class DescribingPoint:
                 "pitch_hinge_stiffness_uNm": d["wing.pitch_hinge.stiffness"] * 1e6}
 
 
-def run(study) -> Result:
-    outcome = DescribingPoint(study).evaluate(study.device, {}, None, [])
+@dataclass(frozen=True)
+class DescribingSolution:
+    """What a describing study computed: the describing-function analysis of the device's
+    flap at its resonance."""
+
+    outcome: PointOutcome
+    """The DescribingPoint's outcome: ok, status and outputs (display units)."""
+
+
+def solve(study) -> DescribingSolution:
+    """The describing-function analysis of the device."""
+    return DescribingSolution(DescribingPoint(study).evaluate(study.device, {}, None, []))
+
+
+def report(study, solution: DescribingSolution) -> Result:
+    """The summary (failed when the analysis failed)."""
+    outcome = solution.outcome
     summary = {"study": study.name, "device": study.device.config.name,
                "problem": "describing", "ok": outcome.ok, "status": outcome.status,
                **outcome.outputs}

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Annotated, Any
 
 import casadi as ca
@@ -171,24 +172,47 @@ def _vary_devices(study) -> dict[str, Device]:
         for k, v in enumerate(vary.values)}
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class KinematicsSolution:
+    """What a kinematics study computed: each case's (the device, or one per value of
+    `vary`) outcome and its curve phi(x), by label."""
+
+    offsets: np.ndarray
+    """The actuator displacements from x_ref of the curves [m]."""
+    outcomes: dict[str, PointOutcome]
+    """Each case's KinematicsPoint outcome (ok, status, outputs in display units)."""
+    curves: dict[str, tuple[float, np.ndarray]]
+    """Each case's x_ref [m] and phi [rad] at x_ref + offsets."""
+
+
+def solve(study) -> KinematicsSolution:
+    """Each case's kinematics and its curve phi(x)."""
     s = study.settings
     point = KinematicsPoint(study)
     devices = {"device": study.device} if s.vary is None else _vary_devices(study)
     offsets = np.linspace(-s.stroke, s.stroke, 81)
-    entries, curves = {}, {}
+    outcomes, curves = {}, {}
     for label, device in devices.items():
         outcome = point.evaluate(device, {}, None, [])
-        entries[label] = {"ok": outcome.ok, "status": outcome.status, **outcome.outputs}
-        x_ref, phi = point.curve(device, offsets)
-        curves[label] = (x_ref, phi)
+        outcomes[label] = outcome
+        curves[label] = point.curve(device, offsets)
         say(f"{label}: " + (f"flap {outcome.outputs['phi_pp_deg']:.1f} deg p-p about "
                             f"{math.degrees(point.center(device)):.1f} deg, dead point "
                             f"{outcome.outputs['toggle_flap_angle_deg']:.1f} deg"
                             if outcome.ok else outcome.status))
+    return KinematicsSolution(offsets, outcomes, curves)
+
+
+def report(study, solution: KinematicsSolution) -> Result:
+    """The summary, kinematics.csv and kinematics.png (failed when no case reaches its
+    stroke)."""
+    s = study.settings
+    offsets, curves = solution.offsets, solution.curves
+    entries = {label: {"ok": outcome.ok, "status": outcome.status, **outcome.outputs}
+               for label, outcome in solution.outcomes.items()}
     summary = {"study": study.name, "device": study.device.config.name,
                "problem": "kinematics", "stroke_um": s.stroke * 1e6,
-               "flap_center_deg": math.degrees(point.center(study.device)),
+               "flap_center_deg": math.degrees(KinematicsPoint(study).center(study.device)),
                "cases": entries}
     result = Result(summary)
     header = ["case", "x_minus_x_ref_um", "x_um", "phi_deg"]

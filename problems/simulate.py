@@ -8,6 +8,7 @@ t = 0."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Annotated
 
 import numpy as np
@@ -21,7 +22,8 @@ from flapopt.problems.settings import (
 )
 from pydantic import Field
 
-from flapopt.analysis.orbit_report import cycle_samples, report
+from flapopt.analysis.orbit_report import cycle_samples
+from flapopt.analysis.orbit_report import report as report_orbit
 from flapopt.analysis.periodic import Drive, rest_state
 from flapopt.analysis.simulation import PeriodIntegrator
 from flapopt.analysis.statics import StaticSolver
@@ -55,10 +57,22 @@ def check(study) -> None:
     check_model_options(study.settings, study.device, str(study.path))
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class SimulateSolution:
+    """What a simulate study computed: the steady state of every drive at every frequency,
+    by time-stepping from rest."""
+
+    model: str
+    """The model's name."""
+    points: list[dict]
+    """Each steady state's reported cycle (as a periodic orbit's), its periods, steadiness,
+    last period's change and integrator status, in drive-then-frequency order."""
+
+
+def solve(study) -> SimulateSolution:
+    """Integrate every drive at every frequency from rest to its steady state."""
     s = study.settings
-    device = study.device
-    bound = s.bound(device)
+    bound = s.bound(study.device)
     model, p = bound.model, bound.p
     integrator = PeriodIntegrator(model, s.samples_per_period, s.integrator_tolerance)
     statics = StaticSolver(model)
@@ -71,12 +85,19 @@ def run(study) -> Result:
         q0 = statics.solve(drive.dc, p, rest).q
         z0 = rest_state(model, q0, drive.frequency)
         cycle = integrator.to_steady_state(z0, drive, p, s.steady_tolerance, s.max_periods)
-        reported = report(model, drive, p, *cycle_samples(model, cycle))
+        reported = report_orbit(model, drive, p, *cycle_samples(model, cycle))
         points.append({**reported, "periods": cycle.periods, "steady": cycle.steady,
                        "period_change": cycle.change, "solver_status": cycle.status,
                        "converged": cycle.steady, "stable": True})
-    summary = {"study": study.name, "device": device.config.name, "problem": "simulate",
-               "model": model.name, **air_model_record(s.environment, s.air_model),
+    return SimulateSolution(model.name, points)
+
+
+def report(study, solution: SimulateSolution) -> Result:
+    """The summary, points.csv and sweep.png."""
+    s = study.settings
+    points = solution.points
+    summary = {"study": study.name, "device": study.device.config.name, "problem": "simulate",
+               "model": solution.model, **air_model_record(s.environment, s.air_model),
                "start": "static equilibrium at V_DC, at rest",
                "phase_convention": "as in periodic studies", "points": points}
     result = Result(summary)

@@ -108,7 +108,7 @@ def solve(study) -> StaticSolution:
     gains."""
     device = study.device
     voltages = study.settings.voltage.values()
-    curves = {}
+    curves: dict[str, StaticCurve] = {}
     rest: dict[str, float] = {}
     # bimorph devices compare the linear and quadratic d31 of (3.26); others (the T-beam)
     # carry their own d31 law

@@ -5,6 +5,7 @@ the largest energy against web thickness with its optimal flange thickness."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import casadi as ca
@@ -101,14 +102,51 @@ class EnergyProblem:
         return b, t, float(self.energy(b, t, width))
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class BeamOptimum:
+    """One beam's optimum and its energy curve."""
+
+    web_thickness_um: float
+    """The optimal web thickness b [um]."""
+    flange_thickness_um: float
+    """The optimal flange thickness t [um]."""
+    energy: float
+    """The largest mechanical energy E [J]."""
+    curve: list[tuple[float, float, float]]
+    """(web thickness [um], optimal flange thickness [um], largest energy [J]) at each web
+    thickness of the curve."""
+
+
+@dataclass(frozen=True)
+class TbeamEnergySolution:
+    """What a tbeam_energy study computed: each beam's optimum and energy curve, by name."""
+
+    beams: dict[str, BeamOptimum]
+
+
+def solve(study) -> TbeamEnergySolution:
+    """Each beam's optimum, then its largest energy at each web thickness of the curve."""
     s = study.settings
     problem = EnergyProblem(s)
-    beams, curves = {}, {}
+    beams = {}
     for name, beam in s.beams.items():
         b, t, energy = problem.solve(beam.width)
+        webs = np.linspace(0.02, 0.98, s.curve_points) * beam.width * 1e6
+        curve = [(web, *problem.solve(beam.width, web)[1:])
+                 for web in progress_over(webs, f"{name} curve", "web")]
+        beams[name] = BeamOptimum(b, t, energy, curve)
+    return TbeamEnergySolution(beams)
+
+
+def report(study, solution: TbeamEnergySolution) -> Result:
+    """The summary, energy_curve.csv and energy_curve.png."""
+    s = study.settings
+    beams = {}
+    for name, beam in s.beams.items():
+        optimum = solution.beams[name]
+        b, t = optimum.web_thickness_um, optimum.flange_thickness_um
         entry = {"width_um": beam.width * 1e6, "optimal_web_thickness_um": b,
-                 "optimal_flange_thickness_um": t, "max_energy_uJ": energy * 1e6,
+                 "optimal_flange_thickness_um": t, "max_energy_uJ": optimum.energy * 1e6,
                  "web_ratio": b / (beam.width * 1e6), "flange_ratio": t / (s.height * 1e6)}
         for key, reference in (("optimal_web_thickness_um", beam.reference_web_thickness),
                                ("optimal_flange_thickness_um", beam.reference_flange_thickness)):
@@ -117,9 +155,7 @@ def run(study) -> Result:
                     "reference": reference * 1e6,
                     "relative_difference": entry[key] / (reference * 1e6) - 1}
         beams[name] = entry
-        webs = np.linspace(0.02, 0.98, s.curve_points) * beam.width * 1e6
-        curves[name] = [(web, *problem.solve(beam.width, web)[1:])
-                        for web in progress_over(webs, f"{name} curve", "web")]
+    curves = {name: optimum.curve for name, optimum in solution.beams.items()}
     summary = {"study": study.name, "problem": "tbeam_energy", "actuation": s.actuation,
                "length_mm": s.length * 1e3, "height_mm": s.height * 1e3,
                "field_V_per_um": s.field * 1e-6,
