@@ -3,11 +3,15 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
 import numpy as np
 from flapopt.problems.execution import executor_of
 from flapopt.problems.mesh_settings import check_mesh
 from flapopt.problems.orbit_evaluation import OrbitEvaluator
 from flapopt.problems.orbit_sweeps import (
+    Sweep,
     Trace,
     drive_groups,
     sweep_device,
@@ -31,6 +35,9 @@ from flapopt.console import say
 from flapopt.models.common import air_model_record
 from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 from flapopt.results import Result
+
+if TYPE_CHECKING:
+    from flapopt.optimize.executors import DaskExecutor, SerialExecutor
 
 NEEDS_DEVICE = True
 
@@ -70,8 +77,9 @@ def lift_peak(points: list[dict], weight: float) -> dict:
                                             "peak_lift_uN", "mean_input_power_uW")}}
 
 
-def single_frequency(study) -> Result:
-    """The orbit of every drive at the study's one frequency, with its trace."""
+def _solve_single_frequency(study) -> Sweep:
+    """The orbit of every drive at the study's one frequency, with its trace: a sweep of
+    one frequency, without folds or branches."""
     s, device = study.settings, study.device
     bound = s.bound(device)
     model = bound.model
@@ -91,8 +99,16 @@ def single_frequency(study) -> Result:
                else f"no orbit ({point['solver_status']})"))
         if point["converged"]:
             traces[(drive.dc, drive.ac)] = trace_of(orbit, evaluator)
+    return Sweep(model.name, points, [], traces, [])
+
+
+def _report_single_frequency(study, orbits: Sweep) -> Result:
+    """The summary, points.csv and the traces of the orbits at one frequency."""
+    s = study.settings
+    points, traces = orbits.points, orbits.traces
     summary = {
-        **_summary_head(study, model.name), "frequency_hz": s.frequency, "complete": True,
+        **_summary_head(study, orbits.model_name), "frequency_hz": s.frequency,
+        "complete": True,
         "converged_points": sum(pt["converged"] for pt in points),
         "failed_points": sum(not pt["converged"] for pt in points),
         "phase_convention": PHASE_CONVENTION, "points": points}
@@ -127,22 +143,51 @@ def _add_traces(result: Result, study, traces: dict[tuple[float, float], Trace])
     result.figure("trace.png", _trace_figure(study, traces))
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class PeriodicSolution:
+    """What a periodic study computed: the orbits of the device (a sweep over frequency,
+    or every drive at the one frequency) and of each variant."""
+
+    device: Sweep
+    """The device's orbits: points, folds, traces (at the trace frequency) and branch
+    records (none at a single frequency)."""
+    variants: dict[str, tuple[str, Sweep]]
+    """Each variant's kinematics and orbits, by name (none at a single frequency)."""
+    executor: SerialExecutor | DaskExecutor | None
+    """What ran the branches (None at a single frequency)."""
+
+
+def solve(study) -> PeriodicSolution:
+    """The orbits of every drive: at the one frequency, or each drive's branch over the
+    frequency range for the device and each variant."""
     s = study.settings
     if isinstance(s.frequency, float):
-        return single_frequency(study)
-    device = study.device
+        return PeriodicSolution(_solve_single_frequency(study), {}, None)
     executor = executor_of(s.executor, study.execution)
     if executor.kind == "dask" and len(s.drives) + len(s.variants) > 1:
         say(f"branches on {executor.workers} Dask workers, one per drive")
     base = sweep_device(study, None, s.kinematics, executor)
+    variants = {}
+    for name in variant_devices(study):
+        variant = s.variants[name]
+        kinematics = variant.kinematics or s.kinematics
+        say(f"variant {name}: {variant.description}")
+        variants[name] = (kinematics, sweep_device(study, name, kinematics, executor))
+    return PeriodicSolution(base, variants, executor)
+
+
+def report(study, solution: PeriodicSolution) -> Result:
+    """The summary, points.csv, sweep.png, the traces and the variants' table and figure
+    (a single frequency: the summary, points.csv and the traces)."""
+    s = study.settings
+    if solution.executor is None:
+        return _report_single_frequency(study, solution.device)
+    device, executor, base = study.device, solution.executor, solution.device
     points, folds, traces = base.points, base.folds, base.traces
     variants = {}
     for name, device_variant in variant_devices(study).items():
         variant = s.variants[name]
-        kinematics = variant.kinematics or s.kinematics
-        say(f"variant {name}: {variant.description}")
-        swept = sweep_device(study, name, kinematics, executor)
+        kinematics, swept = solution.variants[name]
         variants[name] = {"description": variant.description, "device": variant.device,
                           "kinematics": kinematics, "points": swept.points,
                           "complete": swept.complete, "branches": swept.branches,
