@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import numpy as np
@@ -138,16 +139,70 @@ def analyse(study, device: Device, environment: Environment
     return system.with_locked([model.coordinates.index(c) for c in s.locked]), frequencies
 
 
-def _analysis(study, device: Device) -> tuple[dict, dict, np.ndarray]:
-    """Per environment: the summary entry (modes, resonance, zero, damping, measured
-    values beside) and the responses by output; the frequencies."""
+@dataclass(frozen=True)
+class LinearAnalysis:
+    """One device's linear system in one environment."""
+
+    system: LinearSystem
+    """Linearised at the static equilibrium at the DC voltage, `locked` coordinates held."""
+    coordinates: list[str]
+    """The model's coordinates (locked ones included)."""
+
+
+@dataclass(frozen=True)
+class FreqrespSolution:
+    """What a freqresp study computed: the linear systems of the device and of each
+    compared device in every environment, and the `periodic` steady states."""
+
+    frequencies: np.ndarray
+    """The frequencies of the responses [Hz]."""
+    analyses: dict[str, dict[Environment, LinearAnalysis]]
+    """By device ("" the study's, else the name in `compare`), then environment."""
+    compared_devices: dict[str, str]
+    """Each compared device's name, by its name in `compare`."""
+    steady_states: orbit_sweeps.Sweep | None
+    """The nonlinear steady states of the `periodic` settings (None without them)."""
+
+
+def _linear_analyses(study, device: Device) -> tuple[dict[Environment, LinearAnalysis], np.ndarray]:
+    """The device's linear system in each environment; the frequencies."""
     s = study.settings
-    entries, responses, frequencies = {}, {}, None
+    analyses, frequencies = {}, None
     for env in s.environments:
         system, frequencies = analyse(study, device, env)
-        modes, shapes = system.natural_frequencies()
         coordinates = build_model(device, env, s.kinematics, air_model=s.air_model).coordinates
-        names = sorted((c for c in coordinates if c not in s.locked), key=lambda n: n != "phi")
+        analyses[env] = LinearAnalysis(system, list(coordinates))
+    assert frequencies is not None   # at least one environment
+    return analyses, frequencies
+
+
+def solve(study) -> FreqrespSolution:
+    """The linear systems of the device and the compared devices; the `periodic` sweep."""
+    s = study.settings
+    own, frequencies = _linear_analyses(study, study.device)
+    analyses, names = {"": own}, {}
+    for name, device in compared_devices(study).items():
+        say(f"compared device {name}: {device.config.name}")
+        analyses[name], _ = _linear_analyses(study, device)
+        names[name] = device.config.name
+    swept = None
+    if s.periodic is not None:
+        swept = orbit_sweeps.sweep_device(dataclasses.replace(study, settings=s.periodic),
+                                          None, s.periodic.kinematics)
+    return FreqrespSolution(frequencies, analyses, names, swept)
+
+
+def _analysis(study, analyses: dict[Environment, LinearAnalysis], frequencies: np.ndarray
+              ) -> tuple[dict, dict]:
+    """Per environment: the summary entry (modes, resonance, zero, damping, measured
+    values beside) and the responses by output."""
+    s = study.settings
+    entries, responses = {}, {}
+    for env, analysis in analyses.items():
+        system = analysis.system
+        modes, shapes = system.natural_frequencies()
+        names = sorted((c for c in analysis.coordinates if c not in s.locked),
+                       key=lambda n: n != "phi")
         responses[env] = {n: system.output_response(frequencies, n) for n in names}
         entry = {
             **air_model_record(env, s.air_model),
@@ -163,25 +218,30 @@ def _analysis(study, device: Device) -> tuple[dict, dict, np.ndarray]:
             entry["reference_resonances"] = _nearest_modes(entry["modes_hz"],
                                                            s.reference.resonances_hz)
         entries[env] = entry
-    assert frequencies is not None   # at least one environment
-    return entries, responses, frequencies
+    return entries, responses
 
 
-def run(study) -> Result:
+def report(study, solution: FreqrespSolution) -> Result:
+    """The summary, freqresp.csv, the Bode plots and the steady states' table and
+    figure."""
     s = study.settings
+    frequencies = solution.frequencies
     summary: dict = {"study": study.name, "device": study.device.config.name,
                      "problem": "freqresp", "amplitude_V": s.amplitude,
                      "dc_voltage_V": s.dc_voltage, "kinematics": s.kinematics,
                      "locked": s.locked}
-    entries, own, frequencies = _analysis(study, study.device)
-    summary.update(entries)
-    responses = {"": own}
-    for name, device in compared_devices(study).items():
-        say(f"compared device {name}: {device.config.name}")
-        entries, responses[name], _ = _analysis(study, device)
-        summary.setdefault("compare", {})[name] = {"device": device.config.name,
-                                                   "file": s.compare[name], **entries}
-    swept = _steady_states(study, summary) if s.periodic is not None else None
+    responses = {}
+    for name, analyses in solution.analyses.items():
+        entries, responses[name] = _analysis(study, analyses, frequencies)
+        if name:
+            summary.setdefault("compare", {})[name] = {
+                "device": solution.compared_devices[name], "file": s.compare[name], **entries}
+        else:
+            summary.update(entries)
+    own = responses[""]
+    swept = solution.steady_states
+    if swept is not None:
+        summary["periodic"] = _steady_state_block(study, swept)
 
     result = Result(summary)
     header, columns = ["frequency_hz"], [frequencies]
@@ -218,12 +278,10 @@ def _force_key(points: list[dict]) -> tuple[str, str]:
             else (MEAN_LIFT, "mean lift (uN)"))
 
 
-def _steady_states(study, summary: dict) -> orbit_sweeps.Sweep:
-    """The nonlinear steady states of the `periodic` settings, with the largest mean
-    force per drive and the model's value at each reference frequency."""
+def _steady_state_block(study, swept: orbit_sweeps.Sweep) -> dict:
+    """The summary of the nonlinear steady states of the `periodic` settings, with the
+    largest mean force per drive and the model's value at each reference frequency."""
     settings = study.settings.periodic
-    swept = orbit_sweeps.sweep_device(dataclasses.replace(study, settings=settings), None,
-                                      settings.kinematics)
     key, _ = _force_key(swept.points)
     block: dict = {"drives": [d.model_dump() for d in settings.drives],
                    "complete": swept.complete, "branches": swept.branches,
@@ -247,8 +305,7 @@ def _steady_states(study, summary: dict) -> orbit_sweeps.Sweep:
                                else model / (ref.thrust * 1e3)})
     if comparison:
         block["reference_thrust"] = comparison
-    summary["periodic"] = block
-    return swept
+    return block
 
 
 def _steady_state_figure(study, points: list[dict]):
