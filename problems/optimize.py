@@ -29,16 +29,17 @@ from flapopt.problems.settings import (
 from flapopt import plots
 from flapopt.analysis.collocation import CollocationMesh
 from flapopt.analysis.continuation import FrequencyGrid
-from flapopt.analysis.orbit_report import orbit_samples, report, time_series
+from flapopt.analysis.orbit_report import orbit_samples, time_series
+from flapopt.analysis.orbit_report import report as report_orbit
 from flapopt.analysis.periodic import Drive, PeriodicOrbit, PeriodicOrbitSolver
 from flapopt.console import progress, say
 from flapopt.device import Device
 from flapopt.models.common import air_model_record
 from flapopt.optimize.constraints import Limits, missing_providers
 from flapopt.optimize.design import DesignVariable, parameter_values
-from flapopt.optimize.executors import PointContext
+from flapopt.optimize.executors import DaskExecutor, PointContext, SerialExecutor
 from flapopt.optimize.nlp import DesignProblem, DesignSolution
-from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS, DesignOptimizer
+from flapopt.optimize.optimizer import VERIFY_CONSTRAINT_EXCESS, DesignOptimizer, Start
 from flapopt.optimize.solve_limits import SolveLimits
 from flapopt.outputs import MEAN_LIFT, MICRONEWTON, lift_to_weight
 from flapopt.results import Result, SolverError, config_hash
@@ -84,7 +85,7 @@ def _display(device: Device, name: str, value: float) -> tuple[float, str]:
 
 
 def _orbit_report(orbit: PeriodicOrbit) -> dict:
-    return report(orbit.model, orbit.drive, orbit.p, *orbit_samples(orbit))
+    return report_orbit(orbit.model, orbit.drive, orbit.p, *orbit_samples(orbit))
 
 
 @dataclass
@@ -138,7 +139,50 @@ def solve_start(context, values: dict[str, float]):
                                               start_limits(context.study.settings))
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class OptimizeSolution:
+    """What an optimize study computed: the NLP, its start, every IPOPT solve (the
+    optimum, the multi-start's, robust design's), the optimum's verification and the
+    analyses of the optimum (hover, exact kinematics, sensitivities, Pareto front, robust
+    verification by Monte Carlo, lift against frequency)."""
+
+    built: Optimization
+    """The NLP and its optimizer (the variables, the limits, the start window, the build
+    time)."""
+    executor: SerialExecutor | DaskExecutor
+    """What ran the multi-start."""
+    start: Start
+    """The start at the initial design (its values, NLP point and orbit)."""
+    initial: dict
+    """The initial design point (objective, lift, weight, power, design, the constraints
+    it violates)."""
+    runs: list[tuple[dict, DesignSolution | None]]
+    """The multi-start's starts and their solutions (None: no start orbit); empty
+    without a multi-start."""
+    nominal: DesignSolution
+    """The best (nominal) optimum, before robust design."""
+    optimum: DesignSolution
+    """The optimum reported: the robust one with robust design, else the nominal."""
+    verification: dict
+    """The optimum's verification (the orbit re-solved, every limit, CVODES)."""
+    orbit: PeriodicOrbit
+    """The verification's re-solved orbit at the optimum."""
+    extras: dict
+    """The analyses of the optimum (`_optimum_extras`): hover, and as the study asks the
+    exact-kinematics check, sensitivities (and `_sensitivity_table`) and Pareto front."""
+    robust: dict | None
+    """Robust design's summary entry, its Monte Carlo verification included (None without
+    robust design)."""
+    robust_devices: tuple[list[str], list[list]] | None
+    """The Monte Carlo devices' table (header, rows), with robust design."""
+    comparison: dict[str, list[list[float]]]
+    """Mean lift against frequency of the initial and optimal design, by design: rows of
+    frequency [Hz], flap p-p [deg], mean lift [uN] (empty without a range)."""
+
+
+def solve(study) -> OptimizeSolution:
+    """Build the NLP, start, solve (multi-start, robust design), verify and analyse the
+    optimum."""
     s = study.settings
     executor = executor_of(s.executor, study.execution)   # a cluster that is not there
     device = study.device                                  # is refused before any solve
@@ -149,8 +193,7 @@ def run(study) -> Result:
         f"{mesh.degree} {mesh.scheme})")
     built = build_optimization(study)
     variables, problem, optimizer = built.variables, built.problem, built.optimizer
-    limits, window_range, window = built.limits, built.window_range, built.window
-    build_time = built.build_time
+    window_range, window = built.window_range, built.window
     p0, base_drive = optimizer.p_base, optimizer.drive
     initial_values = {v.name: v.initial for v in variables}
     start = optimizer.start(initial_values, window)
@@ -183,7 +226,7 @@ def run(study) -> Result:
                   and r.objective > solution.objective * (1 + 1e-9)]
         if better:
             solution = max(better, key=lambda r: r.objective)
-    nominal, robust_entry = solution, None
+    nominal, robust_entry, robust_devices = solution, None, None
     if s.robust is not None:
         solution, robust_entry = robust.robust_design(study, built, solution)
     verification, orbit = optimizer.verify(solution)
@@ -191,34 +234,62 @@ def run(study) -> Result:
           f"(re-solve {verification['newton_status']}, closure "
           f"{verification.get('closure_error', float('nan')):.2g}, Floquet "
           f"{verification.get('floquet_max_abs', float('nan')):.3f})")
-
-    optimum = _design_point(problem, optimizer, solution.x, device)
     extras = _optimum_extras(study, built, solution)
-    optimal_drive, optimal_device = _optimal_export(study, variables, solution,
+    if robust_entry is not None:
+        monte_carlo = robust.monte_carlo(study, {
+            "robust": robust.design_coordinates(variables, solution),
+            "nominal": robust.design_coordinates(variables, nominal),
+            "initial": robust.initial_coordinates(variables, base_drive)})
+        robust_devices = monte_carlo.pop("_devices")
+        robust_entry["verification"] = monte_carlo
+    compare_range = s.compare or window_range
+    comparison = _compare(compare_range, optimizer, start.values,
+                          solution) if compare_range else {}
+    return OptimizeSolution(built, executor, start, initial, runs, nominal, solution,
+                            verification, orbit, extras, robust_entry, robust_devices,
+                            comparison)
+
+
+def report(study, solution: OptimizeSolution) -> Result:
+    """The summary, design.csv, optimal_device.yaml, the orbit, and as computed the
+    robust, multi-start, sensitivity, Pareto and lift-against-frequency tables and
+    figures (failed without a verified optimum)."""
+    s = study.settings
+    built, executor, runs = solution.built, solution.executor, solution.runs
+    variables, problem, optimizer = built.variables, built.problem, built.optimizer
+    limits, build_time = built.limits, built.build_time
+    device, start, initial = study.device, solution.start, solution.initial
+    verification, orbit, robust_entry = solution.verification, solution.orbit, solution.robust
+    comparison = solution.comparison
+    extras = dict(solution.extras)
+    model = problem.model
+    best = solution.optimum
+    optimum = _design_point(problem, optimizer, best.x, device)
+    optimal_drive, optimal_device = _optimal_export(study, variables, best,
                                                     verification["verified"])
     summary = {
         "study": study.name, "device": device.config.name, "problem": "optimize",
         "model": model.name, **air_model_record(s.environment, s.air_model),
         "objective": s.objective, "process": s.process,
-        "lift_to_weight": solution.mean_lift / solution.weight,
-        "reaches_hover": solution.mean_lift >= solution.weight,
+        "lift_to_weight": best.mean_lift / best.weight,
+        "reaches_hover": best.mean_lift >= best.weight,
         "hover": extras.pop("hover"),
-        "improvement_over_initial": solution.objective / initial["objective"],
-        MEAN_LIFT: MICRONEWTON.shown(solution.mean_lift), "weight_uN": solution.weight * 1e6,
-        "frequency_hz": solution.drive.frequency,
-        "design": solution.values,
+        "improvement_over_initial": best.objective / initial["objective"],
+        MEAN_LIFT: MICRONEWTON.shown(best.mean_lift), "weight_uN": best.weight * 1e6,
+        "frequency_hz": best.drive.frequency,
+        "design": best.values,
         "design_display": optimum["design_display"],
         #: parameters set to a variable's value (`tied:` in the design settings)
         "tied": {v.name: list(v.tied) for v in variables if v.tied},
-        "mass_budget_mg": _mass_budget(problem.model, solution.p),
-        "active_constraints": solution.active_constraints,
-        "solver_status": solution.status, "success": solution.success,
+        "mass_budget_mg": _mass_budget(problem.model, best.p),
+        "active_constraints": best.active_constraints,
+        "solver_status": best.status, "success": best.success,
         "verified": verification["verified"], "verification": verification,
-        "solver": {"iterations": solution.iterations, "wall_time_s": solution.wall_time_s,
-                   "build_time_s": build_time, "nlp_variables": int(solution.x.size),
+        "solver": {"iterations": best.iterations, "wall_time_s": best.wall_time_s,
+                   "build_time_s": build_time, "nlp_variables": int(best.x.size),
                    "nlp_constraints": int(problem.lbg.size)},
-        "drive": {"frequency_hz": solution.drive.frequency, "voltage_dc_V": solution.drive.dc,
-                  "voltage_ac_V": solution.drive.ac},
+        "drive": {"frequency_hz": best.drive.frequency, "voltage_dc_V": best.drive.dc,
+                  "voltage_ac_V": best.drive.ac},
         #: the drive as a study writes it, and the optimum as a device file
         "optimal_drive": optimal_drive, "optimal_device": "optimal_device.yaml",
         "orbit": _orbit_report(orbit) if orbit.converged else None,
@@ -248,18 +319,10 @@ def run(study) -> Result:
                       "design": None if r is None else r.values} for values, r in runs]}
 
     if robust_entry is not None:
-        robust_entry["verification"] = robust.monte_carlo(study, {
-            "robust": robust.design_coordinates(variables, solution),
-            "nominal": robust.design_coordinates(variables, nominal),
-            "initial": robust.initial_coordinates(variables, base_drive)})
-        devices = robust_entry["verification"].pop("_devices")
         summary["robust"] = robust_entry
-    compare_range = s.compare or window_range
-    comparison = _compare(compare_range, optimizer, start.values,
-                          solution) if compare_range else {}
     result = Result(summary)
     result.table("design.csv", ["variable", "unit", "lower", "initial", "optimal",
-                                 "upper"], _design_rows(device, variables, solution))
+                                 "upper"], _design_rows(device, variables, best))
     result.text("optimal_device.yaml", optimal_device)
     if orbit.converged:
         header, rows = time_series(model, orbit_samples(orbit)[1], orbit.drive, orbit.p)
@@ -268,7 +331,8 @@ def run(study) -> Result:
         result.figure("orbit.png", _orbit_figure(study, start.orbit, orbit))
     if robust_entry is not None:
         result.table("robust_limits.csv", *robust.limits_table(robust_entry))
-        result.table("robust_devices.csv", *devices)
+        assert solution.robust_devices is not None   # with the robust entry
+        result.table("robust_devices.csv", *solution.robust_devices)
     if runs and summary["multistart"]["local_optima"]:
         result.figure("local_optima.png", _optima_figure(study, summary["multistart"]))
     if "_sensitivity_table" in extras:
@@ -286,10 +350,10 @@ def run(study) -> Result:
         result.table("lift_vs_frequency.csv",
                       ["design", "frequency_hz", "phi_pp_deg", MEAN_LIFT],
                       [[name, *row] for name, rows in comparison.items() for row in rows])
-        result.figure("lift_vs_frequency.png", _comparison_figure(study, comparison, solution))
-    if not (solution.success and verification["verified"]):
+        result.figure("lift_vs_frequency.png", _comparison_figure(study, comparison, best))
+    if not (best.success and verification["verified"]):
         return result.failed(f"the optimisation did not produce a verified optimum (IPOPT: "
-                             f"{solution.status}; verification "
+                             f"{best.status}; verification "
                              f"{'passed' if verification['verified'] else 'failed'})")
     return result
 
