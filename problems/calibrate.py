@@ -12,6 +12,7 @@ that is nearly the ratio of two others, such as LF07's amplification)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -27,7 +28,7 @@ from flapopt.analysis.periodic import Drive, PeriodicOrbitSolver
 from flapopt.console import say
 from flapopt.models import bind
 from flapopt.models.common import AirModel, Kinematics
-from flapopt.optimize.calibration import Calibration, FitParameter, Measurement
+from flapopt.optimize.calibration import Calibration, Fit, FitParameter, Measurement
 from flapopt.results import Result, SolverError
 from flapopt.schema import ConfigError, FieldError, Seed, StrictModel
 from flapopt.units import UnitError, excerpt, parse_quantity, to_si, ureg
@@ -354,7 +355,37 @@ def _in_unit(value: float, m: MeasurementSetting) -> tuple[float, str]:
     return float(ureg.Quantity(value, _unit_of(m)).to(unit).magnitude), f"{unit:~}"
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class Observed:
+    """One measurement and the model's value of it before and after the fit [SI]."""
+
+    setting: MeasurementSetting
+    measured: float
+    sigma: float
+    uncalibrated: float
+    """The model's value at the initial parameters."""
+    calibrated: float
+    """The model's value at the fitted parameters."""
+
+
+@dataclass(frozen=True)
+class CalibrateSolution:
+    """What a calibrate study computed: the least-squares fit and every measurement's
+    model value before and after it."""
+
+    model: str
+    """The model's name."""
+    parameters: list[FitParameter]
+    """The fitted parameters."""
+    fit: Fit
+    """The least-squares fit (values, standard errors, chi-square, correlation, status)."""
+    observed: list[Observed]
+    """The fitted measurements, then the checks."""
+
+
+def solve(study) -> CalibrateSolution:
+    """The least-squares fit from every start; each measurement's model value at the
+    initial and the fitted parameters."""
     s, device = study.settings, study.device
     parameters = fit_parameters(study)
     cache: dict = {}
@@ -383,22 +414,31 @@ def run(study) -> Result:
     for fp in parameters:
         initial_p[fp.index] = fp.initial
 
+    observed = [Observed(m, record.measured, record.sigma, record.observe(initial_p)[0],
+                         record.observe(fit.p)[0]) for m, record in (*measurements, *checks)]
+    return CalibrateSolution(model.name, parameters, fit, observed)
+
+
+def report(study, solution: CalibrateSolution) -> Result:
+    """The summary, measurements.csv, parameters.csv, calibrated_device.yaml and
+    calibration.png (failed when the fit did not converge)."""
+    s, device = study.settings, study.device
+    parameters, fit = solution.parameters, solution.fit
     rows = []
-    for m, record in (*measurements, *checks):
-        before = record.observe(initial_p)[0]
-        after = record.observe(fit.p)[0]
-        measured, unit = _in_unit(record.measured, m)
+    for o in solution.observed:
+        m, before, after = o.setting, o.uncalibrated, o.calibrated
+        measured, unit = _in_unit(o.measured, m)
         rows.append({"name": m.name, "kind": m.kind, "role": m.role,
                      "environment": m.environment, "unit": unit, "measured": measured,
-                     "sigma": _in_unit(record.sigma, m)[0],
+                     "sigma": _in_unit(o.sigma, m)[0],
                      "uncalibrated": _in_unit(before, m)[0],
                      "calibrated": _in_unit(after, m)[0],
-                     "normalised_residual_before": (before - record.measured) / record.sigma,
-                     "normalised_residual": (after - record.measured) / record.sigma})
+                     "normalised_residual_before": (before - o.measured) / o.sigma,
+                     "normalised_residual": (after - o.measured) / o.sigma})
     names = [fp.name for fp in parameters]
     summary = {
         "study": study.name, "device": device.config.name, "problem": "calibrate",
-        "model": model.name, "kinematics": s.kinematics, "air_model": s.air_model,
+        "model": solution.model, "kinematics": s.kinematics, "air_model": s.air_model,
         "parameters": {fp.name: {"value": fit.values[fp.name],
                                  "std_error": fit.std_errors[fp.name],
                                  "initial": fp.initial, "lower": fp.lower,

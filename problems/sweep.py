@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import numpy as np
@@ -24,7 +25,8 @@ from pydantic import Field, model_validator
 
 from flapopt import publish, sweep_figures
 from flapopt.console import say
-from flapopt.optimize.sweep import MAX_POINTS, Axis, grid_plan, spaced
+from flapopt.optimize.executors import DaskExecutor, SerialExecutor
+from flapopt.optimize.sweep import MAX_POINTS, Axis, Plan, PointRecord, grid_plan, spaced
 from flapopt.optimize.sweep_output import grid_dataset, point_entry, tidy_table
 from flapopt.parameters import DRIVE_UNITS
 from flapopt.results import Result
@@ -274,7 +276,33 @@ def point_context(study) -> tuple:
     return analysis, device_point(study, "settings.over"), wanted
 
 
-def run(study) -> Result:
+@dataclass(frozen=True)
+class SweepSolution:
+    """What a sweep computed: every point of its grid, evaluated by its point
+    analysis."""
+
+    analysis: str
+    """The inner problem kinds, joined by '+'."""
+    axes: list[Axis]
+    """The grid's axes."""
+    outputs: dict[str, str]
+    """The outputs reported, with their units."""
+    wanted: list[str]
+    """The parameters the outputs are differentiated by."""
+    plan: Plan
+    """The grid plan (points in evaluation order, in chunks)."""
+    executor: SerialExecutor | DaskExecutor
+    """What evaluated the chunks."""
+    records: list[PointRecord]
+    """Each point's record (coordinates, outcome, seconds), resumed ones included."""
+    resumed: int
+    """How many records came from the checkpoint."""
+    wall_time: float
+    """Seconds the plan took [s]."""
+
+
+def solve(study) -> SweepSolution:
+    """Evaluate every point of the grid (resuming from the checkpoint if asked)."""
     s = study.settings
     inners, analysis, axes, outputs, wanted = prepared(study)
     problems = "+".join(inner.problem for inner in inners)
@@ -295,6 +323,19 @@ def run(study) -> Result:
     near_fold = sum("near_fold" in r.outcome.flags for r in records)
     say(f"{len(records) - len(failed)} of {len(records)} points converged"
         + (f", {near_fold} near a fold (no sensitivities)" if near_fold else ""))
+    return SweepSolution(problems, axes, outputs, wanted, plan, executor, records, resumed,
+                         wall)
+
+
+def report(study, solution: SweepSolution) -> Result:
+    """The summary, sweep.csv, sweep.nc and sweep.png (failed when no point
+    converged)."""
+    s = study.settings
+    problems, axes, outputs = solution.analysis, solution.axes, solution.outputs
+    wanted, plan, executor = solution.wanted, solution.plan, solution.executor
+    records, resumed, wall = solution.records, solution.resumed, solution.wall_time
+    failed = [r for r in records if not r.outcome.ok]
+    near_fold = sum("near_fold" in r.outcome.flags for r in records)
     units = {a.path: a.unit for a in axes} | {p: _si_unit(study, p) for p in wanted}
     best_output = s.best.output or next(iter(outputs))
     best = best_point(records, best_output, s.best.sense)
@@ -319,7 +360,7 @@ def run(study) -> Result:
         "seconds_total": round(sum(r.seconds for r in records), 3),
         **({"targets": [crossings(records, axes[0], t.output, t.value) for t in s.targets]}
            if s.targets else {}),
-        "points": [point_entry(r, outputs) for r in records],
+        "points": [point_entry(r, list(outputs)) for r in records],
     }
     if failed:
         publish.note(f"{len(failed)} of {len(records)} sweep points failed (see their "
