@@ -16,6 +16,7 @@ unit, dy/dp in output unit per SI unit, elasticity) and tornado.png (the largest
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 from flapopt.problems.inner import Analyses, analysis_of
@@ -24,7 +25,7 @@ from pydantic import Field
 
 from flapopt import plots, sweep_figures
 from flapopt.console import say
-from flapopt.optimize.sweep import evaluate_point
+from flapopt.optimize.sweep import PointRecord, evaluate_point
 from flapopt.outputs import MEAN_LIFT
 from flapopt.results import Result
 from flapopt.schema import ConfigError, Names, StrictModel
@@ -104,12 +105,39 @@ def parameter_value(study, base_drive: dict[str, float], path: str) -> float:
         else base_drive[path]
 
 
-def run(study) -> Result:
-    s = study.settings
+@dataclass(frozen=True)
+class SensitivitySolution:
+    """What a sensitivity study computed: the device's design point, evaluated with its
+    exact sensitivities."""
+
+    inners: list
+    """The inner analyses (their problem kinds and settings)."""
+    outputs: dict[str, str]
+    """The outputs ranked, with their units."""
+    paths: list[str]
+    """The parameters differentiated by."""
+    scales: dict[str, float]
+    """The stated scales of zero-valued parameters."""
+    record: PointRecord
+    """The design point's record: its outcome (outputs, sensitivities, status, flags) and
+    seconds."""
+
+
+def solve(study) -> SensitivitySolution:
+    """The design point's outputs and their sensitivities."""
     inners, analysis, outputs, paths, scales = prepared(study)
     say(f"sensitivities of {len(outputs)} outputs to {len(paths)} parameters at the "
         f"device's design ({'+'.join(i.problem for i in inners)})")
     record = evaluate_point(analysis, lambda coords: (study.device, {}), {}, None, paths, 0)
+    return SensitivitySolution(inners, outputs, paths, scales, record)
+
+
+def report(study, solution: SensitivitySolution) -> Result:
+    """The summary, sensitivity.csv and tornado.png (failed when the point could not be
+    differentiated)."""
+    s = study.settings
+    inners, outputs, paths = solution.inners, solution.outputs, solution.paths
+    scales, record = solution.scales, solution.record
     outcome = record.outcome
     base_drive = _base_drive(inners)
     summary = {"study": study.name, "device": study.device.config.name,

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from dataclasses import dataclass
 from typing import Annotated
 
 import numpy as np
@@ -44,7 +45,8 @@ from pydantic import Field, model_validator
 
 from flapopt import plots, publish
 from flapopt.console import say
-from flapopt.optimize.sweep import MAX_POINTS, finite_or_none, sample_plan
+from flapopt.optimize.executors import DaskExecutor, SerialExecutor
+from flapopt.optimize.sweep import MAX_POINTS, PointRecord, finite_or_none, sample_plan
 from flapopt.optimize.sweep_output import point_entry, tidy_table, variable_attributes
 from flapopt.results import Result
 from flapopt.schema import ConfigError, FieldError, Names, Seed, StrictModel
@@ -196,9 +198,37 @@ def point_context(study) -> tuple:
     return analysis, device_point(study, "settings.tolerances"), []
 
 
-def run(study) -> Result:
-    from SALib.analyze import morris as morris_analyze
-    from SALib.analyze import sobol as sobol_analyze
+@dataclass(frozen=True)
+class ToleranceSolution:
+    """What a tolerance study computed: the nominal device and every drawn device (Monte
+    Carlo, and the Sobol and Morris designs), each evaluated by the inner analysis."""
+
+    inners: list
+    """The inner analyses (their problem kinds and settings)."""
+    outputs: dict[str, str]
+    """The outputs reported, with their units."""
+    tolerances: list
+    """The tolerance draws (paths, nominal values, units)."""
+    correlations: list
+    """The correlated groups of draws."""
+    designs: dict[str, np.ndarray]
+    """The standardised variates of each sampling design (monte_carlo, sobol, morris) as
+    drawn."""
+    rows: list[tuple[str, np.ndarray]]
+    """Each drawn device's design and variates, in plan order after the nominal."""
+    executor: SerialExecutor | DaskExecutor
+    """What evaluated the devices."""
+    records: list[PointRecord]
+    """The nominal device's record, then each drawn device's."""
+    resumed: int
+    """How many records came from the checkpoint."""
+    wall_time: float
+    """Seconds the plan took [s]."""
+
+
+def solve(study) -> ToleranceSolution:
+    """Draw the devices and evaluate the nominal and every drawn one (resuming from the
+    checkpoint if asked)."""
     from SALib.sample import morris as morris_sample
     from SALib.sample import sobol as sobol_sample
 
@@ -233,6 +263,23 @@ def run(study) -> Result:
     records, resumed = run_plan(study, plan, "flapopt.problems.tolerance.point_context",
                                 executor, "devices")
     wall = time.perf_counter() - clock
+    return ToleranceSolution(inners, outputs, tolerances, correlations, designs, rows,
+                             executor, records, resumed, wall)
+
+
+def report(study, solution: ToleranceSolution) -> Result:
+    """The summary (statistics, yield, Sobol and Morris indices), samples.csv,
+    samples.nc and the figures (failed when the nominal or every Monte-Carlo device
+    failed)."""
+    from SALib.analyze import morris as morris_analyze
+    from SALib.analyze import sobol as sobol_analyze
+
+    s = study.settings
+    inners, outputs, tolerances = solution.inners, solution.outputs, solution.tolerances
+    correlations, designs, rows = solution.correlations, solution.designs, solution.rows
+    executor, records, resumed = solution.executor, solution.records, solution.resumed
+    wall = solution.wall_time
+    paths = [path for t in tolerances for path in t.paths]
     nominal_record, sampled = records[0], records[1:]
     if not nominal_record.outcome.ok:
         result = Result({"study": study.name, "problem": "tolerance",
