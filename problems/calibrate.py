@@ -281,7 +281,7 @@ def _plausible_frequency(value: float, text: str, field: str) -> None:
                           "the modes a lumped model of a millimetre-scale mechanism has")
 
 
-# -- the run ------------------------------------------------------------------------------
+# -- solve and report -----------------------------------------------------------------------
 
 def _orbit_observer(study, m: MeasurementSetting, cache: dict):
     """observe(p) -> Observation of one orbit measurement: the periodic steady state at the

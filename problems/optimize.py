@@ -78,7 +78,7 @@ def check(study) -> None:
                           "among the design variables")
 
 
-# -- run --------------------------------------------------------------------------------
+# -- solve and report -------------------------------------------------------------------
 
 def _display(device: Device, name: str, value: float) -> tuple[float, str]:
     return device.parameter_space.display(name, value)

@@ -24,9 +24,12 @@ class ProblemKind(Protocol):
 
     def check(self, study) -> None: ...
 
-    def solve(self, study) -> Any: ...
+    def solve(self, study) -> Any:
+        """Every solver call of the kind: its `<Kind>Solution`, a frozen dataclass of
+        what was computed."""
 
-    def report(self, study, solution: Any) -> Result: ...
+    def report(self, study, solution: Any) -> Result:
+        """The summary, tables and figures from the solution alone (no solver call)."""
 
     def headline(self, summary: dict) -> list[str]: ...
 
@@ -34,8 +37,6 @@ class ProblemKind(Protocol):
 def run_kind(kind: ProblemKind, study) -> Result:
     """A study run by its kind: every solver call (`solve`), then the summary, tables and
     figures from what they computed (`report`)."""
-    if not hasattr(kind, "solve"):   # transitional: a kind not yet split
-        return kind.run(study)  # type: ignore[attr-defined]
     return kind.report(study, kind.solve(study))
 
 

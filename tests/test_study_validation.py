@@ -365,9 +365,9 @@ def test_refused_before_anything_is_computed(case, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
 
     def computing(study):
-        raise AssertionError(f"{problem}.run reached: the input was not refused at load")
+        raise AssertionError(f"{problem}.solve reached: the input was not refused at load")
 
-    monkeypatch.setattr(KINDS[problem], "run", computing)
+    monkeypatch.setattr(KINDS[problem], "solve", computing)
     before = tree(tmp_path)
     result = runner.invoke(app, ["run", "s.yaml"])
     assert_refused(result.exit_code, result.output, named, before, tmp_path, result.exception)
