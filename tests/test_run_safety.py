@@ -726,14 +726,14 @@ def test_a_signal_turned_into_an_error_inside_casadi_exits_as_the_signal(tmp_pat
 
     from flapopt import interrupts
 
-    def run_then_signal(study):
+    def solve_then_signal(study):
         try:
             interrupts._handler(signal.SIGTERM, None)
         except interrupts.Interrupted as err:
             raise RuntimeError("Error in Function::call for 'peak_phi' [MXFunction]: "
                                "KeyboardInterrupt") from err
 
-    monkeypatch.setattr(static, "run", run_then_signal)
+    monkeypatch.setattr(static, "solve", solve_then_signal)
     out = tmp_path / "out"
     result = CliRunner().invoke(app, ["static", str(LF1203), "--voltage",
                                       "0:10:10", "--out", str(out)])
