@@ -24,9 +24,20 @@ class ProblemKind(Protocol):
 
     def check(self, study) -> None: ...
 
-    def run(self, study) -> Result: ...
+    def solve(self, study) -> Any:
+        """Every solver call of the kind: its `<Kind>Solution`, a frozen dataclass of
+        what was computed."""
+
+    def report(self, study, solution: Any) -> Result:
+        """The summary, tables and figures from the solution alone (no solver call)."""
 
     def headline(self, summary: dict) -> list[str]: ...
+
+
+def run_kind(kind: ProblemKind, study) -> Result:
+    """A study run by its kind: every solver call (`solve`), then the summary, tables and
+    figures from what they computed (`report`)."""
+    return kind.report(study, kind.solve(study))
 
 
 @dataclass(frozen=True)
