@@ -1,8 +1,8 @@
 # LF1203-redesign: the optimum of flapopt study hover_global (problem optimize)
 # objective lift_per_weight = 0.6876616973559893, lift-to-weight 0.6876616973559893; IPOPT Solve_Succeeded; verified: yes
-# study config sha256 b8f4d59a06177cf7926b2ee37074450b0b6dbee0db17ad016cdb4b022a37d822
+# study config sha256 60a7640ebbe01bdd585d9de4c6d3bb1abf3078715c2a6c3576a86bd193690947
 # input hover_global.yaml sha256 2db39813e817e748dedf62fa91cf666aafbc8346f8d18b40e2fed5d135b3539e
-# input hover.yaml sha256 800c7d65681c754c5dd46cfc5c96977bb04891e85fa335d23a046353113bc212
+# input hover.yaml sha256 3171f4180a4a48bc3fb30efbd262f9129cf926ab753bdbabf4616cabbb632b0b
 # input ../devices/lf1203_redesign.yaml sha256 755d011153c934c05aea7a567a9d9781415b9f3010da11569201d787c59b718f
 # the optimal drive (a study's, not a device value): frequency 97.65105555957568 Hz, dc 7.596613419013093e-09 V, ac 165.16643546199583 V
 # designed values (written below in SI, to round-trip exactly):
