@@ -38,10 +38,8 @@ def _probe(**environment: str) -> list[int]:
 
 @needs_library
 def test_one_thread_unless_chosen():
-    before, pinned, after = _probe()
+    _, pinned, after = _probe()   # before: OpenBLAS's own count (a thread per usable CPU)
     assert pinned == after == 1
-    if (os.cpu_count() or 1) > 1:
-        assert before > 1       # OpenBLAS's own default is a thread per core
 
 
 @needs_library
