@@ -11,6 +11,8 @@ start sweep) in a fresh interpreter for each mode, the modes interleaved, three 
   on, warm     the libraries in the cache.
 
 Ratios against `off` (medians of the rounds): above 1 is slower than the virtual machine.
+What compiling costs the run that waits for it is `on, cold` less `on, warm` (printed as
+`compile_cold`; the target: at most 15 s on two cores).
 The background compiler of `auto` is left to finish between rounds. Run (about 5
 minutes):
 
@@ -83,7 +85,9 @@ def main() -> None:
     median = {label: statistics.median(v) for label, v in times.items()}
     ratios = {f"{label}_over_off": median[label] / median["off"] for label in median
               if label != "off"}
+    median["compile_cold"] = median["on_cold"] - median["on_warm"]
     print(f"same iterations and optimum in every mode: {len(results) == 1}")
+    print(f"a cold compile costs the run that waits for it {median['compile_cold']:.1f} s")
     print(json.dumps({"benchmark": "compile_rule", "ratios": ratios,
                       "seconds": median}))
 

@@ -17,7 +17,9 @@ loaded Function then provides (`jac_<symbol>` in the same library).
 
 `FLAPOPT_COMPILE`:
 - `off`: the virtual machine only;
-- `on`: compile what is not in the cache before using it (the run waits);
+- `on`: compile what is not in the cache before using it: the compilers start at once,
+  in parallel (one per core, the largest Function first, across every Compiler of the
+  process), and the run waits when it first needs a Function still compiling;
 - `auto` (default): use what the cache holds; what it does not is compiled for the next
   runs by a background process that waits until this run has exited and then compiles
   at the lowest CPU priority (`nice 19`) — so a cold cache never makes a run slower than
@@ -26,19 +28,35 @@ loaded Function then provides (`jac_<symbol>` in the same library).
   benchmarks/compile_rule.py.) Libraries another process finishes while the run goes on
   are taken up before the next solve (`Compiler.ready`): the values are bitwise the
   same.
+
+Optimisation: a Function on a solver's hot path (the design NLP's Lagrangian Hessians,
+the period map's right-hand side) is compiled with -Og; the others (`Compiler(plain=...)`)
+with -O0, at a third to a fifth of the compile time, where their speed does not show in
+a solve. Measured on the hover study (2026-12-25, two cores): compiling every kernel
+with -Og, 16 s before its first solve; the Hessians alone (the interval Hessian 10 s, the
+design Hessian 4.5 s), the rest with -O0, and the period map's Function started beside
+them, about 11 s; the solve from the study's initial design 4.58 s with every kernel at
+-Og, 4.75 s with the Hessians only, 5.28 s with none (-O0 throughout; the same 105
+iterations to bitwise the same optimum in all three). The closure check of an orbit
+takes 8.9 ms on the period map compiled with -Og and 18 ms with -O0
+(benchmarks/closure_check.py), so that one stays optimised.
 """
 
 from __future__ import annotations
 
 import hashlib
+import heapq
+import itertools
 import json
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Iterable
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -49,9 +67,12 @@ import filelock
 Mode = Literal["auto", "on", "off"]
 MODE_ENV = "FLAPOPT_COMPILE"
 CACHE_ENV = "FLAPOPT_CACHE_DIR"
-#: -Og: as fast as -O1 for these straight-line kernels at a third of its compile time
-#: (hover's Hessian kernel: 4.0 s against 16.6 s, 165 against 183 us an interval)
-FLAGS = ("-Og", "-shared", "-fPIC")
+#: a hot Function's optimisation: -Og is as fast as -O1 for these straight-line kernels
+#: at a third of its compile time (hover's Hessian kernel: 4.0 s against 16.6 s, 165
+#: against 183 us an interval)
+HOT_FLAGS = ("-Og", "-shared", "-fPIC")
+#: the other Functions' (module docstring)
+PLAIN_FLAGS = ("-O0", "-shared", "-fPIC")
 #: how long a run waits for another process compiling the same entry [s]
 LOCK_TIMEOUT = 900.0
 
@@ -93,6 +114,19 @@ class Entry:
     directory: Path
     #: the library also exports the Function's Jacobian (`Function.jacobian`)
     with_jacobian: bool = False
+    #: compiled with HOT_FLAGS (else PLAIN_FLAGS)
+    hot: bool = True
+
+    @property
+    def flags(self) -> tuple[str, ...]:
+        return HOT_FLAGS if self.hot else PLAIN_FLAGS
+
+    @property
+    def cost(self) -> float:
+        """An estimate of the compile time, to start the longest first: the Function's
+        instructions, four times as many with its Jacobian, a third at -O0."""
+        return self.function.n_instructions() * (4 if self.with_jacobian else 1) \
+            * (1 if self.hot else 1 / 3)
 
     @property
     def symbol(self) -> str:
@@ -146,7 +180,8 @@ class Entry:
                     generator.add(renamed.jacobian())   # jac_<symbol>, found by external
                 generator.generate(f"{work}/")
                 built = work_path / f"{self.symbol}.so"
-                result = subprocess.run([cc, *FLAGS, source, "-o", built.name, "-lm"],
+                result = subprocess.run([cc, *self.flags, source, "-o", built.name,
+                                         "-lm"],
                                         cwd=work, capture_output=True, text=True)
                 if result.returncode != 0 or not built.is_file():
                     raise RuntimeError(f"{cc} failed on {self.function.name()}: "
@@ -158,7 +193,7 @@ class Entry:
                                               "function": self.function.name(),
                                               "jacobian": self.with_jacobian,
                                               "casadi": ca.__version__,
-                                              "flags": list(FLAGS)}))
+                                              "flags": list(self.flags)}))
                 os.replace(record, self.record)
         loaded = self.load()
         if loaded is None:
@@ -174,15 +209,16 @@ def _renamed(function: ca.Function, name: str) -> ca.Function:
 
 
 def key_of(function: ca.Function, cc: str, with_jacobian: bool = False,
-           identity: str | None = None) -> str:
-    """The hash naming a Function's library: its graph, CasADi, the compiler, the flags,
-    whether the library has the Jacobian too. `identity`, when given, stands for the
-    graph: a string that determines it (its name and what its builder derives it from),
-    far cheaper than serialising a large derived graph."""
+           identity: str | None = None, hot: bool = True) -> str:
+    """The hash naming a Function's library: its graph, CasADi, the compiler, the flags
+    (`hot`), whether the library has the Jacobian too. `identity`, when given, stands for
+    the graph: a string that determines it (its name and what its builder derives it
+    from), far cheaper than serialising a large derived graph."""
     digest = hashlib.sha256()
     graph = f"{function.name()}\n{identity}" if identity is not None \
         else function.serialize()
-    parts = [ca.__version__, _compiler_identity(cc), " ".join(FLAGS), graph]
+    flags = HOT_FLAGS if hot else PLAIN_FLAGS
+    parts = [ca.__version__, _compiler_identity(cc), " ".join(flags), graph]
     if with_jacobian:     # (a Function alone keeps the key it had before this option)
         parts.insert(3, "with jacobian")
     for part in parts:
@@ -206,23 +242,81 @@ def _compiler_identity(cc: str) -> str:
     return _IDENTITIES[cc]
 
 
+class Compilations:
+    """The process's compilations: entries waiting, the costliest first (`Entry.cost`),
+    each built by one of up to a thread a core; an entry already being built is not
+    built twice."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._waiting: list[tuple[float, int, Entry, str, Future]] = []
+        self._building: dict[Path, Future] = {}
+        self._order = itertools.count()
+        self._threads = 0
+
+    def submit(self, entries: Iterable[Entry], cc: str) -> list[Future]:
+        """A future of each entry's loaded Function (RuntimeError, OSError or
+        filelock.Timeout if it cannot be built)."""
+        futures = []
+        with self._lock:
+            for entry in entries:
+                future = self._building.get(entry.library)
+                if future is None:
+                    future = self._building[entry.library] = Future()
+                    heapq.heappush(self._waiting,
+                                   (-entry.cost, next(self._order), entry, cc, future))
+                futures.append(future)
+            while self._threads < min(workers(), self._threads + len(self._waiting)):
+                self._threads += 1
+                threading.Thread(target=self._work, name="flapopt-compile").start()
+        return futures
+
+    def _work(self) -> None:
+        while True:
+            with self._lock:
+                if not self._waiting:
+                    self._threads -= 1
+                    return
+                _, _, entry, cc, future = heapq.heappop(self._waiting)
+            try:
+                future.set_result(entry.build(cc))
+            except BaseException as error:   # handed to whoever waits for it
+                future.set_exception(error)
+            with self._lock:
+                del self._building[entry.library]
+
+
+def workers() -> int:
+    """Compiler processes at once: one a core this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:   # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+COMPILATIONS = Compilations()
+
+
 @dataclass
 class Compiler:
     """Compiled copies of a set of SX Functions by name, as the mode allows: `ready()`
-    returns those whose libraries exist (`on`: all of them, compiled now if need be;
-    `auto`: those in the cache, the others handed to a background process once a
-    process; `off`: none). `notes` says what happened. The Functions named in
-    `with_jacobian` are compiled with their Jacobians; those named in `identities` are
-    keyed by the identity given (`key_of`), the others by their serialised graph."""
+    returns those whose libraries exist (`on`: all of them, waiting for those still
+    compiling unless told not to; `auto`: those in the cache, the others handed to a
+    background process once a process; `off`: none). `notes` says what happened. The
+    Functions named in `with_jacobian` are compiled with their Jacobians, those in
+    `plain` with -O0 (module docstring); those named in `identities` are keyed by the
+    identity given (`key_of`), the others by their serialised graph."""
 
     functions: dict[str, ca.Function]
     with_jacobian: frozenset[str] = frozenset()
     identities: dict[str, str] = field(default_factory=dict)
+    plain: frozenset[str] = frozenset()
     mode: Mode = field(default_factory=mode)
     directory: Path = field(default_factory=cache_directory)
     notes: list[str] = field(default_factory=list)
     _entries: dict[str, Entry] = field(default_factory=dict)
     _loaded: dict[str, ca.Function] = field(default_factory=dict)
+    _compiling: dict[str, Future] = field(default_factory=dict)
     _background: subprocess.Popen | None = None
     _cc: str | None = None
 
@@ -236,19 +330,35 @@ class Compiler:
             return
         self._entries = {}
         for name, function in self.functions.items():
-            jacobian = name in self.with_jacobian
-            key = key_of(function, self._cc, jacobian, self.identities.get(name))
-            self._entries[name] = Entry(function, key, self.directory, jacobian)
+            jacobian, hot = name in self.with_jacobian, name not in self.plain
+            key = key_of(function, self._cc, jacobian, self.identities.get(name), hot)
+            self._entries[name] = Entry(function, key, self.directory, jacobian, hot)
         self._load_cached()
         missing = [name for name in self._entries if name not in self._loaded]
         if missing and self.mode == "on":
-            self._compile_now(missing)
+            futures = COMPILATIONS.submit((self._entries[name] for name in missing),
+                                          self._cc)
+            self._compiling = dict(zip(missing, futures, strict=True))
         elif missing:
             self._start_background(missing)
 
-    def ready(self) -> dict[str, ca.Function]:
+    @property
+    def compiling(self) -> bool:
+        """Whether some of these Functions are being compiled for this run (`on`)."""
+        return bool(self._compiling)
+
+    def ready(self, wait: bool = True) -> dict[str, ca.Function]:
         """The compiled Functions available now (every one, or none: a partial set would
-        gain little and cost a rebuild of the graph each time)."""
+        gain little and cost a rebuild of the graph each time); with `wait`, once those
+        compiling for this run are done."""
+        for name, future in list(self._compiling.items()):
+            if wait or future.done():
+                del self._compiling[name]
+                try:
+                    self._loaded[name] = future.result()
+                except (RuntimeError, OSError, filelock.Timeout) as error:
+                    self._say(f"could not compile {name} ({error}); it runs on CasADi's "
+                              "virtual machine")
         if self._entries and len(self._loaded) < len(self._entries):
             self._load_cached()
         return dict(self._loaded) if len(self._loaded) == len(self._entries) \
@@ -258,30 +368,13 @@ class Compiler:
         """Load every whole entry; a damaged one (its library not matching its record, or
         not loading) is said and left to be rebuilt."""
         for name, entry in self._entries.items():
-            if name not in self._loaded and entry.exists():
+            if name not in self._loaded and name not in self._compiling and entry.exists():
                 loaded = entry.load()
                 if loaded is not None:
                     self._loaded[name] = loaded
                 elif self._background is None:
                     self._say(f"compiled kernel {entry.library.name} is damaged; "
                               "rebuilding it")
-
-    def _compile_now(self, names: Iterable[str]) -> None:
-        """Compile the named entries in parallel threads (each a compiler process)."""
-        from concurrent.futures import ThreadPoolExecutor
-
-        assert self._cc is not None   # no compiler: nothing is compiled
-        names = [name for name in names if name not in self._loaded]
-        workers = max(1, min(len(names), os.cpu_count() or 1))
-        with ThreadPoolExecutor(workers) as pool:
-            futures = {name: pool.submit(self._entries[name].build, self._cc)
-                       for name in names}
-        for name, future in futures.items():
-            try:
-                self._loaded[name] = future.result()
-            except (RuntimeError, OSError, filelock.Timeout) as error:
-                self._say(f"could not compile {name} ({error}); it runs on CasADi's "
-                          "virtual machine")
 
     def _start_background(self, names: list[str]) -> None:
         """Hand the named Functions to `python -m flapopt.compiled`, which waits for this
@@ -299,6 +392,7 @@ class Compiler:
                     with tempfile.NamedTemporaryFile("w", dir=self.directory, delete=False,
                                                      suffix=".tmp") as handle:
                         json.dump({"key": entry.key, "jacobian": entry.with_jacobian,
+                                   "hot": entry.hot,
                                    "function": entry.function.serialize()}, handle)
                     os.replace(handle.name, job)
                 jobs.append(str(job))
@@ -339,12 +433,12 @@ def _wait_for_exit(pid: int, poll: float = 0.5) -> None:
 
 
 def _compile_jobs(paths: list[str]) -> int:
-    """The background process: compile each job (a serialised Function and its key, in
-    the cache folder) into its entry, then remove the job."""
+    """The background process: compile the jobs (each a serialised Function and its key,
+    in the cache folder) into their entries, in parallel, then remove them."""
     cc = compiler()
     if cc is None:
         return 1
-    failed = 0
+    jobs: list[tuple[Path, Entry]] = []
     for path in paths:
         job = Path(path)
         try:
@@ -352,8 +446,13 @@ def _compile_jobs(paths: list[str]) -> int:
             function = ca.Function.deserialize(spec["function"])
         except (OSError, ValueError, KeyError, RuntimeError):
             continue   # another process took it
+        jobs.append((job, Entry(function, spec["key"], job.parent, bool(spec.get("jacobian")),
+                                bool(spec.get("hot", True)))))
+    futures = COMPILATIONS.submit((entry for _, entry in jobs), cc)
+    failed = 0
+    for (job, _), future in zip(jobs, futures, strict=True):
         try:
-            Entry(function, spec["key"], job.parent, bool(spec.get("jacobian"))).build(cc)
+            future.result()
         except (RuntimeError, OSError, filelock.Timeout):
             failed += 1
         job.unlink(missing_ok=True)

@@ -71,13 +71,14 @@ def test_a_changed_graph_is_another_entry_and_both_load_in_one_process(cache):
 
 @pytest.mark.parametrize("damage", ["truncate", "flip"])
 def test_a_damaged_entry_is_rebuilt(cache, damage):
-    compiled.Compiler({"k": function()}, mode="on")
+    compiled.Compiler({"k": function()}, mode="on").ready()
     [library] = libraries(cache)
     data = library.read_bytes()
     library.write_bytes(data[:100] if damage == "truncate"
                         else data[:-64] + bytes(b ^ 0xFF for b in data[-64:]))
     rebuilt = compiled.Compiler({"k": function()}, mode="on")
     assert any("damaged" in note for note in rebuilt.notes)
+    rebuilt.ready()
     record = json.loads(library.with_suffix(".json").read_text())
     assert record["sha256"] == hashlib.sha256(library.read_bytes()).hexdigest()
     np.testing.assert_array_equal(outputs(rebuilt.ready()["k"])[0], outputs(function())[0])
@@ -148,7 +149,7 @@ def test_the_design_nlp_with_compiled_kernels_takes_the_same_steps(cache, monkey
         monkeypatch.setenv(compiled.MODE_ENV, mode)
         problem = DesignProblem(model, variables, "lift", Limits(min_mean_lift=1e-12),
                                 solver=solver)
-        assert (problem.ipopt._graph is problem.form) == (mode == "off")
+        assert (problem.ipopt.graph is problem.form) == (mode == "off")
         x0 = problem.initial_x({"k": 5e-5, "drive.frequency": 31.0}, orbit.z)
         solutions[mode] = problem.solve(x0, p, drive)
     assert solutions["on"].success
@@ -201,11 +202,13 @@ def test_an_identity_stands_for_the_graph_in_the_key(cache):
     """A Function keyed by an identity hits its entry whatever object carries it, and
     another identity is another entry."""
     first = compiled.Compiler({"k": function(2.0)}, mode="on", identities={"k": "a"})
+    first.ready()
     [library] = libraries(cache)
     stamp = library.stat().st_mtime_ns
     again = compiled.Compiler({"k": function(2.0)}, mode="on", identities={"k": "a"})
     assert set(again.ready()) == {"k"} and library.stat().st_mtime_ns == stamp
     other = compiled.Compiler({"k": function(2.0)}, mode="on", identities={"k": "b"})
+    other.ready()
     assert len(libraries(cache)) == 2
     assert first.ready()["k"].name() != other.ready()["k"].name()
     assert compiled.key_of(function(2.0), "cc", identity="a") \
@@ -231,3 +234,75 @@ def test_the_kernels_identities_follow_what_they_are_derived_from(monkeypatch):
     assert identities(Limits(min_mean_lift=1e-12)) == base
     assert identities(Limits(min_mean_lift=1e-12, min_lift_to_weight=1e-9)) != base
     assert identities(Limits(min_mean_lift=1e-12), degree=4) != base
+
+
+def sized(name: str, terms: int) -> ca.Function:
+    """A Function of about `terms` x 3 instructions."""
+    x = ca.SX.sym("x", 2)
+    return ca.Function(name, [x], [sum(ca.sin(k * x[0]) * x[1] for k in range(1, terms))])
+
+
+@pytest.fixture
+def logging_compiler(tmp_path, monkeypatch):
+    """CC: a compiler that logs what it compiles and starts only once the file `go`
+    exists (the test creates it)."""
+    log, go = tmp_path / "log", tmp_path / "go"
+    script = tmp_path / "logging-cc"
+    script.write_text("#!/bin/sh\n"
+                      f'if [ "$1" = "--version" ]; then exec cc --version; fi\n'
+                      f'for a in "$@"; do case "$a" in *.c) echo "$a" >> {log};; esac; done\n'
+                      f"while [ ! -e {go} ]; do sleep 0.05; done\n"
+                      'exec cc "$@"\n')
+    script.chmod(0o755)
+    monkeypatch.setenv("CC", str(script))
+    return log, go
+
+
+def compiled_names(log) -> list[str]:
+    return [line.rsplit("_", 1)[0] for line in log.read_text().split()]
+
+
+def test_on_compiles_while_the_run_goes_on_and_waits_at_first_use(cache,
+                                                                  logging_compiler):
+    """`on` with a cold cache: the Compiler returns at once with its Functions compiling,
+    `ready(wait=False)` gives none of them yet, `ready()` waits for them."""
+    log, go = logging_compiler
+    compiler = compiled.Compiler({"k": function(), "m": function(5.0)}, mode="on")
+    assert compiler.compiling and compiler.ready(wait=False) == {}
+    go.touch()
+    assert set(compiler.ready()) == {"k", "m"} and not compiler.compiling
+    assert sorted(compiled_names(log)) == ["kernel", "kernel"]
+
+
+def test_the_costliest_function_is_compiled_first_across_compilers(cache, monkeypatch,
+                                                                   logging_compiler):
+    """One compiler at a time: of what waits, the costliest Function goes first,
+    whichever Compiler asked for it; a Function already compiling for one Compiler is
+    not compiled again for another."""
+    monkeypatch.setattr(compiled, "workers", lambda: 1)
+    log, go = logging_compiler
+    first = compiled.Compiler({"small": sized("small", 3), "big": sized("big", 200)},
+                              mode="on")
+    deadline = time.monotonic() + 30
+    while not log.exists() and time.monotonic() < deadline:
+        time.sleep(0.02)      # the compiler has taken the first entry
+    second = compiled.Compiler({"medium": sized("medium", 40), "big": sized("big", 200)},
+                               mode="on")
+    go.touch()
+    assert set(first.ready()) == {"small", "big"} and set(second.ready()) == {"medium",
+                                                                            "big"}
+    assert compiled_names(log) == ["big", "medium", "small"]
+    assert first.ready()["big"].name() == second.ready()["big"].name()
+
+
+def test_plain_functions_are_compiled_without_optimisation_as_another_entry(cache):
+    """A Function named in `plain` is compiled with -O0, its record says so, and it is
+    another entry than the same Function compiled optimised; the values are the same."""
+    hot = compiled.Compiler({"k": function()}, mode="on").ready()["k"]
+    plain = compiled.Compiler({"k": function()}, plain=frozenset({"k"}),
+                              mode="on").ready()["k"]
+    assert hot.name() != plain.name()
+    flags = {json.loads(path.read_text())["flags"][0] for path in cache.glob("*.json")}
+    assert flags == {"-Og", "-O0"}
+    for a, b in zip(outputs(plain), outputs(hot), strict=True):
+        np.testing.assert_array_equal(a, b)

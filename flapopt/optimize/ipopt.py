@@ -68,12 +68,16 @@ class Ipopt:
         self._deadline = SolveDeadline(form.x.shape[0], form.lbg.size, form.P.shape[0])
         self._options = {**OPTIONS, **(options or {}), "iteration_callback": self._deadline}
         self._solvers: dict[int, ca.Function] = {}
-        self.compiler = Compiler({name: kernel.function for name, kernel in
-                                  form.kernels.items()}, identities=form.identities) \
-            if isinstance(form, KernelForm) else None
+        self.compiler = Compiler(
+            {name: kernel.function for name, kernel in form.kernels.items()},
+            identities=form.identities,
+            plain=frozenset(name for name, kernel in form.kernels.items() if not kernel.hot)
+        ) if isinstance(form, KernelForm) else None
         self._graph: KernelForm | ExpandedForm | KernelGraph = form
-        self._use_compiled_kernels()
-        self._solver(None)   # built now: a problem's build time includes IPOPT's
+        self._use_compiled_kernels(wait=False)
+        if self.compiler is None or not self.compiler.compiling:
+            self._solver(None)   # built now: a problem's build time includes IPOPT's
+        # (else at the first solve, on the kernels being compiled: the build goes on)
 
     @property
     def graph(self) -> KernelForm | ExpandedForm | KernelGraph:
@@ -84,16 +88,18 @@ class Ipopt:
     @property
     def nlp(self) -> ca.Function:
         """IPOPT on the NLP with its full iteration limit (and its derivative Functions)."""
+        self._use_compiled_kernels()
         return self._solver(None)
 
-    def _use_compiled_kernels(self) -> None:
-        """Take the compiled kernels once all are ready (at the start, or when the
-        background compiler finishes): the nlpsols are built again on the compiled
+    def _use_compiled_kernels(self, wait: bool = True) -> None:
+        """Take the compiled kernels once all are ready (at the start, once those
+        compiling for this run are done — waiting for them unless not `wait` — or when
+        the background compiler finishes): the nlpsols are built again on the compiled
         graph."""
         if self.compiler is None or self._graph is not self.form:
             return
         assert isinstance(self.form, KernelForm)   # only a kernel form has a compiler
-        compiled = self.compiler.ready()
+        compiled = self.compiler.ready(wait)
         if compiled:
             self._graph = self.form.graph(compiled)
             self._solvers.clear()

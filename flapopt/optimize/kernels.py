@@ -184,12 +184,14 @@ def scatter(values: ca.MX, block: ca.Sparsity, rows: np.ndarray, columns: np.nda
 class Kernel:
     """One SX function of the NLP and how the graph maps it: over the intervals (then the
     scenarios) or over the scenarios, with the inputs every map shares and the outputs it
-    sums (over the intervals)."""
+    sums (over the intervals); `hot`: compiled optimised (`flapopt.compiled`), the
+    Lagrangian's Hessians, whose evaluations are a measurable part of a solve."""
 
     function: ca.Function
     over: Literal["intervals", "scenarios"]
     shared: tuple[int, ...] = ()
     summed: tuple[int, ...] = ()
+    hot: bool = False
 
 
 class KernelForm:
@@ -335,9 +337,9 @@ class KernelForm:
         base = [v, z_next, s, e, tau, width]
 
         def kernel(name: str, inputs: list, outputs: list, shared: tuple[int, ...],
-                   summed: tuple[int, ...]) -> None:
+                   summed: tuple[int, ...], hot: bool = False) -> None:
             self.kernels[name] = Kernel(ca.Function(name, inputs, outputs), "intervals",
-                                        shared, summed)
+                                        shared, summed, hot)
 
         kernel("interval_values", base, [r, Qi], (2, 3, 5), (1,))
         kernel("interval_means", base, [Qi], (2, 3, 5), (0,))
@@ -352,7 +354,8 @@ class KernelForm:
         nl = loc.shape[0]
         kernel("interval_hessian", [*base, D, lam, mu],
                [H[:nl, :nl], ca.horzcat(ca.mtimes(H[:nl, nl:nl + n_s], D), H[:nl, nl + n_s:]),
-                H[nl:, nl:], ca.gradient(lagrangian, zext)], (2, 3, 5, 6, 8), (2, 3))
+                H[nl:, nl:], ca.gradient(lagrangian, zext)], (2, 3, 5, 6, 8), (2, 3),
+               hot=True)
 
     def _design_jacobian_sparsity(self) -> ca.Sparsity:
         layout = self.layout
@@ -390,7 +393,8 @@ class KernelForm:
             design_hessian=Kernel(ca.Function(
                 "design_hessian", [Hs, Ds, u, Pk, nu],
                 [ca.triu(ca.mtimes([D_ext.T, Hs, D_ext])
-                         + ca.diagcat(curvature, ca.SX(EXTRAS, EXTRAS)))]), "scenarios"))
+                         + ca.diagcat(curvature, ca.SX(EXTRAS, EXTRAS)))]), "scenarios",
+                hot=True))
 
     def _identities(self) -> dict[str, str]:
         """What determines each kernel's graph, for the compile cache's keys: this
