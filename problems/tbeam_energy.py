@@ -13,6 +13,7 @@ import numpy as np
 from pydantic import Field
 
 from flapopt import interrupts, plots
+from flapopt.blas_threads import pin_solver_threads
 from flapopt.components import tbeam
 from flapopt.console import progress_over
 from flapopt.results import Result, SolverError
@@ -81,6 +82,7 @@ class EnergyProblem:
         field_height = s.height if s.actuation == "web" else t
         energy = tbeam.mechanical_energy(moment, s.field * field_height, s.length, stiffness)
         self.energy = ca.Function("energy", [b_um, t_um, width], [energy])
+        pin_solver_threads()   # as every IPOPT of flapopt's: the same path on any machine
         self.solver = ca.nlpsol("tbeam", "ipopt", {
             "x": ca.vertcat(b_um, t_um), "p": width, "f": -energy * 1e6},
             {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
