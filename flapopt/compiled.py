@@ -32,13 +32,14 @@ loaded Function then provides (`jac_<symbol>` in the same library).
 Optimisation: a Function on a solver's hot path (the design NLP's Lagrangian Hessians,
 the period map's right-hand side) is compiled with -Og; the others (`Compiler(plain=...)`)
 with -O0, at a third to a fifth of the compile time, where their speed does not show in
-a solve. Measured on the hover study (2026-12-25, two cores): compiling every kernel
-with -Og, 16 s before its first solve; the Hessians alone (the interval Hessian 10 s, the
-design Hessian 4.5 s), the rest with -O0, and the period map's Function started beside
-them, about 11 s; the solve from the study's initial design 4.58 s with every kernel at
--Og, 4.75 s with the Hessians only, 5.28 s with none (-O0 throughout; the same 105
-iterations to bitwise the same optimum in all three). The closure check of an orbit
-takes 8.9 ms on the period map compiled with -Og and 18 ms with -O0
+a solve. Measured on the hover study (2026-12-25, two cores; benchmarks/compile_rule.py,
+the run's time with a cold cache less a warm one): 20 s with every kernel at -Og and the
+period map's Function compiled after the NLP's kernels; 12.5 s with the Hessians alone at
+-Og (the interval Hessian takes 10 s, the design Hessian 4.5 s, the period map 6.5 s)
+and everything compiling at once. The solve from the study's initial design: 4.58 s with
+every kernel at -Og, 4.75 s with the Hessians only, 5.28 s with none (-O0 throughout; the
+same 105 iterations to bitwise the same optimum in all three). The closure check of an
+orbit takes 8.9 ms on the period map compiled with -Og and 18 ms with -O0
 (benchmarks/closure_check.py), so that one stays optimised.
 """
 
@@ -248,6 +249,12 @@ class Compilations:
     built twice."""
 
     def __init__(self) -> None:
+        self._reset()
+        os.register_at_fork(after_in_child=self._reset)
+
+    def _reset(self) -> None:
+        """Nothing waiting or building (also in a forked child: it has none of the
+        parent's threads)."""
         self._lock = threading.Lock()
         self._waiting: list[tuple[float, int, Entry, str, Future]] = []
         self._building: dict[Path, Future] = {}
@@ -272,18 +279,24 @@ class Compilations:
         return futures
 
     def _work(self) -> None:
-        while True:
-            with self._lock:
-                if not self._waiting:
-                    self._threads -= 1
-                    return
-                _, _, entry, cc, future = heapq.heappop(self._waiting)
-            try:
-                future.set_result(entry.build(cc))
-            except BaseException as error:   # handed to whoever waits for it
-                future.set_exception(error)
-            with self._lock:
-                del self._building[entry.library]
+        while self._build_next():
+            pass
+
+    def _build_next(self) -> bool:
+        """Build the costliest waiting entry (False if none waits: the thread ends). The
+        thread keeps no reference to what it built, which is its waiters' to release."""
+        with self._lock:
+            if not self._waiting:
+                self._threads -= 1
+                return False
+            _, _, entry, cc, future = heapq.heappop(self._waiting)
+        try:
+            future.set_result(entry.build(cc))
+        except BaseException as error:   # handed to whoever waits for it
+            future.set_exception(error)
+        with self._lock:
+            del self._building[entry.library]
+        return True
 
 
 def workers() -> int:

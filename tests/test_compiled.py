@@ -74,8 +74,10 @@ def test_a_damaged_entry_is_rebuilt(cache, damage):
     compiled.Compiler({"k": function()}, mode="on").ready()
     [library] = libraries(cache)
     data = library.read_bytes()
-    library.write_bytes(data[:100] if damage == "truncate"
+    damaged = library.with_suffix(".damaged")   # a new file over the library: this
+    damaged.write_bytes(data[:100] if damage == "truncate"   # process may still map it
                         else data[:-64] + bytes(b ^ 0xFF for b in data[-64:]))
+    os.replace(damaged, library)
     rebuilt = compiled.Compiler({"k": function()}, mode="on")
     assert any("damaged" in note for note in rebuilt.notes)
     rebuilt.ready()
