@@ -246,11 +246,14 @@ def _compiler_identity(cc: str) -> str:
 class Compilations:
     """The process's compilations: entries waiting, the costliest first (`Entry.cost`),
     each built by one of up to a thread a core; an entry already being built is not
-    built twice."""
+    built twice. At the interpreter's exit (or after Ctrl-C) what still waits is not
+    built — its futures fail — and only what is being built finishes."""
 
     def __init__(self) -> None:
         self._reset()
         os.register_at_fork(after_in_child=self._reset)
+        # run before the interpreter joins its threads, as concurrent.futures' pools do
+        threading._register_atexit(self._drain)  # type: ignore[attr-defined]
 
     def _reset(self) -> None:
         """Nothing waiting or building (also in a forked child: it has none of the
@@ -273,9 +276,14 @@ class Compilations:
                     heapq.heappush(self._waiting,
                                    (-entry.cost, next(self._order), entry, cc, future))
                 futures.append(future)
-            while self._threads < min(workers(), self._threads + len(self._waiting)):
+            for _ in range(min(workers() - self._threads, len(self._waiting))):
+                try:
+                    threading.Thread(target=self._work, name="flapopt-compile").start()
+                except RuntimeError:    # no more threads: those running take the rest
+                    break
                 self._threads += 1
-                threading.Thread(target=self._work, name="flapopt-compile").start()
+            unserved = self._take_waiting() if self._threads == 0 else []
+        _fail(unserved, "could not start a compile thread")
         return futures
 
     def _work(self) -> None:
@@ -284,19 +292,44 @@ class Compilations:
 
     def _build_next(self) -> bool:
         """Build the costliest waiting entry (False if none waits: the thread ends). The
-        thread keeps no reference to what it built, which is its waiters' to release."""
+        entry stops being `building` before its waiters wake (a Compiler made after
+        them builds a damaged entry again), and the thread keeps no reference to what
+        it built."""
         with self._lock:
             if not self._waiting:
                 self._threads -= 1
                 return False
             _, _, entry, cc, future = heapq.heappop(self._waiting)
         try:
-            future.set_result(entry.build(cc))
+            built = entry.build(cc)
         except BaseException as error:   # handed to whoever waits for it
+            self._done(entry)
             future.set_exception(error)
+        else:
+            self._done(entry)
+            future.set_result(built)
+        return True
+
+    def _done(self, entry: Entry) -> None:
         with self._lock:
             del self._building[entry.library]
-        return True
+
+    def _take_waiting(self) -> list[Future]:
+        """Remove what waits (the lock held) and return its futures."""
+        waiting, self._waiting = self._waiting, []
+        for _, _, entry, _, _ in waiting:
+            del self._building[entry.library]
+        return [future for *_, future in waiting]
+
+    def _drain(self) -> None:
+        with self._lock:
+            unserved = self._take_waiting()
+        _fail(unserved, "the process is exiting")
+
+
+def _fail(futures: list[Future], reason: str) -> None:
+    for future in futures:
+        future.set_exception(RuntimeError(reason))
 
 
 def workers() -> int:
@@ -330,6 +363,7 @@ class Compiler:
     _entries: dict[str, Entry] = field(default_factory=dict)
     _loaded: dict[str, ca.Function] = field(default_factory=dict)
     _compiling: dict[str, Future] = field(default_factory=dict)
+    _pid: int = 0     # the process that submitted _compiling
     _background: subprocess.Popen | None = None
     _cc: str | None = None
 
@@ -349,11 +383,15 @@ class Compiler:
         self._load_cached()
         missing = [name for name in self._entries if name not in self._loaded]
         if missing and self.mode == "on":
-            futures = COMPILATIONS.submit((self._entries[name] for name in missing),
-                                          self._cc)
-            self._compiling = dict(zip(missing, futures, strict=True))
+            self._submit(missing)
         elif missing:
             self._start_background(missing)
+
+    def _submit(self, names: list[str]) -> None:
+        assert self._cc is not None   # no compiler: nothing is compiled
+        futures = COMPILATIONS.submit((self._entries[name] for name in names), self._cc)
+        self._compiling = dict(zip(names, futures, strict=True))
+        self._pid = os.getpid()
 
     @property
     def compiling(self) -> bool:
@@ -364,14 +402,16 @@ class Compiler:
         """The compiled Functions available now (every one, or none: a partial set would
         gain little and cost a rebuild of the graph each time); with `wait`, once those
         compiling for this run are done."""
+        if self._compiling and self._pid != os.getpid():
+            self._submit(list(self._compiling))   # forked: the parent's threads are not here
         for name, future in list(self._compiling.items()):
             if wait or future.done():
-                del self._compiling[name]
                 try:
                     self._loaded[name] = future.result()
                 except (RuntimeError, OSError, filelock.Timeout) as error:
                     self._say(f"could not compile {name} ({error}); it runs on CasADi's "
                               "virtual machine")
+                del self._compiling[name]     # (kept if the wait is interrupted)
         if self._entries and len(self._loaded) < len(self._entries):
             self._load_cached()
         return dict(self._loaded) if len(self._loaded) == len(self._entries) \

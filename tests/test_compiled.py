@@ -244,20 +244,29 @@ def sized(name: str, terms: int) -> ca.Function:
     return ca.Function(name, [x], [sum(ca.sin(k * x[0]) * x[1] for k in range(1, terms))])
 
 
-@pytest.fixture
-def logging_compiler(tmp_path, monkeypatch):
-    """CC: a compiler that logs what it compiles and starts only once the file `go`
-    exists (the test creates it)."""
-    log, go = tmp_path / "log", tmp_path / "go"
-    script = tmp_path / "logging-cc"
+def gated_compiler(folder):
+    """A compiler script in `folder` that logs what it compiles and starts only once the
+    file `go` exists: (script, log, go)."""
+    log, go = folder / "log", folder / "go"
+    script = folder / "logging-cc"
     script.write_text("#!/bin/sh\n"
                       f'if [ "$1" = "--version" ]; then exec cc --version; fi\n'
                       f'for a in "$@"; do case "$a" in *.c) echo "$a" >> {log};; esac; done\n'
                       f"while [ ! -e {go} ]; do sleep 0.05; done\n"
                       'exec cc "$@"\n')
     script.chmod(0o755)
+    return script, log, go
+
+
+@pytest.fixture
+def logging_compiler(tmp_path, monkeypatch):
+    """CC: `gated_compiler` (the test creates `go`), with a queue of the test's own
+    whatever threads an earlier test left."""
+    script, log, go = gated_compiler(tmp_path)
     monkeypatch.setenv("CC", str(script))
-    return log, go
+    monkeypatch.setattr(compiled, "COMPILATIONS", compiled.Compilations())
+    yield log, go
+    go.touch()    # a failed test leaves no compiler waiting
 
 
 def compiled_names(log) -> list[str]:
@@ -288,6 +297,7 @@ def test_the_costliest_function_is_compiled_first_across_compilers(cache, monkey
     deadline = time.monotonic() + 30
     while not log.exists() and time.monotonic() < deadline:
         time.sleep(0.02)      # the compiler has taken the first entry
+    assert log.exists()
     second = compiled.Compiler({"medium": sized("medium", 40), "big": sized("big", 200)},
                                mode="on")
     go.touch()
@@ -308,3 +318,46 @@ def test_plain_functions_are_compiled_without_optimisation_as_another_entry(cach
     assert flags == {"-Og", "-O0"}
     for a, b in zip(outputs(plain), outputs(hot), strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def test_a_forked_child_compiles_what_its_parent_was_compiling(cache, logging_compiler):
+    """A process forked while its kernels compile (`on`) has none of the parent's
+    threads: its `ready()` compiles them itself (or takes the parent's library)
+    instead of waiting for ever."""
+    import signal
+
+    log, go = logging_compiler
+    compiler = compiled.Compiler({"k": function()}, mode="on")
+    assert compiler.compiling
+    child = os.fork()
+    if child == 0:    # pragma: no cover - the child reports by its exit code
+        signal.alarm(60)
+        try:
+            ok = set(compiler.ready()) == {"k"}
+        finally:
+            os._exit(0 if ok else 1)
+    go.touch()
+    assert set(compiler.ready()) == {"k"}
+    _, status = os.waitpid(child, 0)
+    assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+
+
+def test_what_waits_is_not_compiled_at_exit(tmp_path):
+    """A process that exits (here after its work, as after Ctrl-C) with kernels still
+    waiting to compile does not compile them: only the one being compiled finishes."""
+    script, log, go = gated_compiler(tmp_path)
+    code = ("import os, threading, time\n"
+            "from flapopt import compiled\n"
+            "from tests.test_compiled import sized\n"
+            "compiled.workers = lambda: 1\n"
+            "c = compiled.Compiler({n: sized(n, 3 + 10 * i) for i, n in "
+            "enumerate(['a', 'b', 'c'])}, mode='on')\n"
+            f"while not os.path.exists({str(log)!r}): time.sleep(0.02)\n"
+            f"threading.Timer(1.0, lambda: open({str(go)!r}, 'w').close()).start()\n")
+    run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, timeout=120,
+                         env={**os.environ, compiled.CACHE_ENV: str(tmp_path),
+                              "CC": str(script)})
+    assert run.returncode == 0, run.stderr
+    assert compiled_names(log) == ["c"]       # the costliest, being compiled at exit
+    assert len(list((tmp_path / "compiled").glob("*.so"))) == 1

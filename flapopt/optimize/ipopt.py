@@ -77,7 +77,8 @@ class Ipopt:
         self._use_compiled_kernels(wait=False)
         if self.compiler is None or not self.compiler.compiling:
             self._solver(None)   # built now: a problem's build time includes IPOPT's
-        # (else at the first solve, on the kernels being compiled: the build goes on)
+        # else at the first solve, once the kernels compiling (`on`, a cold cache) are
+        # done: the build goes on meanwhile, and that solve's time includes the wait
 
     @property
     def graph(self) -> KernelForm | ExpandedForm | KernelGraph:
