@@ -34,7 +34,7 @@ the period map's right-hand side) is compiled with -Og; the others (`Compiler(pl
 with -O0, at a third to a fifth of the compile time, where their speed does not show in
 a solve. Measured on the hover study (2026-12-25, two cores; benchmarks/compile_rule.py,
 the run's time with a cold cache less a warm one): 20 s with every kernel at -Og and the
-period map's Function compiled after the NLP's kernels; 12.5 s with the Hessians alone at
+period map's Function compiled after the NLP's kernels; 10.6-12.5 s (two runs) with the Hessians at
 -Og (the interval Hessian takes 10 s, the design Hessian 4.5 s, the period map 6.5 s)
 and everything compiling at once. The solve from the study's initial design: 4.58 s with
 every kernel at -Og, 4.75 s with the Hessians only, 5.28 s with none (-O0 throughout; the
